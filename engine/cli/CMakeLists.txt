@@ -1,0 +1,10 @@
+# The vantage program: main.cpp plus one file per subcommand (cmd_*.cpp).
+if(NOT VANTAGE_BUILD_CLI)
+  return()
+endif()
+file(GLOB _cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+add_executable(vantage ${_cli_sources})
+target_link_libraries(vantage PRIVATE vantage::engine vantage::io vantage::drivers CLI11::CLI11)
+target_include_directories(vantage PRIVATE "${VANTAGE_SOURCE_ROOT}")
+vantage_warnings(vantage)
+install(TARGETS vantage RUNTIME DESTINATION bin)

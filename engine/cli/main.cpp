@@ -1,0 +1,38 @@
+// vantage: the command-line face of the engine. Each subcommand lives in its
+// own file and registers itself through command.hpp.
+#include <algorithm>
+#include <exception>
+#include <iostream>
+#include <map>
+
+#include "engine/cli/command.hpp"
+
+namespace vantage::cli {
+std::vector<Command>& commands() {
+  static std::vector<Command> all;
+  return all;
+}
+}  // namespace vantage::cli
+
+int main(int argc, char** argv) {
+  using namespace vantage::cli;
+  CLI::App app{"vantage: next-best-view 3D reconstruction for a robot with a spinning 2D laser"};
+  app.require_subcommand(1);
+  auto& all = commands();
+  std::sort(all.begin(), all.end(), [](const Command& a, const Command& b) { return a.name < b.name; });
+  std::map<std::string, std::function<int()>> runners;
+  for (auto& c : all) runners[c.name] = c.setup(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? exit_ok : exit_bad_input;
+  }
+  try {
+    for (auto* sub : app.get_subcommands()) return runners.at(sub->get_name())();
+  } catch (const std::exception& e) {
+    std::cerr << "vantage: " << e.what() << "\n";
+    return exit_failure;
+  }
+  return exit_ok;
+}

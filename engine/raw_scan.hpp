@@ -1,0 +1,34 @@
+// What a laser + turret driver hands the engine: ranges as the device reports
+// them, before any geometry. The engine turns it into points (kernels/core).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "engine/aligned.hpp"
+#include "kernels/core/points_from_ranges.hpp"
+
+namespace vantage {
+
+struct RawScan {
+  FanGeometry fan;                       // rows, cols, beam angles, range limits
+  std::vector<double> turret_rad;        // psi per profile, size rows
+  AlignedVector<float> range_m;          // rows*cols; 0 = no return (LMS reports 0)
+  AlignedVector<std::uint16_t> label;    // simulator ground truth, else empty
+  std::uint64_t stamp_ns = 0;            // time the scan finished, driver clock
+  std::uint64_t sequence = 0;            // scan number from the driver
+};
+
+// The localization prior for a scan: DGPS + IMU + odometry estimate of the
+// sensor pose in the world frame, with its 1-sigma uncertainties.
+struct PosePrior {
+  Eigen::Isometry3d T_world_sensor = Eigen::Isometry3d::Identity();
+  double sigma_xy_m = 0.3;
+  double sigma_z_m = 0.5;
+  double sigma_yaw_rad = 0.035;
+  double sigma_roll_pitch_rad = 0.01;
+};
+
+}  // namespace vantage

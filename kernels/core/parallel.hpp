@@ -1,0 +1,67 @@
+// The one parallel wrapper every kernel uses. Work is cut into fixed blocks of
+// `grain` items, so block boundaries, and with them every reduction's order of
+// additions, depend only on the input size: bit-identical at any thread count.
+#pragma once
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+
+#include <cstddef>
+#include <vector>
+
+namespace vantage::par {
+
+inline std::size_t block_count(std::size_t n, std::size_t grain) {
+  return grain == 0 ? 0 : (n + grain - 1) / grain;
+}
+
+// Calls body(begin, end) on disjoint blocks covering [0, n), in parallel.
+template <class Body>
+void for_blocks(std::size_t n, std::size_t grain, Body&& body) {
+  if (n == 0) return;
+  if (grain == 0) grain = 1;
+  const std::size_t blocks = block_count(n, grain);
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, blocks, 1),
+      [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t b = r.begin(); b != r.end(); ++b) {
+          const std::size_t begin = b * grain;
+          const std::size_t end = begin + grain < n ? begin + grain : n;
+          body(begin, end);
+        }
+      },
+      tbb::simple_partitioner());
+}
+
+// Calls item(i) for every i in [0, n), in parallel.
+template <class Item>
+void for_each(std::size_t n, std::size_t grain, Item&& item) {
+  for_blocks(n, grain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) item(i);
+  });
+}
+
+// Deterministic reduction: block(begin, end) -> T runs in parallel, one partial
+// per fixed block; partials are then joined left to right on the calling thread.
+template <class T, class Block, class Join>
+T reduce(std::size_t n, std::size_t grain, T identity, Block&& block, Join&& join) {
+  if (n == 0) return identity;
+  if (grain == 0) grain = 1;
+  std::vector<T> partial(block_count(n, grain), identity);
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, partial.size(), 1),
+      [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t b = r.begin(); b != r.end(); ++b) {
+          const std::size_t begin = b * grain;
+          const std::size_t end = begin + grain < n ? begin + grain : n;
+          partial[b] = block(begin, end);
+        }
+      },
+      tbb::simple_partitioner());
+  T total = identity;
+  for (auto& p : partial) total = join(total, p);
+  return total;
+}
+
+}  // namespace vantage::par

@@ -1,0 +1,1 @@
+vantage_test(NAME kernels_core DEPS vantage::kernels_core)
