@@ -1,0 +1,123 @@
+// Every tunable of a vantage run in one place, with the paper's Table I
+// defaults. One TOML file sets it (engine/config/defaults.toml documents every
+// key); the command line may override single values afterwards.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace vantage {
+
+// Laser + turret (Table I: res_p, res_t; LMS-111 data sheet).
+struct SensorConfig {
+  double res_p_deg = 0.5;        // turret (pan) step between profiles
+  double res_t_deg = 0.5;        // beam (tilt) step inside a profile
+  double fan_deg = 270.0;        // LMS-111 field of view
+  double turret_sweep_deg = 180.0;  // a half turn covers all around with a 270 deg fan
+  double min_range_m = 0.5;
+  double max_range_m = 20.0;
+  double range_sigma_m = 0.012;  // LMS-111 statistical error
+  double height_m = 1.0;         // optical centre above the ground under the robot
+};
+
+// The six-wheel base and its localization prior.
+struct RobotConfig {
+  double max_slope_deg = 20.0;   // theta of (2) and theta_max of (23)
+  double height_m = 1.2;         // obstacles only below this height above ground, reading of (5)
+  double speed_m_s = 0.5;        // path following speed
+  double dgps_sigma_xy_m = 0.3;  // localization prior noise
+  double heading_sigma_deg = 2.0;
+  double odometry_drift = 0.01;  // extra xy error per metre driven
+};
+
+// Scan analysis (2)-(10) and the triangulation shape test (law of sines).
+struct AnalysisConfig {
+  double w_l = 0.66;       // (4) local ground weight
+  double w_g = 0.33;       // (4) global ground weight
+  double w_bl = 0.55;      // (7) local obstacle weight
+  double w_bg = 0.45;      // (7) global obstacle weight
+  double omega_a = 0.93;   // (10) area weight
+  double omega_n = 0.07;   // (10) incidence weight
+  double a_max_m2 = 0.0025;  // (8) maximum desired point area
+  double gamma_min = 0.2;  // keep a triangle when gamma_min <= 2R/(r dtheta) <= gamma_max
+  double gamma_max = 8.0;
+};
+
+// The 2D information grid and navigation map (12)-(15).
+struct GridConfig {
+  double cell_size_m = 0.5;
+  double epsilon_f = 0.65;  // points with F >= epsilon_f count as ground (set phi)
+  double epsilon_o = 0.83;  // points with B >= epsilon_o count as obstacles (set alpha)
+};
+
+// Candidate generation and evaluation, utility (1).
+struct PlannerConfig {
+  std::string kind = "nbv";          // nbv | greedy | frontier
+  std::string utility = "geometric";  // geometric | additive (DESIGN.md, reading of (1))
+  double w_A = 0.65;  // Table II, Exp. II
+  double w_Q = 0.25;
+  double w_O = 0.10;
+  double w_C = 0.09;
+  std::int64_t candidates = 300;
+  double candidate_radius_m = 15.0;
+  double min_navigability = 0.6;  // candidates only where C_nc > this
+  double term_floor = 1e-3;       // epsilon: normalised A, Q, O live in [term_floor, 1]
+};
+
+// Registration and pose graph (6D SLAM, paper 3.1.1).
+struct SlamConfig {
+  bool enabled = true;
+  double voxel_m = 0.2;
+  double max_correspondence_m = 1.0;
+  std::int64_t max_iterations = 40;
+  std::int64_t neighbours = 3;         // closest previous scans to align against
+  bool loop_closure = true;
+  double loop_radius_m = 10.0;         // candidate loop scans within this distance
+  double min_inlier_ratio = 0.3;       // accept an alignment above this
+};
+
+// When the exploration stops (paper 4: > 90 % covered or best u < 0.001).
+struct StopConfig {
+  double coverage = 0.9;
+  double min_utility = 0.001;
+  std::int64_t max_scans = 30;
+  double max_time_s = 0.0;  // wall-clock budget; 0 = none
+};
+
+struct Config {
+  std::uint64_t seed = 1;
+  SensorConfig sensor;
+  RobotConfig robot;
+  AnalysisConfig analysis;
+  GridConfig grid;
+  PlannerConfig planner;
+  SlamConfig slam;
+  StopConfig stop;
+};
+
+// Bad configuration: the message names the source (file or option), the line
+// when known, the key and the offending value.
+class ConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// Parses TOML text. Every key is optional (defaults above); unknown keys, wrong
+// types and out-of-range values throw ConfigError. `source` names the text in
+// messages (usually the file name).
+Config parse_config(const std::string& toml_text, const std::string& source);
+
+// Checks every range and cross-key rule; throws ConfigError naming `source`.
+void validate(const Config& config, const std::string& source);
+
+// The configuration as TOML with a comment per key (range and meaning);
+// parse_config(to_toml(c)) == c.
+std::string to_toml(const Config& config);
+
+// Sets planner.w_A, w_Q, w_O, w_C from "wA,wQ,wO,wC" and validates.
+void set_weights(Config& config, const std::string& csv, const std::string& source);
+
+bool operator==(const Config& a, const Config& b);
+
+}  // namespace vantage

@@ -1,0 +1,96 @@
+// The one table of configuration keys: section, name, the field it sets, its
+// valid range and a line of documentation. Parsing, validation and the
+// generated defaults.toml all walk this table, so they cannot disagree.
+#pragma once
+
+#include <cstdint>
+#include <initializer_list>
+#include <string_view>
+
+#include "engine/config/config.hpp"
+
+namespace vantage::config_detail {
+
+// Closed [lo, hi] unless an end is marked open.
+struct Range {
+  double lo = 0.0;
+  double hi = 0.0;
+  bool lo_open = false;
+  bool hi_open = false;
+};
+
+// The allowed values of a string key.
+using Choices = std::initializer_list<std::string_view>;
+
+inline constexpr double kBig = 1e9;
+
+// Calls v(section, name, field, range_or_choices, doc) for every key, in the
+// order defaults.toml lists them. C is Config or const Config.
+template <class C, class V>
+void visit_keys(C& c, V&& v) {
+  v("run", "seed", c.seed, Range{0, 9.0e18}, "seed of every random draw (sensor noise, candidates)");
+
+  auto& s = c.sensor;
+  v("sensor", "res_p_deg", s.res_p_deg, Range{0.05, 2.0}, "Table I res_p: turret step between profiles, degrees");
+  v("sensor", "res_t_deg", s.res_t_deg, Range{0.05, 2.0}, "Table I res_t: beam step inside a profile, degrees");
+  v("sensor", "fan_deg", s.fan_deg, Range{1.0, 360.0}, "field of view of one profile, degrees (LMS-111: 270)");
+  v("sensor", "turret_sweep_deg", s.turret_sweep_deg, Range{1.0, 360.0}, "turret turn per scan, degrees (180 = half turn)");
+  v("sensor", "min_range_m", s.min_range_m, Range{0.0, 10.0}, "closer returns are flagged invalid, metres");
+  v("sensor", "max_range_m", s.max_range_m, Range{0.5, 200.0, true}, "no return beyond this, metres");
+  v("sensor", "range_sigma_m", s.range_sigma_m, Range{0.0, 1.0}, "statistical range error (1 sigma), metres");
+  v("sensor", "height_m", s.height_m, Range{0.1, 5.0}, "optical centre above the ground under the robot, metres");
+
+  auto& r = c.robot;
+  v("robot", "max_slope_deg", r.max_slope_deg, Range{1.0, 60.0}, "theta of (2), theta_max of (23): steepest climbable slope, degrees");
+  v("robot", "height_m", r.height_m, Range{0.1, 5.0}, "robot height: only points below it above the ground can be obstacles, metres");
+  v("robot", "speed_m_s", r.speed_m_s, Range{0.0, 10.0, true}, "path following speed, m/s");
+  v("robot", "dgps_sigma_xy_m", r.dgps_sigma_xy_m, Range{0.0, 10.0}, "localization prior: DGPS error in x and y (1 sigma), metres");
+  v("robot", "heading_sigma_deg", r.heading_sigma_deg, Range{0.0, 45.0}, "localization prior: heading error (1 sigma), degrees");
+  v("robot", "odometry_drift", r.odometry_drift, Range{0.0, 1.0}, "localization prior: extra error per metre driven, fraction");
+
+  auto& a = c.analysis;
+  v("analysis", "w_l", a.w_l, Range{0.0, 2.0}, "(4) weight of the local ground term F_pl");
+  v("analysis", "w_g", a.w_g, Range{0.0, 2.0}, "(4) weight of the global ground term F_pg");
+  v("analysis", "w_bl", a.w_bl, Range{0.0, 2.0}, "(7) weight of the local obstacle term B_l");
+  v("analysis", "w_bg", a.w_bg, Range{0.0, 2.0}, "(7) weight of the global obstacle term B_g");
+  v("analysis", "omega_a", a.omega_a, Range{0.0, 1.0}, "(10) weight of the point-area quality AA");
+  v("analysis", "omega_n", a.omega_n, Range{0.0, 1.0}, "(10) weight of the incidence quality AI");
+  v("analysis", "a_max_m2", a.a_max_m2, Range{1e-6, 1.0}, "(8) A_max: maximum desired area per point, m^2 (Table I: 0.0001-0.02)");
+  v("analysis", "gamma_min", a.gamma_min, Range{0.0, kBig}, "triangle shape test: keep when gamma >= gamma_min (gamma = 2R / (mean range * step))");
+  v("analysis", "gamma_max", a.gamma_max, Range{0.0, kBig, true}, "triangle shape test: keep when gamma <= gamma_max");
+
+  auto& g = c.grid;
+  v("grid", "cell_size_m", g.cell_size_m, Range{0.0, 5.0, true}, "side of a square cell of the 2D information grid, metres");
+  v("grid", "epsilon_f", g.epsilon_f, Range{0.0, 1.0}, "(13) epsilon_f: points with F >= it are ground (set phi)");
+  v("grid", "epsilon_o", g.epsilon_o, Range{0.0, 1.0}, "(14) epsilon_o: points with B >= it are obstacles (set alpha)");
+
+  auto& p = c.planner;
+  v("planner", "kind", p.kind, Choices{"nbv", "greedy", "frontier"}, "nbv (paper), greedy (argmax A, 4.2.1) or frontier (Yamauchi 1997)");
+  v("planner", "utility", p.utility, Choices{"geometric", "additive"}, "(1): geometric A^wA Q^wQ O^wO / C^wC, or additive (wA A + wQ Q + wO O) / (1 + wC C)");
+  v("planner", "w_A", p.w_A, Range{0.0, 1.0}, "(1) information gain weight");
+  v("planner", "w_Q", p.w_Q, Range{0.0, 1.0}, "(1) quality gain weight");
+  v("planner", "w_O", p.w_O, Range{0.0, 1.0}, "(1) interest-zone weight (paper: above 0.25 not recommended)");
+  v("planner", "w_C", p.w_C, Range{0.0, 1.0}, "(1) path cost weight");
+  v("planner", "candidates", p.candidates, Range{1, 100000}, "candidate targets drawn per plan");
+  v("planner", "candidate_radius_m", p.candidate_radius_m, Range{0.0, 1000.0, true}, "candidates are drawn within this distance of the robot, metres");
+  v("planner", "min_navigability", p.min_navigability, Range{0.0, 1.0}, "candidates only in cells with C_nc above this (paper: 0.6)");
+  v("planner", "term_floor", p.term_floor, Range{0.0, 1.0, true, true}, "normalised A, Q, O are floored at this so one empty term cannot zero a target");
+
+  auto& m = c.slam;
+  v("slam", "enabled", m.enabled, Range{}, "register every scan by ICP (false: trust the localization prior)");
+  v("slam", "voxel_m", m.voxel_m, Range{0.0, 10.0, true}, "ICP voxel downsampling size, metres");
+  v("slam", "max_correspondence_m", m.max_correspondence_m, Range{0.0, 100.0, true}, "ICP: pairs farther apart are ignored, metres");
+  v("slam", "max_iterations", m.max_iterations, Range{1, 1000}, "ICP iteration limit");
+  v("slam", "neighbours", m.neighbours, Range{1, 100}, "align a new scan against this many closest previous scans");
+  v("slam", "loop_closure", m.loop_closure, Range{}, "look for loop closures and relax the pose graph");
+  v("slam", "loop_radius_m", m.loop_radius_m, Range{0.0, 1000.0, true}, "earlier scans within this distance are loop candidates, metres");
+  v("slam", "min_inlier_ratio", m.min_inlier_ratio, Range{0.0, 1.0}, "accept an alignment only above this inlier ratio");
+
+  auto& t = c.stop;
+  v("stop", "coverage", t.coverage, Range{0.0, 1.0, true}, "stop when this fraction of the exploration area is covered (paper: 0.9)");
+  v("stop", "min_utility", t.min_utility, Range{0.0, kBig}, "stop when the best target's utility is below this (paper: 0.001)");
+  v("stop", "max_scans", t.max_scans, Range{1, 100000}, "scan budget");
+  v("stop", "max_time_s", t.max_time_s, Range{0.0, kBig}, "wall-clock budget in seconds (0 = none)");
+}
+
+}  // namespace vantage::config_detail
