@@ -1,0 +1,48 @@
+// Scan analysis (paper 3.1.1, 3.2, 3.3.1) on one engine Scan: mesh, normals and
+// point area, ground F, obstacle B, quality AP and interest zones, in that order.
+#pragma once
+
+#include <cstdint>
+
+#include "engine/aligned.hpp"
+#include "engine/scan.hpp"
+#include "kernels/analysis/ground.hpp"
+#include "kernels/analysis/obstacle.hpp"
+#include "kernels/analysis/quality.hpp"
+#include "kernels/analysis/triangulate.hpp"
+
+namespace vantage {
+
+struct AnalysisConfig {
+  TriangulateParams mesh;      // gamma_min / gamma_max; angular step see below
+  GroundParams ground;
+  ObstacleParams obstacle;
+  QualityParams quality;
+  double sensor_height_m = 1.0;  // sensor above the ground the robot stands on
+  // dtheta of the shape test is max(|fan.beam_step_rad|, profile_step_rad); when
+  // the scan has no fan geometry (beam step 0) mesh.angular_step_rad is used.
+  double profile_step_rad = 0.5 * 3.14159265358979323846 / 180.0;
+};
+
+// Buffers reused from scan to scan, so a session allocates once.
+struct AnalysisWorkspace {
+  AlignedVector<std::uint32_t> row_first;      // first triangle per quad row
+  AlignedVector<std::uint32_t> slot_triangle;  // grid slot -> triangle
+  AlignedVector<std::uint32_t> zone_first;     // first zone per triangle block
+  AlignedVector<float> local;                  // F_pl, then B_l
+  AlignedVector<std::int32_t> ground_cells;    // local ground heights, mm
+};
+
+// The shape test's angular step for this scan (see AnalysisConfig).
+double angular_step(const Scan& scan, const AnalysisConfig& config);
+
+// World up in the scan's sensor frame, and the sensor height: the frame of (2).
+GroundFrame ground_frame(const Scan& scan, const AnalysisConfig& config);
+
+// Fills scan.triangles, scan.interest_zones and the points' nx ny nz, area,
+// ground, obstacle and quality. Throws std::invalid_argument when the point
+// arrays disagree with rows x cols.
+void analyse_scan(Scan& scan, const AnalysisConfig& config, AnalysisWorkspace& workspace);
+void analyse_scan(Scan& scan, const AnalysisConfig& config = {});
+
+}  // namespace vantage

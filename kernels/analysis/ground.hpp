@@ -1,0 +1,30 @@
+// Step 4b (paper 3.2.1): probability F(p) that a point lies on drivable ground.
+//   (2) F_pl = |N_z| * (1 - |h| / (d_p sin theta)), clamped to [0, 1], with h the
+//       height above the ground under the robot (DESIGN "Reading the equations"):
+//       rises and drops steeper than the climbable angle theta both give 0.
+//   (3) F_pg = mean of F_pl over the point's mesh neighbours.
+//   (4) F = w_l F_pl + w_g F_pg.
+// Invalid points and points without a kept triangle get F = 0.
+#pragma once
+
+#include <span>
+
+#include "kernels/analysis/grid_mesh.hpp"
+#include "kernels/analysis/ground_frame.hpp"
+#include "kernels/core/scan_view.hpp"
+
+namespace vantage {
+
+struct GroundParams {
+  double w_local = 0.66;                                          // w_l (Table I)
+  double w_global = 0.33;                                         // w_g (Table I)
+  double climb_angle_rad = 20.0 * 3.14159265358979323846 / 180.0;  // theta (Table I)
+};
+
+// local: scratch of points.size(), receives F_pl; ground receives F.
+void ground_probability(const PointsView& points, const NormalsView& normals,
+                        const TrianglesView& triangles, const GridMeshView& mesh,
+                        const GroundFrame& frame, const GroundParams& params,
+                        std::span<float> local, std::span<float> ground);
+
+}  // namespace vantage

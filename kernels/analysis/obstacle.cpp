@@ -1,0 +1,156 @@
+#include "kernels/analysis/obstacle.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "kernels/core/parallel.hpp"
+
+namespace vantage {
+namespace {
+
+constexpr std::int32_t empty_cell = std::numeric_limits<std::int32_t>::max();
+constexpr float out_of_band = -1.0f;  // marks a local term whose point cannot be an obstacle
+
+// A horizontal basis (e1, e2) perpendicular to up.
+void horizontal_basis(const GroundFrame& f, float e1[3], float e2[3]) {
+  const float* u = f.up;
+  // Cross up with the sensor axis least aligned with it.
+  const float ref[3] = {std::fabs(u[0]) < 0.9f ? 1.0f : 0.0f, std::fabs(u[0]) < 0.9f ? 0.0f : 1.0f, 0.0f};
+  e1[0] = u[1] * ref[2] - u[2] * ref[1];
+  e1[1] = u[2] * ref[0] - u[0] * ref[2];
+  e1[2] = u[0] * ref[1] - u[1] * ref[0];
+  const float len = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+  for (int k = 0; k < 3; ++k) e1[k] /= len;
+  e2[0] = u[1] * e1[2] - u[2] * e1[1];
+  e2[1] = u[2] * e1[0] - u[0] * e1[2];
+  e2[2] = u[0] * e1[1] - u[1] * e1[0];
+}
+
+struct CellIndex {
+  float e1[3], e2[3];
+  float inv_cell;
+  std::int64_t half;  // cells from the centre to an edge
+  // Cell of point i, or -1 outside the grid.
+  std::int64_t cell(const PointsView& p, std::size_t i, std::int64_t di = 0, std::int64_t dj = 0) const {
+    const float u = p.x[i] * e1[0] + p.y[i] * e1[1] + p.z[i] * e1[2];
+    const float v = p.x[i] * e2[0] + p.y[i] * e2[1] + p.z[i] * e2[2];
+    const float fu = std::floor(u * inv_cell), fv = std::floor(v * inv_cell);
+    if (!(std::fabs(fu) <= static_cast<float>(half)) || !(std::fabs(fv) <= static_cast<float>(half)))
+      return -1;
+    const std::int64_t cu = static_cast<std::int64_t>(fu) + di + half;
+    const std::int64_t cv = static_cast<std::int64_t>(fv) + dj + half;
+    const std::int64_t side = 2 * half + 1;
+    if (cu < 0 || cv < 0 || cu >= side || cv >= side) return -1;
+    return cv * side + cu;
+  }
+};
+
+CellIndex make_index(const GroundFrame& frame, const ObstacleParams& params, std::size_t side) {
+  CellIndex ix{};
+  horizontal_basis(frame, ix.e1, ix.e2);
+  ix.inv_cell = static_cast<float>(1.0 / params.ground_cell_m);
+  ix.half = static_cast<std::int64_t>(side / 2);
+  return ix;
+}
+
+}  // namespace
+
+std::size_t local_ground_side(const PointsView& points, const GroundFrame& frame,
+                              const ObstacleParams& params) {
+  const float extent = static_cast<float>(params.ground_extent_m);
+  const float far = par::reduce(
+      points.size(), 8192, 0.0f,
+      [&](std::size_t begin, std::size_t end) {
+        float m = 0.0f;
+        for (std::size_t i = begin; i < end; ++i) {
+          if (!is_valid(points.flags[i])) continue;
+          const float d = frame.horizontal_distance(points, i);
+          if (d <= extent && d > m) m = d;  // also drops NaN
+        }
+        return m;
+      },
+      [](float a, float b) { return a > b ? a : b; });
+  if (!(params.ground_cell_m > 0.0)) return 1;
+  const auto half = static_cast<std::size_t>(std::ceil(far / params.ground_cell_m)) + 1;
+  return 2 * half + 1;
+}
+
+void obstacle_probability(const PointsView& points, const NormalsView& normals,
+                          const TrianglesView& triangles, const GridMeshView& mesh,
+                          const GroundFrame& frame, const ObstacleParams& params,
+                          std::size_t side, std::span<std::int32_t> cells,
+                          std::span<float> local, std::span<float> obstacle) {
+  const std::size_t n = points.size();
+  if (cells.size() < side * side || local.size() < n || obstacle.size() < n) {
+    throw std::invalid_argument("obstacle_probability: scratch too small (cells " +
+                                std::to_string(cells.size()) + " for side " + std::to_string(side) + ")");
+  }
+  const CellIndex ix = make_index(frame, params, side);
+  const float cos_flat = static_cast<float>(std::cos(params.flat_angle_rad));
+  par::for_each(cells.size(), 65536, [&](std::size_t k) { cells[k] = empty_cell; });
+  // Local ground: lowest flat point per cell, in millimetres. A minimum does not
+  // depend on the order of updates, so the grid is the same at any thread count.
+  par::for_each(n, 4096, [&](std::size_t i) {
+    if (!is_valid(points.flags[i])) return;
+    if (std::fabs(frame.vertical(normals, i)) < cos_flat) return;
+    const std::int64_t k = ix.cell(points, i);
+    const float h = frame.height(points, i);
+    if (k < 0 || !(std::fabs(h) < 1e6f)) return;
+    const auto mm = static_cast<std::int32_t>(std::lround(h * 1000.0f));
+    std::atomic_ref<std::int32_t> cell(cells[static_cast<std::size_t>(k)]);
+    std::int32_t seen = cell.load(std::memory_order_relaxed);
+    while (mm < seen && !cell.compare_exchange_weak(seen, mm, std::memory_order_relaxed)) {
+    }
+  });
+  // (5), local term, gated by the height band.
+  const float top = static_cast<float>(params.robot_height_m);
+  const float bottom = -static_cast<float>(params.below_ground_m);
+  par::for_each(n, 4096, [&](std::size_t i) {
+    if (!is_valid(points.flags[i])) {
+      local[i] = out_of_band;
+      return;
+    }
+    std::int32_t lowest = empty_cell;
+    for (std::int64_t dj = -1; dj <= 1; ++dj)
+      for (std::int64_t di = -1; di <= 1; ++di) {
+        const std::int64_t k = ix.cell(points, i, di, dj);
+        if (k >= 0 && cells[static_cast<std::size_t>(k)] < lowest) lowest = cells[static_cast<std::size_t>(k)];
+      }
+    const float h = frame.height(points, i);
+    const float above = lowest == empty_cell ? h : h - static_cast<float>(lowest) * 0.001f;
+    if (!(above >= bottom && above <= top)) {
+      local[i] = out_of_band;
+      return;
+    }
+    const float nv = frame.vertical(normals, i);
+    const float nxy2 = normals.nx[i] * normals.nx[i] + normals.ny[i] * normals.ny[i] +
+                       normals.nz[i] * normals.nz[i] - nv * nv;
+    const float nxy = nxy2 > 0.0f ? std::sqrt(nxy2) : 0.0f;
+    local[i] = clamp01(nxy * incidence_cosine(points, normals, i));
+  });
+  // (6) and (7). Out-of-band neighbours count with B_l = 0.
+  const float wl = static_cast<float>(params.w_local), wg = static_cast<float>(params.w_global);
+  const std::uint32_t cols = points.cols;
+  par::for_each(points.rows, 4, [&](std::size_t r) {
+    for (std::uint32_t c = 0; c < cols; ++c) {
+      const std::size_t i = r * cols + c;
+      if (local[i] == out_of_band) {
+        obstacle[i] = 0.0f;
+        continue;
+      }
+      float sum = 0.0f;
+      int count = 0;
+      for_each_neighbour(mesh, triangles, static_cast<std::int64_t>(r), c, [&](std::size_t j) {
+        sum += local[j] > 0.0f ? local[j] : 0.0f;
+        ++count;
+      });
+      const float global = count > 0 ? sum / static_cast<float>(count) : 0.0f;
+      obstacle[i] = clamp01(wl * local[i] + wg * global);
+    }
+  });
+}
+
+}  // namespace vantage

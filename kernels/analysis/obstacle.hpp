@@ -1,0 +1,45 @@
+// Step 4c (paper 3.2.1): probability B(p) that a point belongs to an obstacle.
+//   (5) B_l = |N_xy| * |P/|P| . N|: a surface standing up and facing the sensor.
+//   (6) B_g = mean of B_l over the point's mesh neighbours.
+//   (7) B = w_bl B_l + w_bg B_g.
+// Only points between the local ground and the robot's height above it can be
+// obstacles (DESIGN "Reading the equations"): a bridge deck or a crown above the
+// robot is not one, the robot drives under it. The local ground is the lowest
+// flat point (normal within the climbable angle of up) in the 3 x 3 horizontal
+// cells around the point; where there is none, the ground under the robot.
+// Points outside the band, invalid points and points without a kept triangle
+// get B = 0.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "kernels/analysis/grid_mesh.hpp"
+#include "kernels/analysis/ground_frame.hpp"
+#include "kernels/core/scan_view.hpp"
+
+namespace vantage {
+
+struct ObstacleParams {
+  double w_local = 0.55;                                          // w_bl (Table I)
+  double w_global = 0.45;                                         // w_bg (Table I)
+  double robot_height_m = 1.2;                                    // top of the band
+  double below_ground_m = 0.25;                                   // band starts this far below
+  double flat_angle_rad = 20.0 * 3.14159265358979323846 / 180.0;  // "flat": theta (Table I)
+  double ground_cell_m = 1.0;                                     // local-ground cell size
+  double ground_extent_m = 100.0;                                 // cells beyond: no local ground
+};
+
+// Side (in cells) of the square local-ground grid centred on the sensor that
+// obstacle_probability() needs as scratch (side * side int32 cells).
+std::size_t local_ground_side(const PointsView& points, const GroundFrame& frame,
+                              const ObstacleParams& params);
+
+// cells: side*side scratch; local: points.size() scratch; obstacle receives B.
+void obstacle_probability(const PointsView& points, const NormalsView& normals,
+                          const TrianglesView& triangles, const GridMeshView& mesh,
+                          const GroundFrame& frame, const ObstacleParams& params,
+                          std::size_t side, std::span<std::int32_t> cells,
+                          std::span<float> local, std::span<float> obstacle);
+
+}  // namespace vantage

@@ -1,0 +1,126 @@
+#include "kernels/analysis/triangulate.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "kernels/core/parallel.hpp"
+
+namespace vantage {
+namespace {
+
+constexpr std::size_t row_grain = 4;
+
+// A corner can take part in a triangle: a valid return with finite coordinates.
+inline bool usable(const PointsView& p, std::size_t i) {
+  return is_valid(p.flags[i]) && std::isfinite(p.x[i]) && std::isfinite(p.y[i]) &&
+         std::isfinite(p.z[i]);
+}
+
+// Which of the two slots of quad (r, c) have all three corners usable.
+inline void quad_slots(const PointsView& p, std::uint32_t r, std::uint32_t c, bool slot[2]) {
+  const bool p00 = usable(p, p.index(r, c));
+  const bool p01 = usable(p, p.index(r, c + 1));
+  const bool p10 = usable(p, p.index(r + 1, c));
+  const bool p11 = usable(p, p.index(r + 1, c + 1));
+  slot[0] = p00 && p01 && p10;
+  slot[1] = p01 && p11 && p10;
+}
+
+}  // namespace
+
+double shape_ratio(const float p0[3], const float p1[3], const float p2[3], double angular_step_rad) {
+  double u[3], v[3], w[3];
+  for (int k = 0; k < 3; ++k) {
+    u[k] = static_cast<double>(p1[k]) - p0[k];
+    v[k] = static_cast<double>(p2[k]) - p0[k];
+    w[k] = static_cast<double>(p2[k]) - p1[k];
+  }
+  const double cx = u[1] * v[2] - u[2] * v[1];
+  const double cy = u[2] * v[0] - u[0] * v[2];
+  const double cz = u[0] * v[1] - u[1] * v[0];
+  const double twice_area = std::sqrt(cx * cx + cy * cy + cz * cz);
+  const double a = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+  const double b = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  const double c = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+  // Law of sines: sin A = 2 area / (b c), so 2R = a / sin A = a b c / (2 area).
+  const double longest = std::fmax(a, std::fmax(b, c));
+  if (!(twice_area > 1e-12 * longest * longest)) return std::numeric_limits<double>::infinity();
+  const double diameter = a * b * c / twice_area;
+  auto norm = [](const float p[3]) {
+    return std::sqrt(static_cast<double>(p[0]) * p[0] + static_cast<double>(p[1]) * p[1] +
+                     static_cast<double>(p[2]) * p[2]);
+  };
+  const double r_mean = (norm(p0) + norm(p1) + norm(p2)) / 3.0;
+  const double spacing = r_mean * angular_step_rad;
+  if (!(spacing > 0.0)) return std::numeric_limits<double>::infinity();
+  return diameter / spacing;
+}
+
+std::size_t count_triangles(const PointsView& points, std::span<std::uint32_t> row_first) {
+  const std::uint32_t rows = points.rows, cols = points.cols;
+  if (rows == 0) return 0;
+  // Per-row counts in parallel (each row writes its own entry), then an
+  // exclusive prefix sum in row order.
+  par::for_each(rows, row_grain, [&](std::size_t r) {
+    std::uint32_t n = 0;
+    if (r + 1 < rows) {
+      for (std::uint32_t c = 0; c + 1 < cols; ++c) {
+        bool slot[2];
+        quad_slots(points, static_cast<std::uint32_t>(r), c, slot);
+        n += static_cast<std::uint32_t>(slot[0]) + static_cast<std::uint32_t>(slot[1]);
+      }
+    }
+    row_first[r] = n;
+  });
+  std::size_t total = 0;
+  for (std::uint32_t r = 0; r < rows; ++r) {
+    const std::uint32_t n = row_first[r];
+    row_first[r] = static_cast<std::uint32_t>(total);
+    total += n;
+  }
+  return total;
+}
+
+void triangulate(const PointsView& points, const TriangulateParams& params,
+                 std::span<const std::uint32_t> row_first, const TriangleSpans& out,
+                 std::span<std::uint32_t> slot_triangle) {
+  const std::uint32_t rows = points.rows, cols = points.cols;
+  if (rows < 2 || cols < 2) return;
+  par::for_each(rows - 1, row_grain, [&](std::size_t r) {
+    std::uint32_t t = row_first[r];
+    for (std::uint32_t c = 0; c + 1 < cols; ++c) {
+      bool slot[2];
+      quad_slots(points, static_cast<std::uint32_t>(r), c, slot);
+      const std::uint32_t rr = static_cast<std::uint32_t>(r);
+      const std::uint32_t corners[2][3] = {
+          {static_cast<std::uint32_t>(points.index(rr, c)), static_cast<std::uint32_t>(points.index(rr, c + 1)),
+           static_cast<std::uint32_t>(points.index(rr + 1, c))},
+          {static_cast<std::uint32_t>(points.index(rr, c + 1)),
+           static_cast<std::uint32_t>(points.index(rr + 1, c + 1)),
+           static_cast<std::uint32_t>(points.index(rr + 1, c))}};
+      for (int k = 0; k < 2; ++k) {
+        const std::size_t s = 2 * (r * (cols - 1) + c) + static_cast<std::size_t>(k);
+        if (!slot[k]) {
+          slot_triangle[s] = no_triangle;
+          continue;
+        }
+        float q[3][3];
+        for (int v = 0; v < 3; ++v) {
+          const std::uint32_t i = corners[k][v];
+          q[v][0] = points.x[i];
+          q[v][1] = points.y[i];
+          q[v][2] = points.z[i];
+        }
+        const double gamma = shape_ratio(q[0], q[1], q[2], params.angular_step_rad);
+        out.a[t] = corners[k][0];
+        out.b[t] = corners[k][1];
+        out.c[t] = corners[k][2];
+        out.kept[t] = gamma >= params.gamma_min && gamma <= params.gamma_max ? 1 : 0;
+        slot_triangle[s] = t;
+        ++t;
+      }
+    }
+  });
+}
+
+}  // namespace vantage

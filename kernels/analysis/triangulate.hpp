@@ -1,0 +1,51 @@
+// Step 2 of the loop (paper 3.1.1): triangles between neighbouring beams and
+// neighbouring profiles of an organized scan, and the law-of-sines shape test.
+//
+// Every quad of valid returns gives two triangles (grid_mesh.hpp); a triangle
+// touching a missing, too-close or past-max-range return is not created. For a
+// triangle with sides a, b, c and angles A, B, C the law of sines gives one
+// circumscribed diameter 2R = a / sin A = b / sin B = c / sin C. Normalised by
+// the spacing neighbouring rays have at the triangle's mean range r_mean,
+//   gamma = 2R / (r_mean * dtheta),
+// a well-shaped triangle on a surface facing the sensor has gamma near 1; a
+// sliver across a depth jump, or a surface seen at grazing incidence, has a
+// large gamma. Kept when gamma_min <= gamma <= gamma_max, else discarded
+// (kept = 0): discarded triangles become interest zones (3.3.1).
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "kernels/analysis/grid_mesh.hpp"
+#include "kernels/core/scan_view.hpp"
+
+namespace vantage {
+
+struct TriangulateParams {
+  // Chosen from simulated and real scans; docs/analysis.md gives the numbers.
+  double gamma_min = 0.5;
+  double gamma_max = 30.0;
+  // dtheta: the larger of the beam step and the profile step (0.5 deg, Table I).
+  double angular_step_rad = 0.5 * 3.14159265358979323846 / 180.0;
+};
+
+// Writable triangle arrays, sized by count_triangles().
+struct TriangleSpans {
+  std::span<std::uint32_t> a, b, c;
+  std::span<std::uint8_t> kept;
+};
+
+// gamma of one triangle (points relative to the sensor); +inf when degenerate.
+double shape_ratio(const float p0[3], const float p1[3], const float p2[3], double angular_step_rad);
+
+// Pass 1: row_first[r] = index of the first triangle of quad row r, for
+// r = 0 .. rows-1 (row_first.size() == rows, or 0 when rows == 0); returns the
+// total. Triangles are ordered by quad row, then quad column, then slot.
+std::size_t count_triangles(const PointsView& points, std::span<std::uint32_t> row_first);
+
+// Pass 2: fills the triangles and the grid's slot map (quad_slot_count entries).
+void triangulate(const PointsView& points, const TriangulateParams& params,
+                 std::span<const std::uint32_t> row_first, const TriangleSpans& out,
+                 std::span<std::uint32_t> slot_triangle);
+
+}  // namespace vantage
