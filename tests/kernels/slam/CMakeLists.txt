@@ -1,0 +1,2 @@
+vantage_test(NAME kernels_slam
+  DEPS vantage::kernels_slam vantage::io_pcd vantage::io_vtk TBB::tbb)
