@@ -1,0 +1,79 @@
+// The crash-safe session log: an append-only file holding the configuration
+// and then every raw scan with its pose prior, each written and flushed to
+// disk (fsync) before the engine processes it. Replaying the log through a
+// fresh Session rebuilds the same state, so a crash loses nothing.
+//
+// Layout (little-endian):
+//   file   = "VANTLOG1" u32 version(1) u32 zero, then records
+//   record = u32 type, u64 payload length, payload, u32 CRC-32 (IEEE) of the
+//            type, length and payload bytes
+//   type 1 = configuration (TOML text), exactly once, first
+//   type 2 = scan: u64 sequence, u64 stamp_ns, u32 rows, u32 cols,
+//            f64 first_beam_rad, beam_step_rad, min_range_m, max_range_m,
+//            u64 n + f64[n] turret_rad, u64 n + f32[n] range_m,
+//            u64 n + u16[n] label, f64[16] T_world_sensor (column-major),
+//            f64 sigma_xy_m, sigma_z_m, sigma_yaw_rad, sigma_roll_pitch_rad
+// A crash during an append leaves a torn last record; readers drop it (and
+// say how many bytes), appenders truncate it away. A bad record with data
+// after it is corruption: an error naming the file, record and byte offset.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+#include "engine/raw_scan.hpp"
+
+namespace vantage::io {
+
+class SessionLogError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct SessionLogSummary {
+  std::string config_toml;
+  std::uint64_t scans = 0;
+  std::uint64_t valid_bytes = 0;      // file prefix made of whole, checked records
+  std::uint64_t torn_tail_bytes = 0;  // bytes after it (an interrupted append)
+};
+
+using ScanVisitor = std::function<void(const RawScan& raw, const PosePrior& prior)>;
+
+// Reads the whole log in order, calling on_scan for every scan record.
+SessionLogSummary replay_session_log(const std::filesystem::path& path, const ScanVisitor& on_scan);
+
+class SessionLogWriter {
+ public:
+  // Starts a new log holding `config_toml`; fails if the file already exists.
+  static SessionLogWriter create(const std::filesystem::path& path, const std::string& config_toml);
+  // Reopens an existing log to continue it, cutting off a torn tail first.
+  static SessionLogWriter resume(const std::filesystem::path& path);
+
+  SessionLogWriter(SessionLogWriter&& other) noexcept;
+  SessionLogWriter& operator=(SessionLogWriter&& other) noexcept;
+  SessionLogWriter(const SessionLogWriter&) = delete;
+  SessionLogWriter& operator=(const SessionLogWriter&) = delete;
+  ~SessionLogWriter();
+
+  // Appends one scan record and returns once it is on disk.
+  void append_scan(const RawScan& raw, const PosePrior& prior);
+
+  std::uint64_t scans() const { return scans_; }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  SessionLogWriter(std::filesystem::path path, int fd, std::uint64_t scans);
+  void append_record(std::uint32_t type, const std::string& payload);
+
+  std::filesystem::path path_;
+  int fd_ = -1;
+  std::uint64_t scans_ = 0;
+};
+
+// CRC-32 (IEEE 802.3, reflected 0xEDB88320), as zlib computes it.
+std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc = 0);
+
+}  // namespace vantage::io

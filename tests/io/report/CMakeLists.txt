@@ -1,0 +1,1 @@
+vantage_test(NAME io_report DEPS vantage::report)

@@ -1,0 +1,176 @@
+// The session log: exact round trip, torn tails dropped and cut, corruption
+// and malformed records reported with file, record and byte.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include "io/session_log/session_log.hpp"
+
+namespace vantage::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+RawScan make_scan(std::uint64_t seq) {
+  RawScan r;
+  r.fan.rows = 4;
+  r.fan.cols = 5;
+  r.fan.first_beam_rad = -2.35;
+  r.fan.beam_step_rad = 0.0087;
+  r.sequence = seq;
+  r.stamp_ns = 1000 * seq + 7;
+  for (std::uint32_t i = 0; i < r.fan.rows; ++i) r.turret_rad.push_back(0.01 * i + seq);
+  for (std::uint32_t i = 0; i < 20; ++i) r.range_m.push_back(i % 7 == 0 ? 0.0f : 1.0f + 0.123f * i + seq);
+  if (seq % 2 == 0)
+    for (std::uint32_t i = 0; i < 20; ++i) r.label.push_back(static_cast<std::uint16_t>(i % 3));
+  return r;
+}
+
+PosePrior make_prior(std::uint64_t seq) {
+  PosePrior p;
+  p.T_world_sensor = Eigen::Translation3d(1.5 * seq, -2.0, 1.0) * Eigen::AngleAxisd(0.3 * seq, Eigen::Vector3d::UnitZ());
+  p.sigma_xy_m = 0.25 + seq;
+  return p;
+}
+
+struct TempLog {
+  fs::path path = fs::temp_directory_path() /
+                  ("vantage_log_" + std::to_string(::getpid()) + "_" +
+                   ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".vlog");
+  TempLog() { fs::remove(path); }
+  ~TempLog() { fs::remove(path); }
+};
+
+std::vector<std::pair<RawScan, PosePrior>> read_all(const fs::path& p, SessionLogSummary* s = nullptr) {
+  std::vector<std::pair<RawScan, PosePrior>> out;
+  const SessionLogSummary sum = replay_session_log(p, [&](const RawScan& r, const PosePrior& q) { out.emplace_back(r, q); });
+  if (s) *s = sum;
+  return out;
+}
+
+void expect_same(const RawScan& a, const RawScan& b) {
+  EXPECT_EQ(a.sequence, b.sequence);
+  EXPECT_EQ(a.stamp_ns, b.stamp_ns);
+  EXPECT_EQ(a.fan.rows, b.fan.rows);
+  EXPECT_EQ(a.fan.cols, b.fan.cols);
+  EXPECT_EQ(a.fan.first_beam_rad, b.fan.first_beam_rad);
+  EXPECT_EQ(a.turret_rad, b.turret_rad);
+  EXPECT_TRUE(a.range_m == b.range_m);
+  EXPECT_TRUE(a.label == b.label);
+}
+
+TEST(Crc32, MatchesTheStandardCheckValue) {
+  EXPECT_EQ(crc32("123456789", 9), 0xCBF43926u);
+  EXPECT_EQ(crc32("", 0), 0u);
+}
+
+TEST(SessionLog, RoundTripIsExact) {
+  TempLog t;
+  {
+    auto w = SessionLogWriter::create(t.path, "[run]\nseed = 3\n");
+    for (std::uint64_t k = 0; k < 3; ++k) w.append_scan(make_scan(k), make_prior(k));
+    EXPECT_EQ(w.scans(), 3u);
+  }
+  SessionLogSummary s;
+  const auto scans = read_all(t.path, &s);
+  EXPECT_EQ(s.config_toml, "[run]\nseed = 3\n");
+  EXPECT_EQ(s.scans, 3u);
+  EXPECT_EQ(s.torn_tail_bytes, 0u);
+  EXPECT_EQ(s.valid_bytes, fs::file_size(t.path));
+  ASSERT_EQ(scans.size(), 3u);
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    expect_same(scans[k].first, make_scan(k));
+    EXPECT_TRUE(scans[k].second.T_world_sensor.matrix() == make_prior(k).T_world_sensor.matrix());
+    EXPECT_EQ(scans[k].second.sigma_xy_m, make_prior(k).sigma_xy_m);
+  }
+  EXPECT_THROW(SessionLogWriter::create(t.path, ""), SessionLogError);  // never overwrites a log
+}
+
+TEST(SessionLog, TornTailIsDroppedThenCutOnResume) {
+  TempLog t;
+  {
+    auto w = SessionLogWriter::create(t.path, "cfg");
+    w.append_scan(make_scan(0), make_prior(0));
+    w.append_scan(make_scan(1), make_prior(1));
+  }
+  const auto whole = fs::file_size(t.path);
+  fs::resize_file(t.path, whole - 10);  // a crash in the middle of the second append
+  SessionLogSummary s;
+  auto scans = read_all(t.path, &s);
+  EXPECT_EQ(scans.size(), 1u);
+  EXPECT_GT(s.torn_tail_bytes, 0u);
+  {
+    auto w = SessionLogWriter::resume(t.path);
+    EXPECT_EQ(w.scans(), 1u);
+    EXPECT_EQ(fs::file_size(t.path), s.valid_bytes);
+    w.append_scan(make_scan(5), make_prior(5));
+  }
+  scans = read_all(t.path, &s);
+  ASSERT_EQ(scans.size(), 2u);
+  EXPECT_EQ(s.torn_tail_bytes, 0u);
+  expect_same(scans[1].first, make_scan(5));
+}
+
+TEST(SessionLog, CorruptionInTheMiddleNamesRecordAndByte) {
+  TempLog t;
+  {
+    auto w = SessionLogWriter::create(t.path, "cfg");
+    w.append_scan(make_scan(0), make_prior(0));
+    w.append_scan(make_scan(1), make_prior(1));
+  }
+  {
+    std::fstream f(t.path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(16 + 12 + 3 + 4 + 12 + 40);  // inside the first scan's payload
+    f.put('\x55');
+  }
+  try {
+    read_all(t.path);
+    FAIL() << "a flipped byte went unnoticed";
+  } catch (const SessionLogError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(t.path.string()), std::string::npos) << m;
+    EXPECT_NE(m.find("record 1 at byte 35"), std::string::npos) << m;
+    EXPECT_NE(m.find("checksum"), std::string::npos) << m;
+  }
+}
+
+TEST(SessionLog, NotALogIsRejected) {
+  TempLog t;
+  {
+    std::ofstream f(t.path, std::ios::binary);
+    f << "ply\nformat ascii 1.0\n";
+  }
+  try {
+    read_all(t.path);
+    FAIL();
+  } catch (const SessionLogError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad magic at byte 0"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(read_all(t.path.string() + ".absent"), SessionLogError);
+}
+
+TEST(SessionLog, MalformedScanRecordNamesTheField) {
+  TempLog t;
+  {
+    auto w = SessionLogWriter::create(t.path, "cfg");
+    RawScan bad = make_scan(0);
+    bad.range_m.pop_back();  // 19 ranges for a 4 x 5 scan
+    w.append_scan(bad, make_prior(0));
+  }
+  try {
+    read_all(t.path);
+    FAIL();
+  } catch (const SessionLogError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("record 1 (scan), field range_m"), std::string::npos) << m;
+    EXPECT_NE(m.find("count 19"), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace vantage::io
