@@ -127,6 +127,9 @@ void check_cross_keys(const Config& c, const std::string& source) {
                       " must be below analysis.gamma_max = " + format_number(c.analysis.gamma_max));
   if (c.analysis.omega_a + c.analysis.omega_n <= 0.0)
     throw ConfigError(source + ": keys analysis.omega_a and analysis.omega_n are both 0; (10) needs one");
+  if (c.planner.candidate_min_radius_m >= c.planner.candidate_radius_m)
+    throw ConfigError(source + ": key planner.candidate_min_radius_m = " + format_number(c.planner.candidate_min_radius_m) +
+                      " must be below planner.candidate_radius_m = " + format_number(c.planner.candidate_radius_m));
   if (c.planner.w_A + c.planner.w_Q + c.planner.w_O <= 0.0)
     throw ConfigError(source + ": keys planner.w_A, w_Q and w_O are all 0; (1) would rate every target alike");
 }

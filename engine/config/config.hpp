@@ -10,7 +10,7 @@
 namespace vantage {
 
 // Laser + turret (Table I: res_p, res_t; LMS-111 data sheet).
-struct SensorConfig {
+struct SensorSettings {
   double res_p_deg = 0.5;        // turret (pan) step between profiles
   double res_t_deg = 0.5;        // beam (tilt) step inside a profile
   double fan_deg = 270.0;        // LMS-111 field of view
@@ -22,7 +22,7 @@ struct SensorConfig {
 };
 
 // The six-wheel base and its localization prior.
-struct RobotConfig {
+struct RobotSettings {
   double max_slope_deg = 20.0;   // theta of (2) and theta_max of (23)
   double height_m = 1.2;         // obstacles only below this height above ground, reading of (5)
   double speed_m_s = 0.5;        // path following speed
@@ -32,7 +32,7 @@ struct RobotConfig {
 };
 
 // Scan analysis (2)-(10) and the triangulation shape test (law of sines).
-struct AnalysisConfig {
+struct AnalysisSettings {
   double w_l = 0.66;       // (4) local ground weight
   double w_g = 0.33;       // (4) global ground weight
   double w_bl = 0.55;      // (7) local obstacle weight
@@ -40,19 +40,20 @@ struct AnalysisConfig {
   double omega_a = 0.93;   // (10) area weight
   double omega_n = 0.07;   // (10) incidence weight
   double a_max_m2 = 0.0025;  // (8) maximum desired point area
-  double gamma_min = 0.2;  // keep a triangle when gamma_min <= 2R/(r dtheta) <= gamma_max
-  double gamma_max = 8.0;
+  double gamma_min = 0.5;  // keep a triangle when gamma_min <= 2R/(r dtheta) <= gamma_max
+  double gamma_max = 30.0;
+  double obstacle_below_ground_m = 0.25;  // obstacle band starts this far below the local ground
 };
 
 // The 2D information grid and navigation map (12)-(15).
-struct GridConfig {
+struct GridSettings {
   double cell_size_m = 0.5;
   double epsilon_f = 0.65;  // points with F >= epsilon_f count as ground (set phi)
   double epsilon_o = 0.83;  // points with B >= epsilon_o count as obstacles (set alpha)
 };
 
 // Candidate generation and evaluation, utility (1).
-struct PlannerConfig {
+struct PlannerSettings {
   std::string kind = "nbv";          // nbv | greedy | frontier
   std::string utility = "geometric";  // geometric | additive (DESIGN.md, reading of (1))
   double w_A = 0.65;  // Table II, Exp. II
@@ -61,12 +62,16 @@ struct PlannerConfig {
   double w_C = 0.09;
   std::int64_t candidates = 300;
   double candidate_radius_m = 15.0;
+  double candidate_min_radius_m = 1.0;
   double min_navigability = 0.6;  // candidates only where C_nc > this
+  double turn_gain = 0.5;         // (23) f_ga = 1 + turn_gain (1 - cos turn)
+  double search_window_m = 40.0;  // (23) the cost search covers this x/y distance
+  double footprint_m = 1.0;       // unknown cells this close are the ground under the robot
   double term_floor = 1e-3;       // epsilon: normalised A, Q, O live in [term_floor, 1]
 };
 
 // Registration and pose graph (6D SLAM, paper 3.1.1).
-struct SlamConfig {
+struct SlamSettings {
   bool enabled = true;
   double voxel_m = 0.2;
   double max_correspondence_m = 1.0;
@@ -78,7 +83,7 @@ struct SlamConfig {
 };
 
 // When the exploration stops (paper 4: > 90 % covered or best u < 0.001).
-struct StopConfig {
+struct StopSettings {
   double coverage = 0.9;
   double min_utility = 0.001;
   std::int64_t max_scans = 30;
@@ -87,13 +92,13 @@ struct StopConfig {
 
 struct Config {
   std::uint64_t seed = 1;
-  SensorConfig sensor;
-  RobotConfig robot;
-  AnalysisConfig analysis;
-  GridConfig grid;
-  PlannerConfig planner;
-  SlamConfig slam;
-  StopConfig stop;
+  SensorSettings sensor;
+  RobotSettings robot;
+  AnalysisSettings analysis;
+  GridSettings grid;
+  PlannerSettings planner;
+  SlamSettings slam;
+  StopSettings stop;
 };
 
 // Bad configuration: the message names the source (file or option), the line

@@ -58,6 +58,7 @@ void visit_keys(C& c, V&& v) {
   v("analysis", "a_max_m2", a.a_max_m2, Range{1e-6, 1.0}, "(8) A_max: maximum desired area per point, m^2 (Table I: 0.0001-0.02)");
   v("analysis", "gamma_min", a.gamma_min, Range{0.0, kBig}, "triangle shape test: keep when gamma >= gamma_min (gamma = 2R / (mean range * step))");
   v("analysis", "gamma_max", a.gamma_max, Range{0.0, kBig, true}, "triangle shape test: keep when gamma <= gamma_max");
+  v("analysis", "obstacle_below_ground_m", a.obstacle_below_ground_m, Range{0.0, 10.0}, "(5) the obstacle band starts this far below the local ground, metres");
 
   auto& g = c.grid;
   v("grid", "cell_size_m", g.cell_size_m, Range{0.0, 5.0, true}, "side of a square cell of the 2D information grid, metres");
@@ -73,7 +74,11 @@ void visit_keys(C& c, V&& v) {
   v("planner", "w_C", p.w_C, Range{0.0, 1.0}, "(1) path cost weight");
   v("planner", "candidates", p.candidates, Range{1, 100000}, "candidate targets drawn per plan");
   v("planner", "candidate_radius_m", p.candidate_radius_m, Range{0.0, 1000.0, true}, "candidates are drawn within this distance of the robot, metres");
+  v("planner", "candidate_min_radius_m", p.candidate_min_radius_m, Range{0.0, 1000.0}, "no candidates closer than this to the robot, metres");
   v("planner", "min_navigability", p.min_navigability, Range{0.0, 1.0}, "candidates only in cells with C_nc above this (paper: 0.6)");
+  v("planner", "turn_gain", p.turn_gain, Range{0.0, 100.0}, "(23) curvature factor f_ga = 1 + turn_gain (1 - cos turn), Fig. 7");
+  v("planner", "search_window_m", p.search_window_m, Range{0.0, 1000.0, true}, "(23) the path cost search covers cells within this distance, metres");
+  v("planner", "footprint_m", p.footprint_m, Range{0.0, 10.0}, "unknown cells this close to the robot are the ground it stands on, metres");
   v("planner", "term_floor", p.term_floor, Range{0.0, 1.0, true, true}, "normalised A, Q, O are floored at this so one empty term cannot zero a target");
 
   auto& m = c.slam;
