@@ -1,0 +1,29 @@
+// The mobile base: where localization thinks the sensor is, and driving.
+#pragma once
+
+#include <span>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "engine/raw_scan.hpp"
+
+namespace vantage {
+
+struct FollowResult {
+  bool reached = false;        // arrived at the last waypoint
+  double distance_m = 0.0;     // distance actually driven
+  std::string stop_reason;     // why it stopped early (empty when reached)
+};
+
+class Base {
+ public:
+  virtual ~Base() = default;
+  // DGPS + IMU + odometry estimate of T_world_sensor at the current stop.
+  virtual PosePrior pose_prior() const = 0;
+  // Drives through the waypoints (world x, y in metres) in order and stops at
+  // the last one, or earlier where it cannot go on.
+  virtual FollowResult follow(std::span<const Eigen::Vector2d> waypoints) = 0;
+};
+
+}  // namespace vantage

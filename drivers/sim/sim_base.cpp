@@ -1,0 +1,161 @@
+#include "drivers/sim/sim_base.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "kernels/core/random.hpp"
+
+namespace vantage::sim {
+namespace {
+
+constexpr double deg = std::numbers::pi / 180.0;
+constexpr std::uint64_t fix_stream = 0xBA5Eull << 48;    // DGPS + IMU, one draw per stop
+constexpr std::uint64_t drift_stream = 0x0D0Eull << 48;  // odometry, one draw per drive step
+
+double wrap_pi(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+std::string at_xy(const Eigen::Vector2d& p) {
+  std::ostringstream s;
+  s.precision(2);
+  s << std::fixed << "(" << p.x() << ", " << p.y() << ")";
+  return s.str();
+}
+
+}  // namespace
+
+double tilt_rad(const Eigen::Isometry3d& T) {
+  return std::acos(std::clamp(T.linear()(2, 2), -1.0, 1.0));
+}
+
+SimBase::SimBase(const World& world, BaseParams params, std::uint64_t seed)
+    : world_(&world), params_(params), seed_(seed) {
+  const Eigen::Isometry3d& S = world.T_world_start();
+  const double yaw = std::atan2(S.linear()(1, 0), S.linear()(0, 0));
+  auto pose = rest_on_ground(S.translation().x(), S.translation().y(), yaw, S.translation().z() + 1.0);
+  if (!pose)
+    throw std::invalid_argument("world " + world.name() + ": no ground under the start pose " +
+                                at_xy(S.translation().head<2>()));
+  T_world_base_ = *pose;
+  yaw_ = yaw;
+}
+
+std::optional<Eigen::Isometry3d> SimBase::rest_on_ground(double x, double y, double yaw,
+                                                         double z_from) const {
+  const Eigen::Vector3d f(std::cos(yaw), std::sin(yaw), 0.0), l(-std::sin(yaw), std::cos(yaw), 0.0);
+  const double hl = 0.5 * params_.wheelbase_m, hw = 0.5 * params_.track_m;
+  double z[4];  // front-left, front-right, rear-left, rear-right
+  const double sf[4] = {hl, hl, -hl, -hl}, sl[4] = {hw, -hw, hw, -hw};
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d p = Eigen::Vector3d(x, y, 0) + sf[k] * f + sl[k] * l;
+    const auto hit = world_->surface_below(p.x(), p.y(), z_from);
+    if (!hit) return std::nullopt;
+    z[k] = hit->point.z();
+  }
+  const Eigen::Vector3d ez = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d ax = (params_.wheelbase_m * f + (0.5 * (z[0] + z[1]) - 0.5 * (z[2] + z[3])) * ez).normalized();
+  const Eigen::Vector3d ay0 = (params_.track_m * l + (0.5 * (z[0] + z[2]) - 0.5 * (z[1] + z[3])) * ez).normalized();
+  const Eigen::Vector3d az = ax.cross(ay0).normalized();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear().col(0) = ax;
+  T.linear().col(1) = az.cross(ax);
+  T.linear().col(2) = az;
+  T.translation() = Eigen::Vector3d(x, y, 0.25 * (z[0] + z[1] + z[2] + z[3]));
+  return T;
+}
+
+void SimBase::place(double x, double y, double yaw_rad) {
+  const auto ground = ground_at(*world_, x, y, params_.sensor_height_m + 0.5);
+  if (!ground)
+    throw std::invalid_argument("world " + world_->name() + ": no ground at " + at_xy({x, y}));
+  const double z = ground->point.z();
+  auto pose = rest_on_ground(x, y, yaw_rad, z + 0.5);
+  if (!pose)
+    throw std::invalid_argument("world " + world_->name() + ": a wheel has no ground at " + at_xy({x, y}));
+  T_world_base_ = *pose;
+  yaw_ = wrap_pi(yaw_rad);
+  ++stop_;
+}
+
+Eigen::Isometry3d SimBase::T_world_sensor() const {
+  return T_world_base_ * Eigen::Translation3d(0.0, 0.0, params_.sensor_height_m);
+}
+
+PosePrior SimBase::pose_prior() const {
+  const auto n = [&](std::uint64_t j) { return rng::normal(seed_, fix_stream, 8 * stop_ + j); };
+  const BaseParams& p = params_;
+  Eigen::Isometry3d T = T_world_base_;
+  const Eigen::Vector3d t = T.translation();
+  const double dyaw = p.heading_sigma_deg * deg * n(3) + drift_yaw_;
+  const Eigen::Matrix3d tilt = (Eigen::AngleAxisd(p.roll_pitch_sigma_deg * deg * n(4), Eigen::Vector3d::UnitX()) *
+                                Eigen::AngleAxisd(p.roll_pitch_sigma_deg * deg * n(5), Eigen::Vector3d::UnitY()))
+                                   .toRotationMatrix();
+  T.linear() = Eigen::AngleAxisd(dyaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * T.linear() * tilt;
+  T.translation() = t + Eigen::Vector3d(p.dgps_sigma_xy_m * n(0) + drift_xy_.x(),
+                                        p.dgps_sigma_xy_m * n(1) + drift_xy_.y(), p.dgps_sigma_z_m * n(2));
+  PosePrior prior;
+  prior.T_world_sensor = T * Eigen::Translation3d(0.0, 0.0, p.sensor_height_m);
+  const double kx = p.drift_xy_per_sqrt_m, ky = p.drift_yaw_deg_per_sqrt_m * deg;
+  prior.sigma_xy_m = std::sqrt(p.dgps_sigma_xy_m * p.dgps_sigma_xy_m + kx * kx * odometer_m_);
+  prior.sigma_z_m = p.dgps_sigma_z_m;
+  prior.sigma_yaw_rad = std::sqrt(std::pow(p.heading_sigma_deg * deg, 2) + ky * ky * odometer_m_);
+  prior.sigma_roll_pitch_rad = p.roll_pitch_sigma_deg * deg;
+  return prior;
+}
+
+FollowResult SimBase::follow(std::span<const Eigen::Vector2d> waypoints) {
+  FollowResult result;
+  const BaseParams& p = params_;
+  const double cos_max = std::cos(p.max_slope_deg * deg);
+  const auto stop = [&](const std::string& why) {
+    result.stop_reason = "stopped at " + at_xy(T_world_base_.translation().head<2>()) + ": " + why;
+    ++stop_;
+    return result;
+  };
+  for (const Eigen::Vector2d& goal : waypoints) {
+    Eigen::Vector2d here = T_world_base_.translation().head<2>();
+    const Eigen::Vector2d to_goal = goal - here;
+    if (to_goal.norm() < 1e-9) continue;
+    // Turn on the spot towards the waypoint (differential drive).
+    const double heading = std::atan2(to_goal.y(), to_goal.x());
+    const double z_probe = T_world_base_.translation().z() + 1.0;
+    auto turned = rest_on_ground(here.x(), here.y(), heading, z_probe);
+    if (!turned) return stop("no ground to turn on");
+    T_world_base_ = *turned;
+    yaw_ = heading;
+    const double length = to_goal.norm();
+    for (double done = 0.0; done < length - 1e-9;) {
+      const double s = std::min(p.drive_step_m, length - done);
+      // Anything standing in front of the chassis, along its own pitched x axis?
+      const Eigen::Vector3d eye = T_world_base_ * Eigen::Vector3d(0, 0, 0.3);
+      const auto ahead = world_->cast(eye, T_world_base_.linear().col(0), s + 0.5 * p.wheelbase_m);
+      if (ahead && std::abs(ahead->normal.z()) < cos_max)
+        return stop("obstacle (label " + std::to_string(ahead->label) + ") ahead");
+      const Eigen::Vector2d next = here + (done + s) / length * to_goal;
+      const double z_now = T_world_base_.translation().z();
+      auto pose = rest_on_ground(next.x(), next.y(), heading, z_now + 1.0);
+      if (!pose) return stop("no ground ahead");
+      if (std::abs(pose->translation().z() - z_now) > p.max_step_m + s * std::tan(p.max_slope_deg * deg))
+        return stop("ledge ahead");
+      if (tilt_rad(*pose) > p.max_slope_deg * deg) return stop("slope steeper than max_slope_deg");
+      T_world_base_ = *pose;
+      done += s;
+      odometer_m_ += s;
+      result.distance_m += s;
+      // Odometry drift: a random walk, variance proportional to distance (k^2 s).
+      const double sq = std::sqrt(s);
+      drift_xy_ += p.drift_xy_per_sqrt_m * sq *
+                   Eigen::Vector2d(rng::normal(seed_, drift_stream, 3 * steps_),
+                                   rng::normal(seed_, drift_stream, 3 * steps_ + 1));
+      drift_yaw_ += p.drift_yaw_deg_per_sqrt_m * deg * sq * rng::normal(seed_, drift_stream, 3 * steps_ + 2);
+      ++steps_;
+    }
+  }
+  result.reached = true;
+  ++stop_;
+  return result;
+}
+
+}  // namespace vantage::sim

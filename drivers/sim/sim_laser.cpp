@@ -1,0 +1,144 @@
+#include "drivers/sim/sim_laser.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
+
+#include "engine/point_buffer.hpp"
+#include "kernels/core/parallel.hpp"
+#include "kernels/core/random.hpp"
+
+namespace vantage::sim {
+namespace {
+
+constexpr double deg = std::numbers::pi / 180.0;
+constexpr std::uint64_t range_noise_stream = 0x1A5Eull << 48;
+
+std::uint32_t steps(double span_deg, double step_deg, const char* what) {
+  if (!(step_deg > 0.0) || !(span_deg > 0.0))
+    throw std::invalid_argument(std::string("laser: ") + what + " step must be > 0, got " +
+                                std::to_string(step_deg));
+  const double n = span_deg / step_deg;
+  if (std::abs(n - std::round(n)) > 1e-9 || n > 1e5)
+    throw std::invalid_argument(std::string("laser: ") + what + " step " + std::to_string(step_deg) +
+                                " deg does not divide " + std::to_string(span_deg) + " deg");
+  return static_cast<std::uint32_t>(std::lround(n));
+}
+
+// Embree wants denormals flushed in every thread that traces (its docs'
+// recommendation); the caller's mode is restored so other work is unaffected.
+struct FlushDenormals {
+#if defined(__SSE__)
+  unsigned saved = _mm_getcsr();
+  FlushDenormals() { _mm_setcsr(saved | 0x8040u); }  // FTZ | DAZ
+  ~FlushDenormals() { _mm_setcsr(saved); }
+#endif
+};
+
+}  // namespace
+
+FanGeometry fan_geometry(const LaserParams& laser) {
+  FanGeometry fan;
+  fan.cols = steps(laser.fan_deg, laser.beam_step_deg, "beam") + 1;
+  fan.first_beam_rad = -0.5 * laser.fan_deg * deg;
+  fan.beam_step_rad = laser.beam_step_deg * deg;
+  fan.min_range_m = laser.min_range_m;
+  fan.max_range_m = laser.max_range_m;
+  return fan;
+}
+
+std::vector<double> sweep_angles(const TurretParams& turret) {
+  const std::uint32_t rows = steps(turret.full_turn ? 360.0 : 180.0, turret.step_deg, "turret");
+  std::vector<double> psi(rows);
+  for (std::uint32_t r = 0; r < rows; ++r) psi[r] = r * turret.step_deg * deg;
+  return psi;
+}
+
+RawScan simulate_sweep(const World& world, const Eigen::Isometry3d& T_world_sensor,
+                       const LaserParams& laser, std::span<const double> turret_rad,
+                       std::uint64_t seed, std::uint64_t sequence) {
+  RawScan scan;
+  scan.fan = fan_geometry(laser);
+  scan.fan.rows = static_cast<std::uint32_t>(turret_rad.size());
+  scan.turret_rad.assign(turret_rad.begin(), turret_rad.end());
+  scan.sequence = sequence;
+  scan.stamp_ns = (sequence + 1) * 30'000'000'000ull;  // simulated clock: one view per 30 s
+  const std::uint32_t rows = scan.fan.rows, cols = scan.fan.cols;
+  scan.range_m.assign(static_cast<std::size_t>(rows) * cols, 0.0f);
+  scan.label.assign(scan.range_m.size(), surface_label::none);
+
+  std::vector<double> sin_beta(cols), cos_beta(cols);
+  for (std::uint32_t c = 0; c < cols; ++c) {
+    const double beta = scan.fan.first_beam_rad + c * scan.fan.beam_step_rad;
+    sin_beta[c] = std::sin(beta);
+    cos_beta[c] = std::cos(beta);
+  }
+  const Eigen::Matrix3d R = T_world_sensor.linear();
+  const Eigen::Vector3f origin = T_world_sensor.translation().cast<float>();
+  // Cast a little past max range so noise can bring a return back inside it.
+  const float t_far = static_cast<float>(laser.max_range_m + 6.0 * laser.range_sigma_m);
+  const RTCScene scene = world.scene();
+  const auto& face_label = world.mesh().labels;
+  const std::uint64_t stream = range_noise_stream ^ sequence;
+
+  par::for_blocks(rows, 4, [&](std::size_t r_begin, std::size_t r_end) {
+    FlushDenormals ftz;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) int valid[16];
+    for (std::size_t r = r_begin; r < r_end; ++r) {
+      const double cp = std::cos(turret_rad[r]), sp = std::sin(turret_rad[r]);
+      for (std::uint32_t c0 = 0; c0 < cols; c0 += 16) {
+        for (int k = 0; k < 16; ++k) {
+          const std::uint32_t c = c0 + static_cast<std::uint32_t>(k);
+          valid[k] = c < cols ? -1 : 0;
+          const std::uint32_t cc = c < cols ? c : cols - 1;
+          // d = (cos psi sin beta, sin psi sin beta, cos beta), sensor frame -> world.
+          const Eigen::Vector3d d = R * Eigen::Vector3d(cp * sin_beta[cc], sp * sin_beta[cc], cos_beta[cc]);
+          rh.ray.org_x[k] = origin.x();
+          rh.ray.org_y[k] = origin.y();
+          rh.ray.org_z[k] = origin.z();
+          rh.ray.dir_x[k] = static_cast<float>(d.x());
+          rh.ray.dir_y[k] = static_cast<float>(d.y());
+          rh.ray.dir_z[k] = static_cast<float>(d.z());
+          rh.ray.tnear[k] = 0.0f;
+          rh.ray.tfar[k] = t_far;
+          rh.ray.time[k] = 0.0f;
+          rh.ray.mask[k] = 0xFFFFFFFFu;
+          rh.ray.id[k] = c;
+          rh.ray.flags[k] = 0;
+          rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+          rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect16(valid, scene, &ctx, &rh);
+        for (int k = 0; k < 16 && c0 + static_cast<std::uint32_t>(k) < cols; ++k) {
+          if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
+          const std::size_t i = r * cols + c0 + static_cast<std::uint32_t>(k);
+          // Range = true distance + N(0, sigma), quantized to the device's unit.
+          const double noisy = rh.ray.tfar[k] + laser.range_sigma_m * rng::normal(seed, stream, i);
+          const double q = std::round(noisy / laser.range_quantum_m) * laser.range_quantum_m;
+          if (!(q > 0.0) || q > laser.max_range_m) continue;  // LMS: no return -> 0
+          scan.range_m[i] = static_cast<float>(q);
+          scan.label[i] = face_label[rh.hit.primID[k]];
+        }
+      }
+    }
+  });
+  return scan;
+}
+
+RawScan SimLaser::acquire_sweep(Turret& turret, std::uint64_t sequence) {
+  const std::vector<double> psi = turret.sweep_angles();
+  RawScan scan = simulate_sweep(*world_, T_world_sensor_, params_, psi, seed_, sequence);
+  if (!psi.empty()) turret.move_to(psi.back());
+  return scan;
+}
+
+}  // namespace vantage::sim

@@ -1,0 +1,78 @@
+// Simulated SICK LMS-111 on a spinning turret (paper 3.1): a 270 degree
+// vertical fan of beams, turned about the sensor's +z axis profile by profile.
+// Beam c of profile r leaves along kernels/core/points_from_ranges.hpp's
+// direction (psi_r, beta_c), so points_from_ranges() rebuilds the hit points.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "drivers/laser.hpp"
+#include "drivers/sim/world.hpp"
+#include "drivers/turret.hpp"
+#include "engine/raw_scan.hpp"
+
+namespace vantage::sim {
+
+struct LaserParams {
+  double fan_deg = 270.0;           // LMS-111 field of view
+  double beam_step_deg = 0.5;       // angular resolution res_p: 0.5 or 0.25
+  double min_range_m = 0.5;
+  double max_range_m = 20.0;        // no return beyond (range 0)
+  double range_sigma_m = 0.012;     // statistical range error, 1 sigma
+  double range_quantum_m = 0.001;   // the LMS reports whole millimetres
+};
+
+struct TurretParams {
+  double step_deg = 0.5;   // res_t
+  bool full_turn = false;  // 360 instead of 180 degrees (a half turn already covers the sphere)
+};
+
+// cols = fan / step + 1 beams from beta = -fan/2 (rows = 0).
+FanGeometry fan_geometry(const LaserParams& laser);
+// rows angles psi_r = r * step in [0, 180) or [0, 360) degrees.
+std::vector<double> sweep_angles(const TurretParams& turret);
+
+// One sweep from the sensor pose T_world_sensor. Range noise for ray i is
+// N(0, sigma) keyed by (seed, sequence, i), independent of thread count.
+// Ray batches of 16 go to Embree (rtcIntersect16, coherent), profiles in
+// parallel through kernels/core/parallel.hpp.
+RawScan simulate_sweep(const World& world, const Eigen::Isometry3d& T_world_sensor,
+                       const LaserParams& laser, std::span<const double> turret_rad,
+                       std::uint64_t seed, std::uint64_t sequence);
+
+// An ideal turret: reaches every commanded angle exactly.
+class SimTurret final : public Turret {
+ public:
+  explicit SimTurret(TurretParams params = {}) : params_(params) {}
+  std::vector<double> sweep_angles() const override { return sim::sweep_angles(params_); }
+  double angle_rad() const override { return angle_rad_; }
+  void move_to(double psi_rad) override { angle_rad_ = psi_rad; }
+
+ private:
+  TurretParams params_;
+  double angle_rad_ = 0.0;
+};
+
+// The laser, cast into a world from the pose the caller sets (the simulated
+// base's ground truth, in a SimRobot).
+class SimLaser final : public Laser {
+ public:
+  SimLaser(const World& world, LaserParams params, std::uint64_t seed)
+      : world_(&world), params_(params), seed_(seed) {}
+  void set_pose(const Eigen::Isometry3d& T_world_sensor) { T_world_sensor_ = T_world_sensor; }
+  const Eigen::Isometry3d& pose() const { return T_world_sensor_; }
+  FanGeometry fan() const override { return fan_geometry(params_); }
+  RawScan acquire_sweep(Turret& turret, std::uint64_t sequence) override;
+
+ private:
+  const World* world_;
+  LaserParams params_;
+  std::uint64_t seed_;
+  Eigen::Isometry3d T_world_sensor_ = Eigen::Isometry3d::Identity();
+};
+
+}  // namespace vantage::sim
