@@ -1,0 +1,173 @@
+// Normals, ground (2)-(4), obstacles (5)-(7) and quality (8)-(10), (24) on
+// analytic scenes whose answers follow from the equations by hand.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "helpers.hpp"
+#include "scene.hpp"
+
+namespace vantage {
+namespace {
+
+using test::deg;
+using test::Plane;
+
+const double step = deg(0.5);
+
+// Profiles -15..15 degrees of turret, the full 270 degree fan.
+Scan front_scan(const std::vector<Plane>& planes) {
+  return test::cast_scan(planes, 61, 541, deg(-15), step);
+}
+
+TEST(Normals, FlatGroundFacesUp) {
+  Scan scan = front_scan({test::ground_plane()});
+  analyse_scan(scan);
+  const auto& p = scan.points;
+  const auto kept = test::kept_triangle_counts(scan);
+  int interior = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (kept[i] != 6) continue;
+    ++interior;
+    EXPECT_NEAR(p.nx[i], 0.0f, 1e-4);
+    EXPECT_NEAR(p.ny[i], 0.0f, 1e-4);
+    EXPECT_NEAR(p.nz[i], 1.0f, 1e-4);  // towards the sensor 1 m above
+  }
+  EXPECT_GT(interior, 1000);
+}
+
+TEST(Ground, FlatGroundAtTheRobotIsGroundNotObstacle) {
+  Scan scan = front_scan({test::ground_plane()});
+  analyse_scan(scan);
+  const auto& p = scan.points;
+  const auto kept = test::kept_triangle_counts(scan);
+  const AnalysisConfig cfg;
+  const float full = static_cast<float>(cfg.ground.w_local + cfg.ground.w_global);  // F_pl = F_pg = 1
+  int checked = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (kept[i] != 6) continue;
+    ++checked;
+    EXPECT_NEAR(p.ground[i], full, 1e-3) << "point " << i;
+    EXPECT_LT(p.obstacle[i], 0.01f) << "point " << i;
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+TEST(Ground, WallFacingTheSensorIsObstacleNotGround) {
+  Scan scan = front_scan({test::ground_plane(), Plane{{1, 0, 0}, 5.0}});
+  analyse_scan(scan);
+  const auto& p = scan.points;
+  int checked = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!is_valid(p.flags[i]) || std::fabs(p.x[i] - 5.0f) > 1e-3f) continue;
+    const float h = p.z[i] + 1.0f;
+    if (h < 0.2f || h > 1.0f || std::fabs(p.y[i]) > 1.0f) continue;  // in the band, seen head on
+    ++checked;
+    EXPECT_GT(p.obstacle[i], 0.95f) << "point " << i;
+    EXPECT_LT(p.ground[i], 0.01f) << "point " << i;
+    EXPECT_NEAR(p.nx[i], -1.0f, 1e-3);
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(Ground, SlopeSteeperThanTheClimbableAngleIsNotGround) {
+  // A 30 degree ramp rising from x = 2 m; theta = 20 degrees.
+  const double a = deg(30.0);
+  Plane ramp{{-std::sin(a), 0.0, std::cos(a)}, -std::cos(a) - 2.0 * std::sin(a), {2.0, -1e9, -1e9}};
+  Plane flat = test::ground_plane();
+  flat.hi[0] = 2.0;
+  Scan scan = front_scan({flat, ramp});
+  analyse_scan(scan);
+  const auto& p = scan.points;
+  int checked = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!is_valid(p.flags[i]) || p.x[i] < 2.0f) continue;
+    const float h = p.z[i] + 1.0f;
+    if (h < 0.5f) continue;
+    ++checked;
+    // (2) by hand: |N_z| = cos 30 deg, 1 - h / (d_p sin 20 deg) < 0.52 from h = 0.5 m up.
+    const float d = std::hypot(p.x[i], p.y[i]);
+    const float hand_local = std::cos(0.5236f) * (1.0f - h / (d * std::sin(0.3491f)));
+    ASSERT_LT(hand_local, 0.45f);
+    EXPECT_LT(p.ground[i], 0.65f) << "point " << i;  // below epsilon_f
+    EXPECT_LE(p.ground[i], 0.99f * std::max(hand_local, 0.0f) + 0.05f) << "point " << i;
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(Obstacle, BridgeDeckOverheadIsNoObstacle) {
+  // A deck 3 m above the ground (2 m above the sensor) from x = 3 to 8 m, and
+  // a wall below it at the robot's height band only where it faces the sensor.
+  Plane deck{{0, 0, 1}, 2.0, {3.0, -1e9, -1e9}, {8.0, 1e9, 1e9}};
+  Plane pier{{1, 0, 0}, 6.0, {-1e9, -1e9, -1e9}, {1e9, 1e9, 2.0}};
+  Scan scan = front_scan({test::ground_plane(), deck, pier});
+  analyse_scan(scan);
+  const auto& p = scan.points;
+  int deck_points = 0, pier_points = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!is_valid(p.flags[i])) continue;
+    if (std::fabs(p.z[i] - 2.0f) < 1e-3f) {
+      ++deck_points;
+      EXPECT_EQ(p.obstacle[i], 0.0f) << "deck point " << i;
+      EXPECT_LT(p.ground[i], 0.01f);
+    } else if (std::fabs(p.x[i] - 6.0f) < 1e-3f) {
+      const float h = p.z[i] + 1.0f;
+      if (h > 2.0f) {
+        EXPECT_EQ(p.obstacle[i], 0.0f) << "pier point above the robot " << i;
+      }
+      if (h > 0.2f && h < 1.0f && std::fabs(p.y[i]) < 1.0f) {
+        ++pier_points;
+        EXPECT_GT(p.obstacle[i], 0.9f);
+      }
+    }
+  }
+  EXPECT_GT(deck_points, 100);
+  EXPECT_GT(pier_points, 20);
+}
+
+TEST(Quality, AreaScoreFollowsEquations8And24) {
+  // A wall 10 m ahead; A_max for an ideal distance of 5 m (24).
+  Scan scan = front_scan({Plane{{1, 0, 0}, 10.0}});
+  AnalysisConfig cfg;
+  cfg.quality.max_point_area_m2 = max_point_area(5.0, step, step);
+  EXPECT_NEAR(cfg.quality.max_point_area_m2, 25.0 * std::sin(step) * std::sin(step), 1e-12);
+  analyse_scan(scan, cfg);
+  const auto& p = scan.points;
+  // Straight ahead the point area is the area (24) gives at 10 m.
+  const std::size_t i = test::at(scan, 30, 450);  // psi = 0, beta = 90 deg
+  ASSERT_NEAR(p.x[i], 10.0f, 1e-4);
+  const double expected_area = max_point_area(10.0, step, step);
+  EXPECT_NEAR(p.area[i], expected_area, 0.01 * expected_area);
+  const double aa = area_score(p.area[i], cfg.quality.max_point_area_m2);
+  EXPECT_NEAR(aa, 0.25, 0.01);  // (5 / 10)^2
+  const double ai = 1.0;        // head on
+  const double wa = 0.93, wn = 0.07;
+  const double ap = std::sqrt(wa * wa * aa * aa + wn * wn * ai * ai) / std::sqrt(wa * wa + wn * wn);
+  EXPECT_NEAR(p.quality[i], ap, 1e-4);
+  // Closer than the ideal distance, AA saturates at 1.
+  EXPECT_EQ(area_score(0.5 * cfg.quality.max_point_area_m2, cfg.quality.max_point_area_m2), 1.0);
+}
+
+TEST(Quality, GrazingIncidenceLowersTheScore) {
+  // Same point area, different incidence: (9) with |cos|.
+  Scan scan = front_scan({test::ground_plane()});
+  AnalysisConfig cfg;
+  cfg.quality.max_point_area_m2 = 1.0;  // AA = 1 everywhere: only (9) varies
+  analyse_scan(scan, cfg);
+  const auto& p = scan.points;
+  const auto kept = test::kept_triangle_counts(scan);
+  const double wa = 0.93, wn = 0.07, norm = std::sqrt(wa * wa + wn * wn);
+  int checked = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (kept[i] != 6) continue;
+    const double r = std::sqrt(double(p.x[i]) * p.x[i] + double(p.y[i]) * p.y[i] + double(p.z[i]) * p.z[i]);
+    const double ai = 1.0 / r;  // |P.N| / |P| with N = +z and P_z = -1
+    EXPECT_NEAR(p.quality[i], std::sqrt(wa * wa + wn * wn * ai * ai) / norm, 1e-4);
+    ++checked;
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+}  // namespace
+}  // namespace vantage

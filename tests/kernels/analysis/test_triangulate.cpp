@@ -1,0 +1,149 @@
+// Triangulation (3.1.1) and interest zones (3.3.1) on hand-built meshes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "helpers.hpp"
+#include "kernels/analysis/triangulate.hpp"
+#include "scene.hpp"
+
+namespace vantage {
+namespace {
+
+const float nan = std::numeric_limits<float>::quiet_NaN();
+const double step = 0.5 * 3.14159265358979323846 / 180.0;
+
+TEST(ShapeRatio, RightIsoscelesMatchesLawOfSines) {
+  // Legs s on a wall 5 m ahead: 2R is the hypotenuse s*sqrt(2).
+  const float s = 0.05f;
+  const float p0[3] = {5.0f, 0.0f, 0.0f}, p1[3] = {5.0f, 0.0f, s}, p2[3] = {5.0f, s, 0.0f};
+  const double r_mean = (5.0 + 2.0 * std::sqrt(25.0 + double(s) * s)) / 3.0;
+  const double expected = double(s) * std::sqrt(2.0) / (r_mean * step);
+  EXPECT_NEAR(shape_ratio(p0, p1, p2, step), expected, 1e-6 * expected);
+}
+
+TEST(ShapeRatio, EquilateralAndDegenerate) {
+  // Equilateral side a: 2R = 2a / sqrt(3).
+  const float a = 1.0f;
+  const float p0[3] = {10.0f, 0.0f, 0.0f}, p1[3] = {10.0f, a, 0.0f},
+              p2[3] = {10.0f, 0.5f * a, a * std::sqrt(3.0f) / 2.0f};
+  const double r_mean = (10.0 + std::sqrt(101.0) + std::sqrt(100.0 + 0.25 + 0.75)) / 3.0;
+  EXPECT_NEAR(shape_ratio(p0, p1, p2, step), 2.0 / std::sqrt(3.0) / (r_mean * step), 1e-4);
+  const float q2[3] = {10.0f, 2.0f * a, 0.0f};  // collinear
+  EXPECT_TRUE(std::isinf(shape_ratio(p0, p1, q2, step)));
+  EXPECT_TRUE(std::isinf(shape_ratio(p0, p0, p0, step)));  // one point
+}
+
+TEST(Triangulate, TwoTrianglesPerQuadInGridOrder) {
+  const float s = 0.05f;
+  Scan scan = test::scan_from_points(2, 2, {{5, 0, 0}, {5, 0, s}, {5, s, 0}, {5, s, s}});
+  analyse_scan(scan);
+  ASSERT_EQ(scan.triangles.size(), 2u);
+  EXPECT_EQ(scan.triangles.a[0], 0u);
+  EXPECT_EQ(scan.triangles.b[0], 1u);
+  EXPECT_EQ(scan.triangles.c[0], 2u);
+  EXPECT_EQ(scan.triangles.a[1], 1u);
+  EXPECT_EQ(scan.triangles.b[1], 3u);
+  EXPECT_EQ(scan.triangles.c[1], 2u);
+  EXPECT_EQ(scan.triangles.kept[0], 1);
+  EXPECT_EQ(scan.triangles.kept[1], 1);
+  EXPECT_EQ(scan.interest_zones.size(), 0u);
+}
+
+TEST(Triangulate, NoTriangleTouchesAMissingReturn) {
+  const float s = 0.05f;
+  std::vector<std::array<float, 3>> pts;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) pts.push_back({5.0f, r * s, c * s});
+  pts[4] = {nan, 0, 0};  // the centre (1, 1): a corner of 6 of the 8 triangles
+  Scan scan = test::scan_from_points(3, 3, pts);
+  analyse_scan(scan);
+  ASSERT_EQ(scan.triangles.size(), 2u);
+  for (std::size_t t = 0; t < 2; ++t) {
+    EXPECT_NE(scan.triangles.a[t], 4u);
+    EXPECT_NE(scan.triangles.b[t], 4u);
+    EXPECT_NE(scan.triangles.c[t], 4u);
+  }
+  // The two left are quad (0,0) slot 0 and quad (1,1) slot 1.
+  EXPECT_EQ(scan.triangles.a[0], 0u);
+  EXPECT_EQ(scan.triangles.a[1], 5u);
+  EXPECT_EQ(scan.points.area[4], 0.0f);
+  EXPECT_EQ(scan.points.quality[4], 0.0f);
+}
+
+TEST(Triangulate, PastMaxRangeMakesNoTriangle) {
+  // Half a wall 5 m ahead: rays past its edge see nothing within 20 m.
+  Scan full = test::cast_scan({test::Plane{{1, 0, 0}, 5.0}}, 21, 41, test::deg(-5), test::deg(0.5),
+                              test::deg(80));
+  test::Plane left{{1, 0, 0}, 5.0, {-1e9, -1e9, -1e9}, {1e9, 0.0, 1e9}};
+  Scan half = test::cast_scan({left}, 21, 41, test::deg(-5), test::deg(0.5), test::deg(80));
+  analyse_scan(full);
+  analyse_scan(half);
+  std::size_t missing = 0;
+  for (auto f : half.points.flags) missing += is_valid(f) ? 0 : 1;
+  ASSERT_GT(missing, 0u);
+  for (std::size_t t = 0; t < half.triangles.size(); ++t) {
+    EXPECT_TRUE(is_valid(half.points.flags[half.triangles.a[t]]));
+    EXPECT_TRUE(is_valid(half.points.flags[half.triangles.b[t]]));
+    EXPECT_TRUE(is_valid(half.points.flags[half.triangles.c[t]]));
+  }
+  EXPECT_LT(half.triangles.size(), full.triangles.size());
+}
+
+TEST(Triangulate, WallFacingTheSensorIsKept) {
+  Scan scan = test::cast_scan({test::Plane{{1, 0, 0}, 5.0}}, 21, 41, test::deg(-5), test::deg(0.5),
+                              test::deg(80));
+  analyse_scan(scan);
+  ASSERT_EQ(scan.triangles.size(), 2u * 20 * 40);
+  for (auto k : scan.triangles.kept) EXPECT_EQ(k, 1);
+  // Interior points: P_Ar is the point's share of 6 triangles ~ (5 m * 0.5 deg)^2.
+  const double spacing = 5.0 * step;
+  const std::size_t centre = test::at(scan, 10, 20);
+  EXPECT_NEAR(scan.points.area[centre], spacing * spacing, 0.02 * spacing * spacing);
+}
+
+TEST(InterestZones, SliverAcrossADepthJumpIsDiscardedWithItsCentre) {
+  // Near wall at 5 m covering y > 0, far wall at 15 m behind it.
+  test::Plane near_wall{{1, 0, 0}, 5.0, {-1e9, 0.0, -1e9}, {1e9, 1e9, 1e9}};
+  test::Plane far_wall{{1, 0, 0}, 15.0};
+  Scan scan = test::cast_scan({near_wall, far_wall}, 21, 41, test::deg(-5), test::deg(0.5), test::deg(80));
+  analyse_scan(scan);
+  const auto& p = scan.points;
+  const auto& t = scan.triangles;
+  std::size_t spanning = 0, zones_checked = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const float xs[3] = {p.x[t.a[k]], p.x[t.b[k]], p.x[t.c[k]]};
+    const bool near = xs[0] < 10 || xs[1] < 10 || xs[2] < 10;
+    const bool far = xs[0] > 10 || xs[1] > 10 || xs[2] > 10;
+    if (near && far) {
+      ++spanning;
+      EXPECT_EQ(t.kept[k], 0) << "sliver " << k << " across the jump was kept";
+    } else {
+      EXPECT_EQ(t.kept[k], 1) << "triangle " << k << " on one wall was discarded";
+    }
+  }
+  ASSERT_GT(spanning, 0u);
+  ASSERT_EQ(scan.interest_zones.size(), spanning);
+  const auto& z = scan.interest_zones;
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    const std::uint32_t k = z.triangle[i];
+    ASSERT_EQ(t.kept[k], 0);
+    const double cx = (double(p.x[t.a[k]]) + p.x[t.b[k]] + p.x[t.c[k]]) / 3.0;
+    const double cy = (double(p.y[t.a[k]]) + p.y[t.b[k]] + p.y[t.c[k]]) / 3.0;
+    const double cz = (double(p.z[t.a[k]]) + p.z[t.b[k]] + p.z[t.c[k]]) / 3.0;
+    EXPECT_NEAR(z.cx[i], cx, 1e-5);
+    EXPECT_NEAR(z.cy[i], cy, 1e-5);
+    EXPECT_NEAR(z.cz[i], cz, 1e-5);
+    EXPECT_GT(z.cx[i], 5.0f);  // between the two walls
+    EXPECT_LT(z.cx[i], 15.0f);
+    const double len = std::sqrt(double(z.nx[i]) * z.nx[i] + double(z.ny[i]) * z.ny[i] + double(z.nz[i]) * z.nz[i]);
+    EXPECT_NEAR(len, 1.0, 1e-5);
+    EXPECT_LE(z.nx[i] * z.cx[i] + z.ny[i] * z.cy[i] + z.nz[i] * z.cz[i], 0.0f);  // faces the sensor
+    ++zones_checked;
+  }
+  EXPECT_EQ(zones_checked, spanning);
+}
+
+}  // namespace
+}  // namespace vantage
