@@ -1,0 +1,208 @@
+#include "engine/grid/planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "kernels/planning/frontier.hpp"
+#include "kernels/planning/path_cost.hpp"
+#include "kernels/planning/utility.hpp"
+
+namespace vantage {
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+struct Window {
+  std::uint32_t c0, r0, c1, r1;  // [c0, c1) x [r0, r1)
+};
+
+Window window_around(const planning::GridGeometry& geo, double x, double y, double reach_m) {
+  const auto clampi = [](double v, std::uint32_t hi) {
+    return static_cast<std::uint32_t>(std::clamp(v, 0.0, static_cast<double>(hi)));
+  };
+  return Window{clampi(std::floor((x - reach_m - geo.origin_x) / geo.cell_m), geo.cols),
+                clampi(std::floor((y - reach_m - geo.origin_y) / geo.cell_m), geo.rows),
+                clampi(std::floor((x + reach_m - geo.origin_x) / geo.cell_m) + 1, geo.cols),
+                clampi(std::floor((y + reach_m - geo.origin_y) / geo.cell_m) + 1, geo.rows)};
+}
+
+}  // namespace
+
+ExplorationArea ExplorationArea::rectangle(double min_x, double min_y, double max_x, double max_y) {
+  return ExplorationArea{{{min_x, min_y}, {max_x, min_y}, {max_x, max_y}, {min_x, max_y}}};
+}
+
+bool ExplorationArea::contains(double x, double y) const {
+  bool inside = false;  // even-odd rule
+  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[j];
+    if ((a.y() > y) != (b.y() > y) && x < (b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x())
+      inside = !inside;
+  }
+  return inside;
+}
+
+Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const NbvPlannerConfig& cfg,
+          std::uint64_t seed, std::uint64_t plan_index) {
+  Plan out;
+  out.kind = cfg.kind;
+  const planning::CellsView g = grid.view();
+  const planning::GridGeometry& geo = g.geometry;
+  const Eigen::Vector3d pos = T_world_sensor.translation();
+  const Eigen::Vector3d fwd = T_world_sensor.linear().col(0);
+  const planning::RobotOnGrid robot{pos.x(), pos.y(), pos.z() - cfg.sensor_height_m,
+                                    std::atan2(fwd.y(), fwd.x())};
+
+  // Step 7: candidates.
+  planning::sample_candidates(g, robot.x, robot.y, seed, plan_index, candidate_params(cfg), out.candidates);
+  std::vector<std::uint32_t> goals;
+  goals.reserve(out.candidates.size());
+  for (const auto& c : out.candidates) goals.push_back(c.cell);
+  const planning::PathCostParams path_params = path_cost_params(cfg);
+  std::vector<std::uint32_t> frontier;
+  bool frontier_found = false;
+  if (cfg.kind == PlannerKind::frontier) {
+    const Window w = window_around(geo, robot.x, robot.y, cfg.search_window_m);
+    planning::FrontierParams fp;
+    fp.min_navigability = static_cast<float>(cfg.min_navigability);
+    planning::frontier_cells(g, w.c0, w.r0, w.c1, w.r1, fp, frontier);
+    goals.insert(goals.end(), frontier.begin(), frontier.end());
+  }
+
+  // Trajectory cost (23): one search for every goal.
+  planning::CostField field;
+  planning::trajectory_costs(g, robot, path_params, goals, field);
+  out.states_settled = field.settled;
+  if (cfg.kind == PlannerKind::frontier) {
+    std::uint32_t best = planning::no_cell;
+    double best_cost = inf;
+    for (const std::uint32_t f : frontier) {
+      const double d = std::hypot(geo.centre_x(f) - robot.x, geo.centre_y(f) - robot.y);
+      const double c = field.cell_cost(f);
+      if (d >= cfg.candidate_min_radius_m && c < best_cost) best = f, best_cost = c;
+    }
+    frontier_found = best != planning::no_cell;
+    if (frontier_found)
+      out.candidates.push_back(planning::Candidate{best, geo.centre_x(best), geo.centre_y(best)});
+  }
+  const std::size_t n = out.candidates.size();
+  out.C.assign(n, inf);
+  out.reachable.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    out.C[i] = field.cell_cost(out.candidates[i].cell);
+    out.reachable[i] = std::isfinite(out.C[i]) ? 1 : 0;
+  }
+
+  // Step 8: A, Q, O from every reachable candidate's sensor position.
+  auto sensor_z = [&](std::uint32_t cell) {
+    return (g.count[cell] > 0 ? static_cast<double>(g.h_min[cell]) : robot.ground_z) + cfg.sensor_height_m;
+  };
+  std::vector<planning::SensorAt> sensors;
+  std::vector<std::size_t> which;
+  double reach = cfg.candidate_radius_m;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!out.reachable[i]) continue;
+    const auto& c = out.candidates[i];
+    sensors.push_back({c.x, c.y, sensor_z(c.cell)});
+    which.push_back(i);
+    reach = std::max(reach, std::hypot(c.x - robot.x, c.y - robot.y));
+  }
+  std::vector<float> ground(geo.size(), std::numeric_limits<float>::quiet_NaN());
+  const Window fw = window_around(geo, robot.x, robot.y, reach + cfg.scanner_range_m + geo.cell_m);
+  planning::fill_unknown_ground(g, robot.x, robot.y, robot.ground_z, fw.c0, fw.r0, fw.c1, fw.r1, ground);
+  std::vector<planning::ViewTerms> terms(sensors.size());
+  planning::view_terms(g, grid.occluders(), ground, sensors, view_params(cfg), terms);
+  out.raw.assign(n, planning::ViewTerms{});
+  for (std::size_t k = 0; k < which.size(); ++k) {
+    out.raw[which[k]] = terms[k];
+    out.rays_cast += terms[k].rays;
+  }
+
+  // Utility (1) over normalised terms.
+  std::vector<double> a(n), q(n), o(n);
+  for (std::size_t i = 0; i < n; ++i) a[i] = out.raw[i].A, q[i] = out.raw[i].Q, o[i] = out.raw[i].O;
+  out.A.assign(n, 0);
+  out.Q.assign(n, 0);
+  out.O.assign(n, 0);
+  out.u.assign(n, 0);
+  planning::normalise_terms(a, out.reachable, cfg.term_floor, out.A);
+  planning::normalise_terms(q, out.reachable, cfg.term_floor, out.Q);
+  planning::normalise_terms(o, out.reachable, cfg.term_floor, out.O);
+  const planning::UtilityParams up = utility_params(cfg);
+  for (std::size_t i = 0; i < n; ++i)
+    if (out.reachable[i]) out.u[i] = planning::utility(out.A[i], out.Q[i], out.O[i], out.C[i], up);
+
+  switch (cfg.kind) {
+    case PlannerKind::nbv: out.winner = planning::argmax(out.u, out.reachable); break;
+    case PlannerKind::greedy: out.winner = planning::argmax(a, out.reachable); break;
+    case PlannerKind::frontier:
+      out.winner = frontier_found ? static_cast<int>(n - 1) : -1;  // nearest reachable frontier
+      break;
+  }
+  if (out.winner < 0) return out;
+
+  // The winner: pose on arrival and the path to it.
+  const std::size_t w = static_cast<std::size_t>(out.winner);
+  const planning::Candidate& t = out.candidates[w];
+  out.found = true;
+  const double disk_cells = std::numbers::pi * cfg.scanner_range_m * cfg.scanner_range_m / geo.cell_area();
+  constexpr double tiny = 1e-9;
+  out.winner_absolute_utility =
+      planning::utility(std::max(out.raw[w].A, tiny), std::max(out.raw[w].Q / disk_cells, tiny),
+                        std::max(out.raw[w].O / disk_cells, tiny), out.C[w], up);
+  for (const std::uint32_t cell : field.path_to(t.cell)) {
+    const double z = g.count[cell] > 0 ? static_cast<double>(g.h_min[cell]) : robot.ground_z;
+    out.path.emplace_back(geo.centre_x(cell), geo.centre_y(cell), z);
+  }
+  if (!out.path.empty()) out.path.back() = Eigen::Vector3d(t.x, t.y, out.path.back().z());
+  const int h = field.arrival_heading(t.cell);
+  const double yaw = h < 0 ? robot.yaw : h * std::numbers::pi / 4.0;
+  out.T_world_target = Eigen::Isometry3d::Identity();
+  out.T_world_target.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  out.T_world_target.translation() = Eigen::Vector3d(t.x, t.y, sensor_z(t.cell));
+  return out;
+}
+
+double coverage(const planning::CellsView& g, const ExplorationArea& area) {
+  std::size_t inside = 0, covered = 0;
+  for (std::uint32_t c = 0; c < g.size(); ++c) {
+    if (!area.contains(g.geometry.centre_x(c), g.geometry.centre_y(c))) continue;
+    ++inside;
+    covered += g.count[c] > 0 ? 1 : 0;
+  }
+  return inside == 0 ? 0.0 : static_cast<double>(covered) / static_cast<double>(inside);
+}
+
+double quality_score(const planning::CellsView& g, const ExplorationArea& area) {
+  double sum = 0.0;
+  std::size_t cells = 0;
+  for (std::uint32_t c = 0; c < g.size(); ++c) {
+    if (g.count[c] == 0 || !area.contains(g.geometry.centre_x(c), g.geometry.centre_y(c))) continue;
+    sum += g.mean_quality(c);
+    ++cells;
+  }
+  return cells == 0 ? 0.0 : sum / static_cast<double>(cells);
+}
+
+StopReason stop_reason(const Plan& p, double area_coverage, const NbvPlannerConfig& cfg) {
+  if (area_coverage > cfg.stop_coverage) return StopReason::covered;
+  if (!p.found) return StopReason::no_target;
+  if (p.kind == PlannerKind::nbv && p.winner_absolute_utility < cfg.stop_min_utility)
+    return StopReason::low_utility;
+  return StopReason::keep_going;
+}
+
+std::string to_string(StopReason r) {
+  switch (r) {
+    case StopReason::keep_going: return "keep going";
+    case StopReason::covered: return "exploration area covered";
+    case StopReason::low_utility: return "best utility below threshold";
+    case StopReason::no_target: return "no reachable target";
+  }
+  return "unknown";
+}
+
+}  // namespace vantage

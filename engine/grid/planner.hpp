@@ -1,0 +1,66 @@
+// Steps 7-9 of the loop: candidates, their terms, the winner and its path,
+// and the stop test. plan() is what the session calls after each scan; every
+// candidate's terms are returned so a user can see why a view was chosen.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "engine/grid/information_grid.hpp"
+#include "engine/grid/planner_config.hpp"
+#include "kernels/planning/candidates.hpp"
+#include "kernels/planning/view_terms.hpp"
+
+namespace vantage {
+
+// The exploration area: a simple polygon in world x/y (counter-clockwise or
+// not). A cell belongs to it when its centre does.
+struct ExplorationArea {
+  std::vector<Eigen::Vector2d> polygon;
+  static ExplorationArea rectangle(double min_x, double min_y, double max_x, double max_y);
+  bool contains(double x, double y) const;
+};
+
+struct Plan {
+  bool found = false;      // a reachable target exists
+  int winner = -1;         // index into candidates
+  PlannerKind kind = PlannerKind::nbv;
+  Eigen::Isometry3d T_world_target = Eigen::Isometry3d::Identity();  // sensor pose at the target
+  std::vector<Eigen::Vector3d> path;  // ground waypoints, world frame, robot first, target last
+
+  // One entry per candidate (for the frontier planner the last one is the frontier cell).
+  std::vector<planning::Candidate> candidates;
+  std::vector<std::uint8_t> reachable;
+  std::vector<planning::ViewTerms> raw;  // A (16)-(18), Q (22), O (11) before normalisation
+  std::vector<double> A, Q, O;           // normalised over the reachable candidates, in [eps, 1]
+  std::vector<double> C;                 // path cost (23), metres; +inf when unreachable
+  std::vector<double> u;                 // utility (1); 0 when unreachable
+  // The winner's utility on absolute scales (A as a disk fraction, Q and O
+  // per cell of the disk), for the stop test "best u < 0.001".
+  double winner_absolute_utility = 0.0;
+
+  std::uint64_t rays_cast = 0;       // occlusion rays over all candidates
+  std::uint64_t states_settled = 0;  // cost-search states popped
+};
+
+// Plans the next view from the robot at T_world_sensor (the laser's pose).
+// `plan_index` picks the random stream, so successive plans differ while the
+// same (seed, plan_index) always gives the same candidates.
+Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const NbvPlannerConfig& config,
+          std::uint64_t seed, std::uint64_t plan_index = 0);
+
+// Cells of the area holding at least one point / all cells of the area.
+double coverage(const planning::CellsView& grid, const ExplorationArea& area);
+// Mean over explored cells of the area of the cell's mean AP (4.2.1).
+double quality_score(const planning::CellsView& grid, const ExplorationArea& area);
+
+enum class StopReason { keep_going, covered, low_utility, no_target };
+// Paper 4: stop above stop_coverage, or when the winner's utility is below
+// stop_min_utility; also when no reachable target is left.
+StopReason stop_reason(const Plan& plan, double area_coverage, const NbvPlannerConfig& config);
+std::string to_string(StopReason r);
+
+}  // namespace vantage

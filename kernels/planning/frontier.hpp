@@ -1,0 +1,24 @@
+// Frontier baseline (Yamauchi 1997): frontier cells are known traversable
+// cells next to unknown space. Small unknown holes (the blind cone under each
+// scan position, single missed cells) are not frontiers: the unknown cells must
+// belong to a 4-connected unknown region of at least min_unknown_cells cells.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "kernels/planning/cells.hpp"
+
+namespace vantage::planning {
+
+struct FrontierParams {
+  float min_navigability = 0.6f;
+  std::uint32_t min_unknown_cells = 32;  // 8 m^2 at 0.5 m cells
+};
+
+// Frontier cells inside [col0,col1) x [row0,row1), ascending. Unknown regions
+// that reach the window's edge count as large.
+void frontier_cells(const CellsView& grid, std::uint32_t col0, std::uint32_t row0, std::uint32_t col1,
+                    std::uint32_t row1, const FrontierParams& p, std::vector<std::uint32_t>& out);
+
+}  // namespace vantage::planning
