@@ -25,10 +25,10 @@ struct SensorSettings {
 struct RobotSettings {
   double max_slope_deg = 20.0;   // theta of (2) and theta_max of (23)
   double height_m = 1.2;         // obstacles only below this height above ground, reading of (5)
-  double speed_m_s = 0.5;        // path following speed
   double dgps_sigma_xy_m = 0.3;  // localization prior noise
   double heading_sigma_deg = 2.0;
-  double odometry_drift = 0.01;  // extra xy error per metre driven
+  double drift_xy_per_sqrt_m = 0.02;      // odometry random walk: sigma = k sqrt(distance)
+  double drift_yaw_deg_per_sqrt_m = 0.1;
 };
 
 // Scan analysis (2)-(10) and the triangulation shape test (law of sines).

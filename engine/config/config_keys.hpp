@@ -43,10 +43,10 @@ void visit_keys(C& c, V&& v) {
   auto& r = c.robot;
   v("robot", "max_slope_deg", r.max_slope_deg, Range{1.0, 60.0}, "theta of (2), theta_max of (23): steepest climbable slope, degrees");
   v("robot", "height_m", r.height_m, Range{0.1, 5.0}, "robot height: only points below it above the ground can be obstacles, metres");
-  v("robot", "speed_m_s", r.speed_m_s, Range{0.0, 10.0, true}, "path following speed, m/s");
   v("robot", "dgps_sigma_xy_m", r.dgps_sigma_xy_m, Range{0.0, 10.0}, "localization prior: DGPS error in x and y (1 sigma), metres");
   v("robot", "heading_sigma_deg", r.heading_sigma_deg, Range{0.0, 45.0}, "localization prior: heading error (1 sigma), degrees");
-  v("robot", "odometry_drift", r.odometry_drift, Range{0.0, 1.0}, "localization prior: extra error per metre driven, fraction");
+  v("robot", "drift_xy_per_sqrt_m", r.drift_xy_per_sqrt_m, Range{0.0, 10.0}, "localization prior: odometry random walk, metres per sqrt(metre driven)");
+  v("robot", "drift_yaw_deg_per_sqrt_m", r.drift_yaw_deg_per_sqrt_m, Range{0.0, 45.0}, "localization prior: heading random walk, degrees per sqrt(metre driven)");
 
   auto& a = c.analysis;
   v("analysis", "w_l", a.w_l, Range{0.0, 2.0}, "(4) weight of the local ground term F_pl");

@@ -1,0 +1,241 @@
+// vantage explore: the main job. Builds the configuration (defaults, then
+// --config FILE.toml, then the flags), a simulated robot in --world, and runs
+// the exploration loop; writes the model, maps and reports into --out.
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "drivers/sim/builtin_worlds.hpp"
+#include "drivers/sim/mesh_world.hpp"
+#include "drivers/sim/sim_base.hpp"
+#include "drivers/sim/sim_laser.hpp"
+#include "engine/cli/command.hpp"
+#include "engine/config/config.hpp"
+#include "engine/explore/explore.hpp"
+#include "io/ply/ply.hpp"
+#include "io/report/files.hpp"
+#include "io/report/report.hpp"
+#include "io/session_log/session_log.hpp"
+#include "kernels/core/random.hpp"
+
+namespace vantage::cli {
+
+namespace fs = std::filesystem;
+
+struct ExploreOptions {
+  std::string world = "simple";
+  std::string planner;   // empty: from the configuration
+  std::string weights;   // "wA,wQ,wO,wC"; empty: from the configuration
+  std::string config_file;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::int64_t> max_scans;
+  fs::path out;
+  int threads = 0;       // 0: all cores
+  bool progress = true;
+  bool write_model = true;
+};
+
+// Defaults, then the file, then the flags; throws ConfigError / io::FileError.
+Config build_config(const ExploreOptions& o) {
+  Config c;
+  if (!o.config_file.empty()) c = parse_config(io::read_text_file(o.config_file), o.config_file);
+  if (!o.planner.empty()) {
+    c.planner.kind = o.planner;
+    validate(c, "--planner");
+  }
+  if (!o.weights.empty()) set_weights(c, o.weights, "--weights");
+  if (o.seed) c.seed = *o.seed;
+  if (o.max_scans) {
+    c.stop.max_scans = *o.max_scans;
+    validate(c, "--max-scans");
+  }
+  return c;
+}
+
+namespace {
+
+// The simulated laser sits on the simulated base: before each sweep it takes
+// the base's true sensor pose. The loop only sees the Laser interface.
+class SimRobotLaser final : public Laser {
+ public:
+  SimRobotLaser(const sim::World& world, sim::LaserParams params, std::uint64_t seed, const sim::SimBase& base)
+      : laser_(world, params, seed), base_(base) {}
+  FanGeometry fan() const override { return laser_.fan(); }
+  RawScan acquire_sweep(Turret& turret, std::uint64_t sequence) override {
+    laser_.set_pose(base_.T_world_sensor());
+    return laser_.acquire_sweep(turret, sequence);
+  }
+
+ private:
+  sim::SimLaser laser_;
+  const sim::SimBase& base_;
+};
+
+double now_s() {
+  using namespace std::chrono;
+  return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+// The merged, registered mesh: every valid point that a kept triangle uses,
+// in the world frame, with its normal, quality AP and scan id.
+io::PlyMesh merged_model(const Session& session) {
+  std::vector<float> x, y, z, nx, ny, nz, quality;
+  std::vector<std::uint32_t> scan_id;
+  io::PlyMesh mesh;
+  std::vector<std::uint32_t> remap;
+  for (const Scan& s : session.scans()) {
+    const PointBuffer& p = s.points;
+    remap.assign(p.size(), planning::no_cell);
+    const auto& t = s.triangles;
+    const Eigen::Matrix3f R = s.T_world_scan.rotation().cast<float>();
+    const Eigen::Vector3f o = s.T_world_scan.translation().cast<float>();
+    auto vertex = [&](std::uint32_t i) {
+      if (remap[i] == planning::no_cell) {
+        remap[i] = static_cast<std::uint32_t>(x.size());
+        const Eigen::Vector3f w = R * Eigen::Vector3f(p.x[i], p.y[i], p.z[i]) + o;
+        const Eigen::Vector3f n = R * Eigen::Vector3f(p.nx[i], p.ny[i], p.nz[i]);
+        x.push_back(w.x()), y.push_back(w.y()), z.push_back(w.z());
+        nx.push_back(n.x()), ny.push_back(n.y()), nz.push_back(n.z());
+        quality.push_back(p.quality[i]);
+        scan_id.push_back(s.id);
+      }
+      return remap[i];
+    };
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      if (!t.kept[k]) continue;
+      mesh.faces.push_back({vertex(t.a[k]), vertex(t.b[k]), vertex(t.c[k])});
+    }
+  }
+  mesh.comments.push_back("vantage merged model: world frame (x east, y north, z up), metres");
+  mesh.vertex = {{"x", x}, {"y", y}, {"z", z}, {"nx", nx}, {"ny", ny}, {"nz", nz},
+                 {"quality", quality}, {"scan", scan_id}};
+  return mesh;
+}
+
+std::string progress_line(const ScanRecord& r) {
+  std::ostringstream o;
+  const StageTimes& t = r.time;
+  o << "scan " << r.index << ": coverage " << fixed(100.0 * r.coverage, 1) << " %, quality "
+    << fixed(r.quality, 4) << ", distance " << fixed(r.distance_m, 1) << " m";
+  if (r.plan.found) o << ", next u " << fixed(r.plan.utility, 4);
+  o << " | scan " << fixed(t.scan_s, 2) << " s, mesh " << fixed(t.mesh_s, 3) << " s, register "
+    << fixed(t.register_s, 3) << " s, analyse " << fixed(t.analyse_s, 3) << " s, project "
+    << fixed(t.project_s, 3) << " s, plan " << fixed(t.plan_s, 3) << " s, drive " << fixed(t.drive_s, 2) << " s";
+  return o.str();
+}
+
+}  // namespace
+
+// One simulated exploration with outputs in `out` (created if missing).
+// Throws ConfigError / std::invalid_argument for bad input before anything is written.
+RunRecord run_simulated(const Config& config, const ExploreOptions& o) {
+  const sim::World world = sim::make_world(o.world, config.seed);
+  sim::BaseParams bp;
+  bp.sensor_height_m = config.sensor.height_m;
+  bp.max_slope_deg = config.robot.max_slope_deg;
+  bp.dgps_sigma_xy_m = config.robot.dgps_sigma_xy_m;
+  bp.heading_sigma_deg = config.robot.heading_sigma_deg;
+  bp.drift_xy_per_sqrt_m = config.robot.drift_xy_per_sqrt_m;
+  bp.drift_yaw_deg_per_sqrt_m = config.robot.drift_yaw_deg_per_sqrt_m;
+  sim::LaserParams lp;
+  lp.fan_deg = config.sensor.fan_deg;
+  lp.beam_step_deg = config.sensor.res_t_deg;
+  lp.min_range_m = config.sensor.min_range_m;
+  lp.max_range_m = config.sensor.max_range_m;
+  lp.range_sigma_m = config.sensor.range_sigma_m;
+  sim::TurretParams tp;
+  tp.step_deg = config.sensor.res_p_deg;
+  tp.full_turn = config.sensor.turret_sweep_deg >= 360.0;
+
+  sim::SimBase base(world, bp, rng::key(config.seed, 0xBA5E, 0));
+  SimRobotLaser laser(world, lp, rng::key(config.seed, 0x1A5E, 0), base);
+  sim::SimTurret turret(tp);
+
+  ExplorationArea area;
+  area.polygon = world.area().polygon;
+  Session session(config, area, now_s);
+
+  fs::create_directories(o.out);
+  const fs::path log_path = o.out / "session.vlog";
+  if (fs::exists(log_path)) fs::remove(log_path);  // a new run replaces the old one's log
+  io::SessionLogWriter log = io::SessionLogWriter::create(log_path, to_toml(config));
+
+  ExploreHooks hooks;
+  hooks.clock = now_s;
+  hooks.before_ingest = [&](const RawScan& raw, const PosePrior& prior) { log.append_scan(raw, prior); };
+  hooks.after_scan = [&](const ScanRecord& r, const SessionState&) {
+    if (o.progress) std::cout << progress_line(r) << std::endl;
+  };
+  RunRecord run = explore(session, Robot{laser, turret, base}, hooks);
+  run.world = o.world;
+
+  if (o.write_model) io::write_ply(o.out / "model.ply", merged_model(session));
+  io::write_reports(o.out, run);
+  return run;
+}
+
+namespace {
+
+const RegisterCommand explore_command{"explore", [](CLI::App& app) {
+  auto* cmd = app.add_subcommand("explore", "explore a world autonomously (next-best-view) and write the model, maps and reports");
+  auto o = std::make_shared<ExploreOptions>();
+  auto print_config = std::make_shared<bool>(false);
+  cmd->add_option("--world", o->world, "simple | structured | cluttered | a mesh file (.obj, .ply)");
+  cmd->add_option("--planner", o->planner, "nbv | greedy | frontier (default: planner.kind of the configuration)");
+  cmd->add_option("--weights", o->weights, "w_A,w_Q,w_O,w_C of (1), e.g. 0.65,0.25,0.10,0.09");
+  cmd->add_option("--config", o->config_file, "TOML configuration (see engine/config/defaults.toml)");
+  cmd->add_option("--seed", o->seed, "seed of the world, the sensor noise and the planner");
+  cmd->add_option("--max-scans", o->max_scans, "scan budget (stop.max_scans)");
+  cmd->add_option("--out", o->out, "output folder");
+  cmd->add_option("--threads", o->threads, "worker threads (0: all cores)");
+  cmd->add_flag("--no-model", [o](std::int64_t) { o->write_model = false; }, "skip model.ply");
+  cmd->add_flag("--quiet", [o](std::int64_t) { o->progress = false; }, "no progress lines");
+  cmd->add_flag("--print-config", *print_config, "print the effective configuration as TOML and exit");
+  return [o, print_config]() -> int {
+    Config config;
+    try {
+      config = build_config(*o);
+    } catch (const std::exception& e) {
+      std::cerr << "vantage explore: " << e.what() << "\n";
+      return exit_bad_input;
+    }
+    if (*print_config) {
+      std::cout << to_toml(config);
+      return exit_ok;
+    }
+    if (o->out.empty()) {
+      std::cerr << "vantage explore: --out DIR is required\n";
+      return exit_bad_input;
+    }
+    std::optional<tbb::global_control> threads;
+    if (o->threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, o->threads);
+    try {
+      const RunRecord run = run_simulated(config, *o);
+      std::cout << "explore: " << run.scans.size() << " scans, coverage " << fixed(100.0 * run.coverage, 1)
+                << " %, quality " << fixed(run.quality, 4) << ", distance " << fixed(run.distance_m, 1)
+                << " m, stopped by " << run.stop_reason << "; outputs in " << o->out.string() << "\n";
+    } catch (const ConfigError& e) {
+      std::cerr << "vantage explore: " << e.what() << "\n";
+      return exit_bad_input;
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "vantage explore: " << e.what() << "\n";
+      return exit_bad_input;
+    }
+    return exit_ok;
+  };
+}};
+
+}  // namespace
+}  // namespace vantage::cli

@@ -1,0 +1,112 @@
+#include "engine/explore/explore.hpp"
+
+#include <cmath>
+
+namespace vantage {
+namespace {
+
+PlanRecord plan_record(const Plan& p) {
+  PlanRecord r;
+  r.found = p.found;
+  std::uint32_t reachable = 0;
+  for (const auto u : p.reachable) reachable += u ? 1u : 0u;
+  r.candidates = reachable;
+  if (!p.found || p.winner < 0) return r;
+  const auto w = static_cast<std::size_t>(p.winner);
+  const Eigen::Vector3d t = p.T_world_target.translation();
+  const Eigen::Matrix3d R = p.T_world_target.rotation();
+  r.target_x = t.x();
+  r.target_y = t.y();
+  r.target_yaw = std::atan2(R(1, 0), R(0, 0));
+  r.utility = p.u[w];
+  r.gain_A = p.raw[w].A;
+  r.quality_Q = p.raw[w].Q;
+  r.interest_O = p.raw[w].O;
+  r.cost_C = p.C[w];
+  for (std::size_t i = 0; i < p.path.size(); ++i) {
+    r.path.push_back({p.path[i].x(), p.path[i].y()});
+    if (i > 0) r.path_length_m += std::hypot(p.path[i].x() - p.path[i - 1].x(), p.path[i].y() - p.path[i - 1].y());
+  }
+  return r;
+}
+
+}  // namespace
+
+RunRecord explore(Session& session, Robot robot, const ExploreHooks& hooks) {
+  const Config& config = session.config();
+  RunRecord run;
+  run.planner = config.planner.kind;
+  run.seed = config.seed;
+  run.weights = {config.planner.w_A, config.planner.w_Q, config.planner.w_O, config.planner.w_C};
+  run.config_toml = to_toml(config);
+  const double start = hooks.clock ? hooks.clock() : 0.0;
+  auto elapsed = [&] { return hooks.clock ? hooks.clock() - start : 0.0; };
+  StageTimer timer(hooks.clock);
+  double distance = 0.0;
+  double drive_s = 0.0;  // the drive that led to the next scan
+
+  for (std::uint64_t k = session.scans().size();; ++k) {
+    ScanRecord rec;
+    timer.stop();
+    const PosePrior prior = robot.base.pose_prior();
+    const RawScan raw = robot.laser.acquire_sweep(robot.turret, k);
+    rec.time.scan_s = timer.stop();
+    rec.time.drive_s = drive_s;
+    if (hooks.before_ingest) hooks.before_ingest(raw, prior);
+    const IngestReport ingest = session.ingest(raw, prior);
+    timer.stop();
+    rec.index = ingest.scan_id;
+    rec.valid_points = ingest.valid_points;
+    rec.registration = ingest.registration;
+    rec.time.mesh_s = ingest.time.mesh_s;
+    rec.time.register_s = ingest.time.register_s;
+    rec.time.analyse_s = ingest.time.analyse_s;
+    rec.time.project_s = ingest.time.project_s;
+    rec.time.navmap_s = ingest.time.navmap_s;
+    rec.T_world_prior = prior.T_world_sensor;
+    rec.T_world_scan = session.scans().back().T_world_scan;
+    rec.distance_m = distance;
+    SessionState state = session.state();
+    rec.coverage = state.coverage;
+    rec.quality = state.quality;
+
+    // Stop tests that need no plan: covered (paper 4), budgets.
+    std::string stop;
+    if (state.coverage > config.stop.coverage) stop = "coverage";
+    else if (static_cast<std::int64_t>(session.scans().size()) >= config.stop.max_scans) stop = "scan_budget";
+    else if (config.stop.max_time_s > 0.0 && hooks.clock && elapsed() >= config.stop.max_time_s) stop = "time_budget";
+
+    if (stop.empty()) {
+      const Plan plan = session.plan();
+      rec.time.plan_s = timer.stop();
+      rec.plan = plan_record(plan);
+      const StopReason why = stop_reason(plan, state.coverage, session.planner());
+      if (why == StopReason::no_target) stop = "no_target";
+      else if (why == StopReason::low_utility) stop = "utility";
+      else if (why == StopReason::covered) stop = "coverage";
+      if (stop.empty()) {
+        std::vector<Eigen::Vector2d> waypoints;
+        for (const auto& p : plan.path) waypoints.emplace_back(p.x(), p.y());
+        const FollowResult moved = robot.base.follow(waypoints);
+        distance += moved.distance_m;
+        drive_s = timer.stop();
+      }
+    }
+    run.scans.push_back(rec);
+    if (hooks.after_scan) hooks.after_scan(run.scans.back(), state);
+    if (!stop.empty()) {
+      run.stop_reason = stop;
+      break;
+    }
+  }
+  const SessionState final_state = session.state();
+  run.distance_m = distance;
+  run.coverage = final_state.coverage;
+  run.quality = final_state.quality;
+  // Poses may have moved since each record was made (loop closure): report the final ones.
+  for (auto& rec : run.scans) rec.T_world_scan = final_state.poses[rec.index];
+  run.wall_s = elapsed();
+  return run;
+}
+
+}  // namespace vantage

@@ -1,0 +1,76 @@
+// The Session owns all state of one exploration (paper Fig. 1): the scan
+// store, the 2D information grid with its navigation map, and the plans made
+// so far. ingest() runs steps 1-6 on a raw scan, plan() steps 7-9. It opens no
+// file and reads no clock of its own; same config and inputs give the same
+// state bit for bit at any thread count.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "engine/analysis/analyse_scan.hpp"
+#include "engine/config/config.hpp"
+#include "engine/explore/run_record.hpp"
+#include "engine/grid/information_grid.hpp"
+#include "engine/grid/planner.hpp"
+#include "engine/raw_scan.hpp"
+#include "engine/scan.hpp"
+#include "engine/session/clock.hpp"
+
+namespace vantage {
+
+struct IngestReport {
+  std::uint32_t scan_id = 0;
+  std::uint32_t valid_points = 0;
+  RegistrationRecord registration;
+  StageTimes time;  // mesh, register, analyse, project, navmap
+};
+
+struct SessionState {
+  std::size_t scans = 0;
+  std::size_t plans = 0;
+  double coverage = 0.0;  // DESIGN.md: explored cells of the area / cells of the area
+  double quality = 0.0;   // mean over explored area cells of the cell's mean AP (4.2.1)
+  Eigen::Isometry3d T_world_sensor = Eigen::Isometry3d::Identity();  // latest scan
+  std::vector<Eigen::Isometry3d> poses;  // T_world_scan of every scan, by id
+  planning::CellsView grid;              // valid until the next ingest()
+};
+
+class Session {
+ public:
+  // `area` is the part of the world to cover; the grid spans it plus the
+  // scanner's range on every side. Throws ConfigError on a bad configuration.
+  Session(const Config& config, ExplorationArea area, Clock clock = {});
+
+  // Steps 1-6: points, registration against the previous scans, analysis,
+  // projection onto the grid, navigation map.
+  IngestReport ingest(const RawScan& raw, const PosePrior& prior);
+
+  // Steps 7-9 from the latest scan's pose. Throws std::logic_error before the first scan.
+  Plan plan();
+
+  SessionState state() const;
+  const Config& config() const { return config_; }
+  const ExplorationArea& area() const { return area_; }
+  const std::vector<Scan>& scans() const { return scans_; }
+  const InformationGrid& grid() const { return grid_; }
+  const NbvPlannerConfig& planner() const { return planner_; }
+
+ private:
+  RegistrationRecord register_scan(Scan& scan);
+
+  Config config_;
+  ExplorationArea area_;
+  Clock clock_;
+  AnalysisConfig analysis_;
+  NbvPlannerConfig planner_;
+  AnalysisWorkspace workspace_;
+  InformationGrid grid_;
+  std::vector<Scan> scans_;
+  std::size_t plans_ = 0;
+};
+
+}  // namespace vantage

@@ -1,0 +1,72 @@
+#include "engine/session/settings_bridge.hpp"
+
+#include <numbers>
+#include <stdexcept>
+
+namespace vantage {
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+}
+
+AnalysisConfig analysis_config(const Config& c) {
+  AnalysisConfig a;
+  a.mesh.gamma_min = c.analysis.gamma_min;
+  a.mesh.gamma_max = c.analysis.gamma_max;
+  a.mesh.angular_step_rad = std::max(c.sensor.res_p_deg, c.sensor.res_t_deg) * kDeg;
+  a.ground.w_local = c.analysis.w_l;             // (4)
+  a.ground.w_global = c.analysis.w_g;
+  a.ground.climb_angle_rad = c.robot.max_slope_deg * kDeg;  // theta of (2)
+  a.obstacle.w_local = c.analysis.w_bl;          // (7)
+  a.obstacle.w_global = c.analysis.w_bg;
+  a.obstacle.robot_height_m = c.robot.height_m;  // DESIGN.md reading of (5)
+  a.obstacle.below_ground_m = c.analysis.obstacle_below_ground_m;
+  a.obstacle.flat_angle_rad = c.robot.max_slope_deg * kDeg;
+  a.quality.w_area = c.analysis.omega_a;         // (10)
+  a.quality.w_incidence = c.analysis.omega_n;
+  a.quality.max_point_area_m2 = c.analysis.a_max_m2;  // (8)
+  a.sensor_height_m = c.sensor.height_m;
+  a.profile_step_rad = c.sensor.res_p_deg * kDeg;
+  return a;
+}
+
+planning::ProjectionParams projection_params(const Config& c) {
+  planning::ProjectionParams p;
+  p.epsilon_f = static_cast<float>(c.grid.epsilon_f);  // (13)
+  p.epsilon_o = static_cast<float>(c.grid.epsilon_o);  // (14)
+  return p;
+}
+
+NbvPlannerConfig planner_config(const Config& c) {
+  NbvPlannerConfig p;
+  if (c.planner.kind == "nbv") p.kind = PlannerKind::nbv;
+  else if (c.planner.kind == "greedy") p.kind = PlannerKind::greedy;
+  else if (c.planner.kind == "frontier") p.kind = PlannerKind::frontier;
+  else throw ConfigError("planner.kind = \"" + c.planner.kind + "\" is not one of nbv, greedy, frontier");
+  p.utility = c.planner.utility == "additive" ? planning::UtilityForm::additive : planning::UtilityForm::geometric;
+  p.w_A = c.planner.w_A;
+  p.w_Q = c.planner.w_Q;
+  p.w_O = c.planner.w_O;
+  p.w_C = c.planner.w_C;
+  p.term_floor = c.planner.term_floor;
+  p.candidates = static_cast<std::uint32_t>(c.planner.candidates);
+  p.candidate_radius_m = c.planner.candidate_radius_m;
+  p.candidate_min_radius_m = c.planner.candidate_min_radius_m;
+  p.min_navigability = c.planner.min_navigability;
+  p.theta_max_deg = c.robot.max_slope_deg;
+  p.turn_gain = c.planner.turn_gain;
+  p.search_window_m = c.planner.search_window_m;
+  p.footprint_m = c.planner.footprint_m;
+  p.sensor_height_m = c.sensor.height_m;
+  p.scanner_range_m = c.sensor.max_range_m;
+  p.res_p_deg = c.sensor.res_p_deg;
+  p.res_t_deg = c.sensor.res_t_deg;
+  p.a_max_m2 = c.analysis.a_max_m2;
+  p.omega_a = c.analysis.omega_a;
+  p.omega_n = c.analysis.omega_n;
+  p.fan_min_elevation_deg = 90.0 - 0.5 * c.sensor.fan_deg;  // 270 deg fan: blind below -45 deg
+  p.stop_coverage = c.stop.coverage;
+  p.stop_min_utility = c.stop.min_utility;
+  return p;
+}
+
+}  // namespace vantage
