@@ -65,6 +65,23 @@ TriangleMesh mesh_from_ply(const std::filesystem::path& path, std::vector<std::s
   return mesh;
 }
 
+// Room for the robot at a ground point: nothing within 0.7 m at wheel-hub
+// height, and a way out (3 m free) in at least one of eight directions, so a
+// start is never inside a closed building.
+bool has_room(const World& world, const Eigen::Vector3d& ground) {
+  const Eigen::Vector3d eye = ground + Eigen::Vector3d(0, 0, 0.5);
+  bool way_out = false;
+  for (int k = 0; k < 8; ++k) {
+    const double a = k * std::numbers::pi / 4;
+    const Eigen::Vector3d d(std::cos(a), std::sin(a), 0.0);
+    // From 0.7 m behind, so a surface through the point itself is seen too.
+    const auto hit = world.cast(eye - 0.7 * d, d, 0.7 + 3.0);
+    if (hit && hit->distance_m < 1.4) return false;
+    way_out |= !hit;
+  }
+  return way_out;
+}
+
 }  // namespace
 
 Eigen::Isometry3d start_pose_at(const World& world, double x, double y, double yaw_rad) {
@@ -102,7 +119,8 @@ World load_mesh_world(const std::filesystem::path& path) {
   const ExplorationArea area = ExplorationArea::rectangle(lo.x(), lo.y(), hi.x(), hi.y());
   World world(path.filename().string(), std::move(mesh), area, Eigen::Isometry3d::Identity(), names);
 
-  // Start: the drivable ground point nearest the centre, on a grid of ~200 x 200.
+  // Start: the drivable ground point nearest the centre with room for the robot,
+  // on a grid of ~200 x 200.
   const Eigen::Vector2d c = 0.5 * (lo + hi).cast<double>();
   const double step = std::max({0.25, double(hi.x() - lo.x()) / 200.0, double(hi.y() - lo.y()) / 200.0});
   const int nx = static_cast<int>((hi.x() - lo.x()) / step) + 1, ny = static_cast<int>((hi.y() - lo.y()) / step) + 1;
@@ -116,7 +134,7 @@ World load_mesh_world(const std::filesystem::path& path) {
   const double min_up = std::cos(max_start_slope_deg * std::numbers::pi / 180.0);
   for (const auto& [d2, p] : grid) {
     const auto g = ground_at(world, p.x(), p.y(), headroom_m);
-    if (g && g->normal.z() >= min_up) {
+    if (g && g->normal.z() >= min_up && has_room(world, g->point)) {
       world.set_start(start_pose_at(world, p.x(), p.y(), 0.0));
       return world;
     }

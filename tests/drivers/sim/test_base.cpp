@@ -1,0 +1,156 @@
+// The simulated base: path following on the terrain, stopping where it cannot
+// go, and a localization prior with the configured statistics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "analytic_worlds.hpp"
+#include "drivers/sim/builtin_worlds.hpp"
+#include "drivers/sim/sim_base.hpp"
+
+namespace vantage::sim {
+namespace {
+
+constexpr double deg = std::numbers::pi / 180.0;
+
+double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+// Ground plus a 30-degree ramp rising along +x from x = 10, and a wall at y = 10.
+World ramp_and_wall_world() {
+  TriangleMesh mesh;
+  test::add_ground(mesh);
+  const float rise = static_cast<float>(std::tan(30.0 * deg) * 5.0);
+  const auto a = mesh.add_vertex({10, -3, 0.001f}), b = mesh.add_vertex({15, -3, rise});
+  const auto c = mesh.add_vertex({15, 3, rise}), d = mesh.add_vertex({10, 3, 0.001f});
+  mesh.add_quad(a, b, c, d, surface_label::rock);
+  add_prism(mesh, Footprint{{0, 10}, 0.0, 5.0, 0.2}, 0.0, 2.0, true, surface_label::building);
+  return World("ramp", std::move(mesh), ExplorationArea::rectangle(-50, -50, 50, 50),
+               Eigen::Isometry3d::Identity());
+}
+
+TEST(SimBase, FollowsWaypointsOnHillyTerrainWithPitchAndRollFromTheGround) {
+  const World w = make_simple_world(2);
+  SimBase base(w, {}, 9);
+  EXPECT_NEAR(base.T_world_base().translation().norm(), 0.0, 0.05);
+  const std::vector<Eigen::Vector2d> path = {{4, 0}, {4, 4}, {-3, 4}};
+  const FollowResult r = base.follow(path);
+  ASSERT_TRUE(r.reached) << r.stop_reason;
+  EXPECT_NEAR(r.distance_m, 4 + 4 + 7, 1e-9);
+  EXPECT_NEAR(base.odometer_m(), 15.0, 1e-9);
+  const Eigen::Isometry3d& T = base.T_world_base();
+  EXPECT_NEAR(T.translation().x(), -3.0, 1e-9);
+  EXPECT_NEAR(T.translation().y(), 4.0, 1e-9);
+  EXPECT_NEAR(yaw_of(T.linear()), std::numbers::pi, 0.05);
+  // Resting on the terrain: height and tilt agree with the ground under it.
+  const auto g = w.surface_below(-3.0, 4.0, 50.0);
+  ASSERT_TRUE(g.has_value());
+  EXPECT_NEAR(T.translation().z(), g->point.z(), 0.05);
+  const double tilt = tilt_rad(T), ground_tilt = std::acos(g->normal.z());
+  EXPECT_NEAR(tilt, ground_tilt, 3.0 * deg);
+  EXPECT_TRUE(T.linear().isUnitary(1e-9));
+  // The sensor sits 1 m above the base along its own up axis.
+  const Eigen::Vector3d up = base.T_world_sensor().translation() - T.translation();
+  EXPECT_NEAR(up.norm(), 1.0, 1e-9);
+  EXPECT_NEAR(up.dot(T.linear().col(2)), 1.0, 1e-9);
+}
+
+TEST(SimBase, StopsBeforeASlopeSteeperThanThetaAndBeforeAWall) {
+  const World w = ramp_and_wall_world();
+  {
+    SimBase base(w, {}, 1);
+    const std::vector<Eigen::Vector2d> up_the_ramp = {{14, 0}};
+    const FollowResult r = base.follow(up_the_ramp);
+    EXPECT_FALSE(r.reached);
+    EXPECT_NE(r.stop_reason.find("slope"), std::string::npos) << r.stop_reason;
+    EXPECT_GT(base.T_world_base().translation().x(), 9.0);
+    EXPECT_LT(base.T_world_base().translation().x(), 10.5);
+    EXPECT_LT(tilt_rad(base.T_world_base()), 20.0 * deg);
+  }
+  {
+    SimBase base(w, {}, 1);
+    const std::vector<Eigen::Vector2d> into_the_wall = {{0, 15}};
+    const FollowResult r = base.follow(into_the_wall);
+    EXPECT_FALSE(r.reached);
+    EXPECT_NE(r.stop_reason.find("obstacle"), std::string::npos) << r.stop_reason;
+    EXPECT_LT(base.T_world_base().translation().y(), 9.8);
+    EXPECT_GT(base.T_world_base().translation().y(), 8.5);
+  }
+  {
+    BaseParams steep;
+    steep.max_slope_deg = 35.0;  // a steeper-rated base climbs it
+    SimBase base(w, steep, 1);
+    const std::vector<Eigen::Vector2d> up_the_ramp = {{14, 0}};
+    EXPECT_TRUE(base.follow(up_the_ramp).reached);
+    EXPECT_NEAR(tilt_rad(base.T_world_base()), 30.0 * deg, 1.0 * deg);
+  }
+}
+
+TEST(SimBase, DrivesOverOneBridgeAndUnderTheOtherInTheClutteredWorld) {
+  const World w = make_cluttered_world(5);
+  SimBase base(w, {}, 2);
+  const std::vector<Eigen::Vector2d> east = {{26, 0}};
+  const FollowResult over = base.follow(east);
+  ASSERT_TRUE(over.reached) << over.stop_reason;
+  const std::vector<Eigen::Vector2d> west = {{-22, 0}};
+  const FollowResult under = base.follow(west);
+  ASSERT_TRUE(under.reached) << under.stop_reason;
+  // Straight into the ravine (off the bridge) it stops.
+  SimBase lost(w, {}, 2);
+  const std::vector<Eigen::Vector2d> ravine = {{0, 8}, {26, 8}};
+  EXPECT_FALSE(lost.follow(ravine).reached);
+}
+
+TEST(SimBase, PriorErrorHasTheConfiguredDgpsAndHeadingStatistics) {
+  const World w = test::plane_world();
+  BaseParams p;  // DGPS 0.3 m, heading 2 degrees
+  const int n = 4000;
+  double sx = 0, sxx = 0, sy = 0, syy = 0, sh = 0, shh = 0, sxy = 0;
+  for (int seed = 0; seed < n; ++seed) {
+    SimBase base(w, p, static_cast<std::uint64_t>(seed));
+    const PosePrior prior = base.pose_prior();
+    const Eigen::Isometry3d truth = base.T_world_sensor();
+    const Eigen::Vector3d e = prior.T_world_sensor.translation() - truth.translation();
+    const double eh = yaw_of(prior.T_world_sensor.linear() * truth.linear().transpose());
+    sx += e.x(), sxx += e.x() * e.x(), sy += e.y(), syy += e.y() * e.y(), sxy += e.x() * e.y();
+    sh += eh, shh += eh * eh;
+    EXPECT_DOUBLE_EQ(prior.sigma_xy_m, 0.3);
+  }
+  const double sdx = std::sqrt(sxx / n), sdy = std::sqrt(syy / n), sdh = std::sqrt(shh / n);
+  EXPECT_NEAR(sx / n, 0.0, 3 * 0.3 / std::sqrt(n));
+  EXPECT_NEAR(sy / n, 0.0, 3 * 0.3 / std::sqrt(n));
+  EXPECT_NEAR(sdx, 0.3, 0.3 * 0.06);
+  EXPECT_NEAR(sdy, 0.3, 0.3 * 0.06);
+  EXPECT_NEAR(sxy / n, 0.0, 0.3 * 0.3 * 0.06);  // x and y errors uncorrelated
+  EXPECT_NEAR(sdh, 2.0 * deg, 2.0 * deg * 0.06);
+  // A fixed stop gives the same prior every time it is asked; the next stop a new one.
+  SimBase base(w, p, 77);
+  const PosePrior a = base.pose_prior(), b = base.pose_prior();
+  EXPECT_TRUE(a.T_world_sensor.isApprox(b.T_world_sensor, 0));
+  base.place(0, 0, 0);
+  EXPECT_FALSE(a.T_world_sensor.isApprox(base.pose_prior().T_world_sensor, 1e-9));
+}
+
+TEST(SimBase, OdometryDriftGrowsWithTheSquareRootOfDistance) {
+  const World w = test::plane_world();
+  BaseParams p;
+  p.dgps_sigma_xy_m = 0.0;
+  p.heading_sigma_deg = 0.0;
+  p.drift_xy_per_sqrt_m = 0.02;
+  const int n = 600;
+  const double d = 16.0;
+  double sxx = 0;
+  for (int seed = 0; seed < n; ++seed) {
+    SimBase base(w, p, static_cast<std::uint64_t>(seed));
+    const std::vector<Eigen::Vector2d> path = {{d, 0}};
+    ASSERT_TRUE(base.follow(path).reached);
+    const double ex = base.pose_prior().T_world_sensor.translation().x() - base.T_world_sensor().translation().x();
+    sxx += ex * ex;
+    EXPECT_NEAR(base.pose_prior().sigma_xy_m, 0.02 * std::sqrt(d), 1e-12);
+  }
+  EXPECT_NEAR(std::sqrt(sxx / n), 0.02 * std::sqrt(d), 0.02 * std::sqrt(d) * 0.1);
+}
+
+}  // namespace
+}  // namespace vantage::sim

@@ -1,0 +1,1 @@
+vantage_test(NAME io_obj DEPS vantage::io_obj)
