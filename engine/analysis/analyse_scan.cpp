@@ -69,12 +69,15 @@ void analyse_scan(Scan& scan, const AnalysisConfig& config, AnalysisWorkspace& w
   t.c.resize(triangles);
   t.kept.resize(triangles);
   ws.slot_triangle.resize(quad_slot_count(p.rows, p.cols));
-  triangulate(points, mesh_params, ws.row_first, TriangleSpans{t.a, t.b, t.c, t.kept}, ws.slot_triangle);
+  for (auto* f : {&ws.face_x, &ws.face_y, &ws.face_z}) f->resize(triangles);
+  triangulate(points, mesh_params, ws.row_first,
+              TriangleSpans{t.a, t.b, t.c, t.kept, ws.face_x, ws.face_y, ws.face_z}, ws.slot_triangle);
   const TrianglesView tri = t.view();
   const GridMeshView grid{p.rows, p.cols, ws.slot_triangle};
 
   // 2. Normals and point area (8).
-  normals_and_area(points, tri, grid, NormalSpans{p.nx, p.ny, p.nz}, p.area);
+  normals_and_area(points, tri, FacesView{ws.face_x, ws.face_y, ws.face_z}, grid,
+                   NormalSpans{p.nx, p.ny, p.nz}, p.area);
   const NormalsView normals = p.normals();
 
   // 3. Ground (2)-(4) and 4. obstacles (5)-(7).

@@ -28,6 +28,7 @@ struct AnalysisConfig {
 struct AnalysisWorkspace {
   AlignedVector<std::uint32_t> row_first;      // first triangle per quad row
   AlignedVector<std::uint32_t> slot_triangle;  // grid slot -> triangle
+  AlignedVector<float> face_x, face_y, face_z; // per triangle, 2 area * normal
   AlignedVector<std::uint32_t> zone_first;     // first zone per triangle block
   AlignedVector<float> local;                  // F_pl, then B_l
   AlignedVector<std::int32_t> ground_cells;    // local ground heights, mm

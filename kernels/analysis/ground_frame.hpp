@@ -1,6 +1,11 @@
-// Where the ground under the robot is, seen from the sensor frame: the world's
-// up axis expressed in the sensor frame (the rotation of T_world_scan applied
-// backwards to +z) and the sensor's height above the ground it stands on.
+// Where the ground under the robot is, seen from the sensor frame.
+//   up:       world +z in the sensor frame (R_world_scan^T z): N_z of (2) is the
+//             normal's component on the global vertical, as the paper says.
+//   robot_up: the axis the sensor is mounted along on the base, +z of the sensor
+//             frame. The ground under the robot is the plane its wheels stand
+//             on, sensor_height_m below the sensor along robot_up; h and d_p of
+//             (2) are measured from that plane, so a robot parked on a 10 degree
+//             hillside sees the hillside continue at h ~ 0, not as a rise.
 #pragma once
 
 #include <cmath>
@@ -11,16 +16,27 @@
 namespace vantage {
 
 struct GroundFrame {
-  float up[3] = {0.0f, 0.0f, 1.0f};  // unit
-  float sensor_height_m = 1.0f;      // the sensor sits about 1 m above the ground
+  float up[3] = {0.0f, 0.0f, 1.0f};        // unit
+  float robot_up[3] = {0.0f, 0.0f, 1.0f};  // unit
+  float sensor_height_m = 1.0f;            // the sensor sits about 1 m above the ground
 
-  // h of (2): height of point i above the ground under the robot.
+  // h of (2): height of point i above the ground plane under the robot.
   float height(const PointsView& p, std::size_t i) const {
-    return p.x[i] * up[0] + p.y[i] * up[1] + p.z[i] * up[2] + sensor_height_m;
+    return p.x[i] * robot_up[0] + p.y[i] * robot_up[1] + p.z[i] * robot_up[2] + sensor_height_m;
   }
-  // d_p of (2): distance from the sensor in the horizontal plane.
+  // d_p of (2): distance from the sensor along that plane.
   float horizontal_distance(const PointsView& p, std::size_t i) const {
-    const float v = p.x[i] * up[0] + p.y[i] * up[1] + p.z[i] * up[2];
+    return distance_across(p, i, robot_up);
+  }
+  // Height along world up relative to the sensor, and distance across it.
+  float vertical_offset(const PointsView& p, std::size_t i) const {
+    return p.x[i] * up[0] + p.y[i] * up[1] + p.z[i] * up[2];
+  }
+  float world_horizontal_distance(const PointsView& p, std::size_t i) const {
+    return distance_across(p, i, up);
+  }
+  static float distance_across(const PointsView& p, std::size_t i, const float axis[3]) {
+    const float v = p.x[i] * axis[0] + p.y[i] * axis[1] + p.z[i] * axis[2];
     const float d2 = p.x[i] * p.x[i] + p.y[i] * p.y[i] + p.z[i] * p.z[i] - v * v;
     return d2 > 0.0f ? std::sqrt(d2) : 0.0f;
   }

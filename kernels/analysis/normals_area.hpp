@@ -8,6 +8,7 @@
 #include <span>
 
 #include "kernels/analysis/grid_mesh.hpp"
+#include "kernels/analysis/triangulate.hpp"
 #include "kernels/core/scan_view.hpp"
 
 namespace vantage {
@@ -16,8 +17,8 @@ struct NormalSpans {
   std::span<float> nx, ny, nz;
 };
 
-void normals_and_area(const PointsView& points, const TrianglesView& triangles,
-                      const GridMeshView& mesh, const NormalSpans& normals,
-                      std::span<float> area);
+// faces: the sensor-facing cross products triangulate() wrote.
+void normals_and_area(const PointsView& points, const TrianglesView& triangles, const FacesView& faces,
+                      const GridMeshView& mesh, const NormalSpans& normals, std::span<float> area);
 
 }  // namespace vantage

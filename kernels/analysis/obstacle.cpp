@@ -67,7 +67,7 @@ std::size_t local_ground_side(const PointsView& points, const GroundFrame& frame
         float m = 0.0f;
         for (std::size_t i = begin; i < end; ++i) {
           if (!is_valid(points.flags[i])) continue;
-          const float d = frame.horizontal_distance(points, i);
+          const float d = frame.world_horizontal_distance(points, i);
           if (d <= extent && d > m) m = d;  // also drops NaN
         }
         return m;
@@ -97,7 +97,7 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
     if (!is_valid(points.flags[i])) return;
     if (std::fabs(frame.vertical(normals, i)) < cos_flat) return;
     const std::int64_t k = ix.cell(points, i);
-    const float h = frame.height(points, i);
+    const float h = frame.vertical_offset(points, i);
     if (k < 0 || !(std::fabs(h) < 1e6f)) return;
     const auto mm = static_cast<std::int32_t>(std::lround(h * 1000.0f));
     std::atomic_ref<std::int32_t> cell(cells[static_cast<std::size_t>(k)]);
@@ -113,14 +113,21 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
       local[i] = out_of_band;
       return;
     }
-    std::int32_t lowest = empty_cell;
-    for (std::int64_t dj = -1; dj <= 1; ++dj)
-      for (std::int64_t di = -1; di <= 1; ++di) {
-        const std::int64_t k = ix.cell(points, i, di, dj);
-        if (k >= 0 && cells[static_cast<std::size_t>(k)] < lowest) lowest = cells[static_cast<std::size_t>(k)];
-      }
-    const float h = frame.height(points, i);
-    const float above = lowest == empty_cell ? h : h - static_cast<float>(lowest) * 0.001f;
+    // The point's own cell; if it holds no flat point, the lowest of the 8 around.
+    const std::int64_t own = ix.cell(points, i);
+    std::int32_t lowest = own >= 0 ? cells[static_cast<std::size_t>(own)] : empty_cell;
+    if (lowest == empty_cell) {
+      for (std::int64_t dj = -1; dj <= 1; ++dj)
+        for (std::int64_t di = -1; di <= 1; ++di) {
+          const std::int64_t k = ix.cell(points, i, di, dj);
+          if (k >= 0 && cells[static_cast<std::size_t>(k)] < lowest) lowest = cells[static_cast<std::size_t>(k)];
+        }
+    }
+    // Height above the local ground along world up; without one, above the
+    // ground under the robot.
+    const float above = lowest == empty_cell
+                            ? frame.height(points, i)
+                            : frame.vertical_offset(points, i) - static_cast<float>(lowest) * 0.001f;
     if (!(above >= bottom && above <= top)) {
       local[i] = out_of_band;
       return;
@@ -129,7 +136,7 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
     const float nxy2 = normals.nx[i] * normals.nx[i] + normals.ny[i] * normals.ny[i] +
                        normals.nz[i] * normals.nz[i] - nv * nv;
     const float nxy = nxy2 > 0.0f ? std::sqrt(nxy2) : 0.0f;
-    local[i] = clamp01(nxy * incidence_cosine(points, normals, i));
+    local[i] = clamp01(params.incidence_weighting ? nxy * incidence_cosine(points, normals, i) : nxy);
   });
   // (6) and (7). Out-of-band neighbours count with B_l = 0.
   const float wl = static_cast<float>(params.w_local), wg = static_cast<float>(params.w_global);

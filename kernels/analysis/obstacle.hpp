@@ -5,8 +5,8 @@
 // Only points between the local ground and the robot's height above it can be
 // obstacles (DESIGN "Reading the equations"): a bridge deck or a crown above the
 // robot is not one, the robot drives under it. The local ground is the lowest
-// flat point (normal within the climbable angle of up) in the 3 x 3 horizontal
-// cells around the point; where there is none, the ground under the robot.
+// flat point (normal within the climbable angle of up) in the point's horizontal
+// cell, else in the 8 cells around it, else the ground under the robot.
 // Points outside the band, invalid points and points without a kept triangle
 // get B = 0.
 #pragma once
@@ -26,8 +26,11 @@ struct ObstacleParams {
   double robot_height_m = 1.2;                                    // top of the band
   double below_ground_m = 0.25;                                   // band starts this far below
   double flat_angle_rad = 20.0 * 3.14159265358979323846 / 180.0;  // "flat": theta (Table I)
-  double ground_cell_m = 1.0;                                     // local-ground cell size
+  double ground_cell_m = 0.5;                                     // local-ground cell size
   double ground_extent_m = 100.0;                                 // cells beyond: no local ground
+  // (5) as written weighs by the incidence |P^.N|; false drops that factor
+  // (B_l = |N_xy|), for comparison only: docs/analysis.md has both numbers.
+  bool incidence_weighting = true;
 };
 
 // Side (in cells) of the square local-ground grid centred on the sensor that

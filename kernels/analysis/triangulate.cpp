@@ -26,6 +26,12 @@ inline void quad_slots(const PointsView& p, std::uint32_t r, std::uint32_t c, bo
   slot[1] = p01 && p11 && p10;
 }
 
+// Range of a corner: the measured one, else its distance from the sensor.
+inline double range_of(const PointsView& p, std::uint32_t i) {
+  if (!p.range.empty() && p.range[i] > 0.0f) return p.range[i];
+  return std::sqrt(double(p.x[i]) * p.x[i] + double(p.y[i]) * p.y[i] + double(p.z[i]) * p.z[i]);
+}
+
 }  // namespace
 
 double shape_ratio(const float p0[3], const float p1[3], const float p2[3], double angular_step_rad) {
@@ -104,18 +110,26 @@ void triangulate(const PointsView& points, const TriangulateParams& params,
           slot_triangle[s] = no_triangle;
           continue;
         }
-        float q[3][3];
-        for (int v = 0; v < 3; ++v) {
-          const std::uint32_t i = corners[k][v];
-          q[v][0] = points.x[i];
-          q[v][1] = points.y[i];
-          q[v][2] = points.z[i];
+        const std::uint32_t i0 = corners[k][0], i1 = corners[k][1], i2 = corners[k][2];
+        const double p0[3] = {points.x[i0], points.y[i0], points.z[i0]};
+        const double u[3] = {points.x[i1] - p0[0], points.y[i1] - p0[1], points.z[i1] - p0[2]};
+        const double v[3] = {points.x[i2] - p0[0], points.y[i2] - p0[1], points.z[i2] - p0[2]};
+        const double w[3] = {v[0] - u[0], v[1] - u[1], v[2] - u[2]};
+        double cross[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+        // Face the sensor: against the ray to the centroid (3 p0 + u + v).
+        const double g[3] = {3 * p0[0] + u[0] + v[0], 3 * p0[1] + u[1] + v[1], 3 * p0[2] + u[2] + v[2]};
+        if (cross[0] * g[0] + cross[1] * g[1] + cross[2] * g[2] > 0.0)
+          cross[0] = -cross[0], cross[1] = -cross[1], cross[2] = -cross[2];
+        const double r_mean = (range_of(points, i0) + range_of(points, i1) + range_of(points, i2)) / 3.0;
+        out.a[t] = i0;
+        out.b[t] = i1;
+        out.c[t] = i2;
+        out.kept[t] = keep_triangle(u, v, w, cross, r_mean, params) ? 1 : 0;
+        if (!out.face_x.empty()) {
+          out.face_x[t] = static_cast<float>(cross[0]);
+          out.face_y[t] = static_cast<float>(cross[1]);
+          out.face_z[t] = static_cast<float>(cross[2]);
         }
-        const double gamma = shape_ratio(q[0], q[1], q[2], params.angular_step_rad);
-        out.a[t] = corners[k][0];
-        out.b[t] = corners[k][1];
-        out.c[t] = corners[k][2];
-        out.kept[t] = gamma >= params.gamma_min && gamma <= params.gamma_max ? 1 : 0;
         slot_triangle[s] = t;
         ++t;
       }

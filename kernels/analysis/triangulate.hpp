@@ -29,14 +29,39 @@ struct TriangulateParams {
   double angular_step_rad = 0.5 * 3.14159265358979323846 / 180.0;
 };
 
-// Writable triangle arrays, sized by count_triangles().
+// Writable triangle arrays, sized by count_triangles(). face_* receive each
+// triangle's cross product (b - a) x (c - a) turned to face the sensor: twice
+// its area times its unit normal, the input of normals_area.hpp.
 struct TriangleSpans {
   std::span<std::uint32_t> a, b, c;
   std::span<std::uint8_t> kept;
+  std::span<float> face_x, face_y, face_z;
+};
+
+// Read-only view of those face vectors.
+struct FacesView {
+  std::span<const float> x, y, z;
 };
 
 // gamma of one triangle (points relative to the sensor); +inf when degenerate.
 double shape_ratio(const float p0[3], const float p1[3], const float p2[3], double angular_step_rad);
+
+// The shape test without square roots: gamma^2 = (a b c)^2 / (|2 area|^2 (r_mean dtheta)^2).
+// u = p1 - p0, v = p2 - p0, w = p2 - p1; cross = u x v; r_mean from the ranges.
+inline bool keep_triangle(const double u[3], const double v[3], const double w[3], const double cross[3],
+                          double r_mean, const TriangulateParams& params) {
+  const double a2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+  const double b2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  const double c2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+  const double area2 = cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2];
+  const double longest2 = a2 > b2 ? (a2 > c2 ? a2 : c2) : (b2 > c2 ? b2 : c2);
+  if (!(area2 > 1e-24 * longest2 * longest2)) return false;  // degenerate: gamma = inf
+  const double spacing = r_mean * params.angular_step_rad;
+  const double lhs = a2 * b2 * c2;
+  const double scale = area2 * spacing * spacing;
+  return lhs >= params.gamma_min * params.gamma_min * scale &&
+         lhs <= params.gamma_max * params.gamma_max * scale;
+}
 
 // Pass 1: row_first[r] = index of the first triangle of quad row r, for
 // r = 0 .. rows-1 (row_first.size() == rows, or 0 when rows == 0); returns the

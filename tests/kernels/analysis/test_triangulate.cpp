@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "helpers.hpp"
+#include "kernels/core/random.hpp"
 #include "kernels/analysis/triangulate.hpp"
 #include "scene.hpp"
 
@@ -143,6 +144,42 @@ TEST(InterestZones, SliverAcrossADepthJumpIsDiscardedWithItsCentre) {
     ++zones_checked;
   }
   EXPECT_EQ(zones_checked, spanning);
+}
+
+}  // namespace
+}  // namespace vantage
+
+namespace vantage {
+namespace {
+
+TEST(ShapeRatio, KernelTestAgreesWithLawOfSines) {
+  // The kernel compares squares; on random triangles it must decide as gamma does.
+  TriangulateParams params;
+  int disagreements = 0, kept = 0;
+  for (std::uint64_t k = 0; k < 20000; ++k) {
+    float p[3][3];
+    for (int v = 0; v < 3; ++v)
+      for (int j = 0; j < 3; ++j)
+        p[v][j] = static_cast<float>(5.0 + (j == 0 ? 0.0 : 0.3 * rng::normal(9, v * 3 + j, k)));
+    const double gamma = shape_ratio(p[0], p[1], p[2], params.angular_step_rad);
+    double u[3], v[3], w[3];
+    for (int j = 0; j < 3; ++j) {
+      u[j] = double(p[1][j]) - p[0][j];
+      v[j] = double(p[2][j]) - p[0][j];
+      w[j] = v[j] - u[j];
+    }
+    const double cross[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    auto norm = [](const float* q) { return std::sqrt(double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2]); };
+    const double r_mean = (norm(p[0]) + norm(p[1]) + norm(p[2])) / 3.0;
+    const bool by_gamma = gamma >= params.gamma_min && gamma <= params.gamma_max;
+    const bool near_edge = std::fabs(gamma - params.gamma_max) < 1e-6 * params.gamma_max ||
+                           std::fabs(gamma - params.gamma_min) < 1e-6;
+    if (!near_edge && by_gamma != keep_triangle(u, v, w, cross, r_mean, params)) ++disagreements;
+    kept += by_gamma ? 1 : 0;
+  }
+  EXPECT_EQ(disagreements, 0);
+  EXPECT_GT(kept, 1000);     // both outcomes occur
+  EXPECT_LT(kept, 19000);
 }
 
 }  // namespace

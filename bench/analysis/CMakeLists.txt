@@ -1,0 +1,3 @@
+vantage_bench(NAME analysis
+  DEPS vantage::engine_analysis vantage::kernels_analysis vantage::engine_core TBB::tbb)
+target_include_directories(bench_analysis PRIVATE "${VANTAGE_SOURCE_ROOT}")
