@@ -1,0 +1,67 @@
+// 3DTK "uos" scans: `scanNNN.3d` (one `x y z` a line, cm, 3DTK axes, in
+// acquisition order), `scanNNN.pose` (odometry prior) and `scanNNN.frames`
+// (registration history, last line final), read into an organized Scan in our
+// sensor frame (see uos_frame.hpp for the axis and unit conversion).
+//
+// The file order is profile after profile: the laser's 2D fan (cols beams,
+// right to left at 0.5 deg) is stepped by the nodding/turning unit (rows
+// steps). So point r*cols + c is beam c of profile r, as in PointBuffer.
+// Missing and out-of-range returns are flagged, never removed.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "engine/scan.hpp"
+
+namespace vantage::io {
+
+// Any malformed or missing input; the message names the file and the line.
+class UosError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct UosOptions {
+  std::uint32_t cols = 360;   // beams per profile (180 deg fan at 0.5 deg)
+  std::uint32_t rows = 0;     // profiles; 0 = points / cols (must divide exactly)
+  double beam_step_deg = 0.5;
+  double first_beam_deg = -90.0;  // beam 0 looks right, the last one left
+  // Returns closer than this are the robot's own body or mixed pixels.
+  double min_range_m = 0.48;
+  // Readings at or past this are the LMS "no echo" value (32.767 m).
+  double max_range_m = 32.7;
+  bool require_pose = true;   // a missing .pose is an error
+};
+
+// One line of a .frames file: a registration of the scan in the world.
+struct UosFrame {
+  Eigen::Isometry3d T_world_scan = Eigen::Isometry3d::Identity();  // our frames, metres
+  int algorithm = 0;          // 3DTK's trailing flag (which algorithm produced it)
+};
+
+struct UosScan {
+  Scan scan;  // points in the sensor frame; T_world_scan = final frame, else the prior
+  Eigen::Isometry3d T_world_scan_prior = Eigen::Isometry3d::Identity();   // from .pose
+  std::optional<Eigen::Isometry3d> T_world_scan_registered;               // last .frames line
+  std::vector<UosFrame> frames;                                           // whole .frames history
+};
+
+// Reads `path` (the .3d file) and the .pose / .frames beside it.
+UosScan read_uos_scan(const std::filesystem::path& path, const UosOptions& options = {});
+
+// `dir`/scanNNN.3d for index NNN (three digits, as 3DTK names them).
+std::filesystem::path uos_scan_path(const std::filesystem::path& dir, unsigned index);
+
+// The parts on their own.
+PointBuffer read_uos_points(const std::filesystem::path& path, const UosOptions& options = {});
+Eigen::Isometry3d read_uos_pose(const std::filesystem::path& path);
+std::vector<UosFrame> read_uos_frames(const std::filesystem::path& path);
+
+}  // namespace vantage::io
