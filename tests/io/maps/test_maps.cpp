@@ -1,0 +1,298 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+
+#include "io/maps/colour_map.hpp"
+#include "io/maps/pgm.hpp"
+#include "io/maps/png.hpp"
+#include "io/maps/ros_map.hpp"
+#include "kernels/core/random.hpp"
+
+namespace vantage::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::path(VANTAGE_BINARY_DIR) / "test_scratch" / "io_maps" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void spit(const fs::path& p, const std::string& bytes) {
+  std::ofstream out(p, std::ios::binary);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+std::size_t files_in(const fs::path& dir) {
+  return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+
+std::string error_of(const auto& f) {
+  try {
+    f();
+  } catch (const MapError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void expect_parts(const std::string& msg, const std::vector<std::string>& parts) {
+  ASSERT_FALSE(msg.empty()) << "expected a MapError";
+  for (const std::string& p : parts) EXPECT_NE(std::string::npos, msg.find(p)) << msg;
+}
+
+GrayImage random_gray(std::uint32_t w, std::uint32_t h, std::uint64_t seed) {
+  GrayImage g(w, h);
+  for (std::size_t i = 0; i < g.pixels.size(); ++i) g.pixels[i] = static_cast<std::uint8_t>(rng::key(seed, 0, i));
+  return g;
+}
+
+// ------------------------------------------------------------------ PGM --
+
+TEST(Pgm, RoundTripAndStandardHeader) {
+  const fs::path dir = scratch("pgm");
+  const GrayImage g = random_gray(37, 11, 5);
+  write_pgm(dir / "a.pgm", g, "made by vantage");
+  EXPECT_EQ(1u, files_in(dir));
+  const std::string bytes = slurp(dir / "a.pgm");
+  const std::string header = "P5\n# made by vantage\n37 11\n255\n";
+  ASSERT_EQ(header, bytes.substr(0, header.size()));
+  EXPECT_EQ(header.size() + 37 * 11, bytes.size());
+  const GrayImage back = read_pgm(dir / "a.pgm");
+  EXPECT_EQ(g.width, back.width);
+  EXPECT_EQ(g.height, back.height);
+  EXPECT_EQ(g.pixels, back.pixels);
+  // Other writers put comments anywhere in the header and use any whitespace.
+  const GrayImage other = parse_pgm("P5 # c1\n2\t# c2\n 1 255\r\x07\x08", "other.pgm");
+  EXPECT_EQ(2u, other.width);
+  EXPECT_EQ((std::vector<std::uint8_t>{7, 8}), other.pixels);
+}
+
+TEST(Pgm, MalformedNameFileAndByte) {
+  expect_parts(error_of([] { parse_pgm("P2\n1 1\n255\n0", "m.pgm"); }), {"m.pgm: byte 0", "magic"});
+  expect_parts(error_of([] { parse_pgm("P5\n3 2\n255\nabc", "m.pgm"); }), {"m.pgm", "truncated", "needs 6"});
+  expect_parts(error_of([] { parse_pgm("P5\n1 1\n255\nab", "m.pgm"); }), {"m.pgm: byte 12", "after the raster"});
+  expect_parts(error_of([] { parse_pgm("P5\n1 1\n65535\nab", "m.pgm"); }), {"m.pgm", "maxval 65535", "8-bit"});
+  expect_parts(error_of([] { parse_pgm("P5\nx 1\n255\na", "m.pgm"); }), {"m.pgm: byte 3", "width"});
+  expect_parts(error_of([] { parse_pgm("P5\n1 1\n100\n\xff", "m.pgm"); }), {"m.pgm: byte 11", "exceeds maxval"});
+  expect_parts(error_of([] { read_pgm("no/such/file.pgm"); }), {"no/such/file.pgm", "cannot open"});
+  const fs::path dir = scratch("pgm_bad");
+  GrayImage ragged(4, 4);
+  ragged.pixels.pop_back();
+  expect_parts(error_of([&] { write_pgm(dir / "r.pgm", ragged); }), {"r.pgm", "4 x 4", "15 pixels"});
+  EXPECT_EQ(0u, files_in(dir));
+}
+
+// -------------------------------------------------------------- ROS map --
+
+// map_server's reading of a pixel (negate 0): +1 occupied, 0 free, -1 unknown.
+int map_server_reads(std::uint8_t v, const RosMapInfo& info) {
+  const double p = (255.0 - v) / 255.0;
+  if (p > info.occupied_thresh) return 1;
+  if (p < info.free_thresh) return 0;
+  return -1;
+}
+
+TEST(RosMap, TrinaryRoundTripNorthUp) {
+  const fs::path dir = scratch("ros_trinary");
+  OccupancyGrid g;
+  g.cols = 4;
+  g.rows = 3;
+  g.cell_m = 0.5;
+  g.origin_x = -12.25;
+  g.origin_y = 3.0 / 7.0;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  // Row 0 (south): free, occupied, unknown, between the thresholds (unknown).
+  g.occupancy = {0.0f, 1.0f, nan, 0.4f,   // row 0
+                 0.1f, 0.9f, 0.0f, 0.0f,  // row 1
+                 1.0f, 1.0f, 1.0f, 0.0f}; // row 2 (north)
+  write_ros_map(dir / "navmap", g);
+  EXPECT_EQ(2u, files_in(dir));
+  const RosMapInfo info = read_ros_map_yaml(dir / "navmap.yaml");
+  EXPECT_EQ("navmap.pgm", info.image);
+  EXPECT_EQ(0.5, info.resolution);
+  EXPECT_EQ(-12.25, info.origin[0]);
+  EXPECT_EQ(3.0 / 7.0, info.origin[1]);  // shortest exact decimal round-trips
+  EXPECT_EQ(0.0, info.origin[2]);
+  EXPECT_EQ(0, info.negate);
+  EXPECT_EQ(MapMode::trinary, info.mode);
+  const GrayImage img = read_pgm(dir / info.image);
+  ASSERT_EQ(4u, img.width);
+  ASSERT_EQ(3u, img.height);
+  const int expect_top[4] = {1, 1, 1, 0};      // image row 0 = grid row 2 (north)
+  const int expect_bottom[4] = {0, 1, -1, -1};  // image row 2 = grid row 0 (south, at the origin)
+  for (std::uint32_t x = 0; x < 4; ++x) {
+    EXPECT_EQ(expect_top[x], map_server_reads(img.at(x, 0), info)) << "x " << x;
+    EXPECT_EQ(expect_bottom[x], map_server_reads(img.at(x, 2), info)) << "x " << x;
+  }
+  EXPECT_EQ(205, img.at(2, 2));
+  EXPECT_EQ(254, img.at(0, 2));
+  EXPECT_EQ(0, img.at(1, 2));
+}
+
+TEST(RosMap, ScaleModeKeepsTheProbability) {
+  const fs::path dir = scratch("ros_scale");
+  OccupancyGrid g;
+  g.cols = 16;
+  g.rows = 16;
+  g.cell_m = 0.25;
+  g.occupancy.resize(256);
+  for (std::size_t i = 0; i < 256; ++i) g.occupancy[i] = static_cast<float>(rng::uniform(9, 0, i));
+  write_ros_map(dir / "q", g, RosMapOptions{.mode = MapMode::scale});
+  const RosMapInfo info = read_ros_map_yaml(dir / "q.yaml");
+  EXPECT_EQ(MapMode::scale, info.mode);
+  const GrayImage img = read_pgm(dir / "q.pgm");
+  for (std::uint32_t row = 0; row < 16; ++row) {
+    for (std::uint32_t col = 0; col < 16; ++col) {
+      const double p = (255.0 - img.at(col, 15 - row)) / 255.0;
+      EXPECT_NEAR(g.occupancy[row * 16 + col], p, 0.5 / 255.0 + 1e-9);
+    }
+  }
+}
+
+TEST(RosMap, BadInputNamesFieldAndLine) {
+  const fs::path dir = scratch("ros_bad");
+  OccupancyGrid g;
+  g.cols = 2;
+  g.rows = 2;
+  g.occupancy = {0.0f, 0.5f, 1.5f, 0.0f};
+  expect_parts(error_of([&] { write_ros_map(dir / "m", g); }), {"m.yaml", "col 0, row 1", "1.5", "outside [0, 1]"});
+  g.occupancy = {0.0f, 0.5f, 1.0f};
+  expect_parts(error_of([&] { write_ros_map(dir / "m", g); }), {"3 cells", "2 x 2"});
+  g.occupancy = {0.0f, 0.5f, 1.0f, 0.0f};
+  g.cell_m = 0.0;
+  expect_parts(error_of([&] { write_ros_map(dir / "m", g); }), {"cell_m"});
+  g.cell_m = 0.5;
+  expect_parts(error_of([&] { write_ros_map(dir / "m", g, RosMapOptions{.occupied_thresh = 0.1, .free_thresh = 0.2}); }),
+               {"thresholds"});
+  EXPECT_EQ(0u, files_in(dir));
+
+  const std::string good =
+      "image: m.pgm\nresolution: 0.5\norigin: [1, 2, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  spit(dir / "ok.yaml", "# comment\n" + good + "mode: trinary  # trailing comment\n");
+  EXPECT_EQ(2.0, read_ros_map_yaml(dir / "ok.yaml").origin[1]);
+  spit(dir / "a.yaml", good + "colour: blue\n");
+  expect_parts(error_of([&] { read_ros_map_yaml(dir / "a.yaml"); }), {"a.yaml: line 7", "unknown key 'colour'"});
+  spit(dir / "b.yaml", "image: m.pgm\nresolution: 0.5x\n");
+  expect_parts(error_of([&] { read_ros_map_yaml(dir / "b.yaml"); }), {"b.yaml: line 2", "'resolution'", "'0.5x'"});
+  spit(dir / "c.yaml", "image: m.pgm\nresolution: 0.5\norigin: [1, 2]\n");
+  expect_parts(error_of([&] { read_ros_map_yaml(dir / "c.yaml"); }), {"c.yaml: line 3", "'origin'", "3 numbers"});
+  spit(dir / "d.yaml", "image: m.pgm\nresolution: 0.5\n");
+  expect_parts(error_of([&] { read_ros_map_yaml(dir / "d.yaml"); }), {"d.yaml", "missing key 'origin'"});
+  spit(dir / "e.yaml", good + "mode: fancy\n");
+  expect_parts(error_of([&] { read_ros_map_yaml(dir / "e.yaml"); }), {"e.yaml: line 7", "'mode'", "fancy"});
+}
+
+// ------------------------------------------------------------------ PNG --
+
+TEST(Png, GrayAndRgbRoundTripThroughLibpng) {
+  const fs::path dir = scratch("png");
+  const GrayImage g = random_gray(33, 7, 3);
+  write_png(dir / "g.png", g);
+  const PngInfo gi = read_png_info(dir / "g.png");
+  EXPECT_EQ(33u, gi.width);
+  EXPECT_EQ(7u, gi.height);
+  EXPECT_EQ(8, gi.bit_depth);
+  EXPECT_EQ(0, gi.colour_type);
+  const RgbImage g_back = read_png(dir / "g.png");
+  ASSERT_EQ(33u * 7u * 3u, g_back.rgb.size());
+  for (std::uint32_t y = 0; y < 7; ++y) {
+    for (std::uint32_t x = 0; x < 33; ++x) {
+      const Rgb c = g_back.at(x, y);
+      ASSERT_EQ(g.at(x, y), c[0]);
+      ASSERT_EQ(c[0], c[1]);
+      ASSERT_EQ(c[0], c[2]);
+    }
+  }
+  RgbImage rgb(5, 9);
+  for (std::size_t i = 0; i < rgb.rgb.size(); ++i) rgb.rgb[i] = static_cast<std::uint8_t>(rng::key(4, 0, i));
+  write_png(dir / "c.png", rgb);
+  const PngInfo ci = read_png_info(dir / "c.png");
+  EXPECT_EQ(5u, ci.width);
+  EXPECT_EQ(9u, ci.height);
+  EXPECT_EQ(2, ci.colour_type);
+  EXPECT_EQ(3, ci.channels());
+  EXPECT_EQ(rgb.rgb, read_png(dir / "c.png").rgb);
+  EXPECT_EQ(2u, files_in(dir)) << "no temporary files left";
+}
+
+TEST(Png, CorruptFilesAreErrors) {
+  const fs::path dir = scratch("png_bad");
+  const std::string good = encode_png(random_gray(8, 8, 1));
+  EXPECT_EQ(8u, parse_png_info(good, "g.png").width);
+  expect_parts(error_of([&] { parse_png_info("GIF89a....", "x.png"); }), {"x.png: byte 0", "signature"});
+  expect_parts(error_of([&] { parse_png_info(good.substr(0, 20), "x.png"); }), {"x.png", "truncated"});
+  std::string crc = good;
+  crc[17] ^= 1;  // width changes, CRC no longer matches
+  expect_parts(error_of([&] { parse_png_info(crc, "x.png"); }), {"x.png: byte 29", "CRC"});
+  spit(dir / "t.png", good.substr(0, good.size() - 20));
+  expect_parts(error_of([&] { read_png(dir / "t.png"); }), {"t.png"});
+  GrayImage empty;
+  expect_parts(error_of([&] { write_png(dir / "e.png", empty); }), {"e.png", "0 x 0"});
+  EXPECT_EQ(1u, files_in(dir));
+}
+
+// ----------------------------------------------------------- colour map --
+
+double delta_e(Rgb a, Rgb b) {
+  const auto la = srgb_to_lab(a), lb = srgb_to_lab(b);
+  return std::sqrt((la[0] - lb[0]) * (la[0] - lb[0]) + (la[1] - lb[1]) * (la[1] - lb[1]) +
+                   (la[2] - lb[2]) * (la[2] - lb[2]));
+}
+
+TEST(ColourMap, CoolWarmIsOrderedAndColderIsBetter) {
+  EXPECT_EQ(kWarmEnd, quality_colour(0.0));
+  EXPECT_EQ(kCoolEnd, quality_colour(1.0));
+  EXPECT_EQ(kNeutral, quality_colour(0.5));
+  EXPECT_EQ(kWarmEnd, quality_colour(-3.0));
+  EXPECT_EQ(kNeutral, quality_colour(std::nan("")));
+  // Lab round trip of the anchors is exact at 8 bits.
+  for (const Rgb c : {kCoolEnd, kNeutral, kWarmEnd}) EXPECT_EQ(c, lab_to_srgb(srgb_to_lab(c)));
+  // Colder = better: blue grows and red falls with quality.
+  for (int k = 0; k < 32; ++k) {
+    const Rgb lo = quality_colour(k / 32.0), hi = quality_colour((k + 1) / 32.0);
+    EXPECT_GT(hi[2] - hi[0], lo[2] - lo[0]) << "step " << k;
+  }
+  EXPECT_GT(quality_colour(0.9)[2], quality_colour(0.9)[0]);
+  EXPECT_GT(quality_colour(0.1)[0], quality_colour(0.1)[2]);
+  // Perceptually even: equal value steps are near-equal CIELAB steps on each half,
+  // and lightness rises to the neutral middle, then falls.
+  for (const auto& [a, b] : {std::pair{0.0, 0.5}, std::pair{0.5, 1.0}}) {
+    double lo = 1e9, hi = 0;
+    for (int k = 0; k < 16; ++k) {
+      const double d = delta_e(quality_colour(a + (b - a) * k / 16), quality_colour(a + (b - a) * (k + 1) / 16));
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+    EXPECT_LT(hi / lo, 1.3) << "half [" << a << ", " << b << "]";
+  }
+  EXPECT_LT(srgb_to_lab(quality_colour(0.25))[0], srgb_to_lab(quality_colour(0.45))[0]);
+  EXPECT_GT(srgb_to_lab(quality_colour(0.55))[0], srgb_to_lab(quality_colour(0.75))[0]);
+}
+
+TEST(ColourMap, GridImageIsNorthUp) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<float> v = {0.0f, 1.0f,   // row 0, south
+                                nan, 0.5f};   // row 1, north
+  const RgbImage img = colourize_grid(v, 2, 2, 0.0, 1.0, {1, 2, 3});
+  EXPECT_EQ(kWarmEnd, img.at(0, 1));
+  EXPECT_EQ(kCoolEnd, img.at(1, 1));
+  EXPECT_EQ((Rgb{1, 2, 3}), img.at(0, 0));
+  EXPECT_EQ(kNeutral, img.at(1, 0));
+  EXPECT_THROW(colourize_grid(v, 3, 2, 0.0, 1.0), MapError);
+  EXPECT_THROW(colourize_grid(v, 2, 2, 1.0, 1.0), MapError);
+}
+
+}  // namespace
+}  // namespace vantage::io
