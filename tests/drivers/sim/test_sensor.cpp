@@ -196,6 +196,24 @@ TEST(SimLaser, SameSeedIsBitIdenticalAtOneAndTwoThreadsAndAcrossWorldBuilds) {
   EXPECT_NE(std::memcmp(one.range_m.data(), next.range_m.data(), one.range_m.size() * sizeof(float)), 0);
 }
 
+TEST(SimLaser, WorldsBuiltAtOneOrTwoThreadsGiveTheSameScan) {
+  // The Embree BVH is built in parallel too; the hits must not depend on it.
+  const Eigen::Isometry3d T = sensor_at(2, -3, 1.2, 1.1);
+  RawScan one, two;
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+    const World w = make_cluttered_world(9);
+    one = sweep(w, T, 5);
+  }
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+    const World w = make_cluttered_world(9);
+    two = sweep(w, T, 5);
+  }
+  EXPECT_EQ(std::memcmp(one.range_m.data(), two.range_m.data(), one.range_m.size() * sizeof(float)), 0);
+  EXPECT_EQ(one.label, two.label);
+}
+
 TEST(SimLaser, FineStepAndFullTurnKeepTheGeometry) {
   const World w = test::box_world();
   LaserParams lp;

@@ -1,0 +1,1 @@
+vantage_bench(NAME sim DEPS vantage::drivers_sim TBB::tbb)
