@@ -167,8 +167,9 @@ World make_structured_world(std::uint64_t seed) {
     const Vector2d c = blocks[b];
     const int k = static_cast<int>(b);
     if (k < parks) {  // parks first (their position varies with the seed through the trees)
+      const Vector2d spots[3] = {{-4, -4}, {4, -3}, {0, 4}};
       for (int t = 0; t < 3; ++t)
-        add_tree(mesh, h, c + Vector2d(draw.uniform(-5, 5), draw.uniform(-5, 5)), draw.uniform(2, 3),
+        add_tree(mesh, h, c + spots[t] + Vector2d(draw.uniform(-1.5, 1.5), draw.uniform(-1.5, 1.5)), draw.uniform(2, 3),
                  draw.uniform(1.8, 2.6), seed, 0x63 + static_cast<std::uint64_t>(t));
       continue;
     }
@@ -195,7 +196,7 @@ World make_cluttered_world(std::uint64_t seed) {
                      draw.uniform(6.0, 10.0)});
   // Steep mounds (slopes well over 20 degrees) away from the start and the track.
   std::vector<Hill> mounds;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 5; ++k) {
     Vector2d c;
     do c = Vector2d(draw.uniform(-30, 30), draw.uniform(-30, 30));
     while (c.norm() < 12.0 || std::abs(c.y()) < 9.0);
