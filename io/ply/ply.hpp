@@ -35,6 +35,9 @@ struct PlyMesh {
   // Typed access; throws PlyError if absent or of another type.
   template <class T>
   const std::vector<T>& column(std::string_view name) const;
+  // A converted copy of any numeric column (e.g. a double x read as float).
+  template <class T>
+  std::vector<T> column_as(std::string_view name) const;
   // Appends a vertex column (replaces one of the same name).
   template <class T>
   void add_column(std::string name, std::vector<T> values);
@@ -94,6 +97,13 @@ const std::vector<T>& PlyMesh::column(std::string_view name) const {
     throw_column_error(*this, name, ply_type_name(PlyColumn{std::vector<T>{}}));
   }
   return std::get<std::vector<T>>(p->values);
+}
+
+template <class T>
+std::vector<T> PlyMesh::column_as(std::string_view name) const {
+  const PlyProperty* p = find(name);
+  if (p == nullptr) throw_column_error(*this, name, "a numeric column");
+  return std::visit([](const auto& v) { return std::vector<T>(v.begin(), v.end()); }, p->values);
 }
 
 template <class T>

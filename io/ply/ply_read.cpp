@@ -211,9 +211,27 @@ class BinaryBody {
                                     " bytes each, the file has " + std::to_string(remaining()) + " left");
     }
     if (faces != nullptr) faces->reserve(faces->size() + static_cast<std::size_t>(e.count));
+    // The common layout (uchar count, 32-bit indices, nothing else) has a fast
+    // path for triangles; anything unusual in a row takes the general path,
+    // which also produces the error message.
+    const PropertyDecl& first = e.properties.front();
+    const bool fast = faces != nullptr && e.properties.size() == 1 && is_index_list(first) &&
+                      first.count_type == Scalar::u8 &&
+                      (first.type == Scalar::u32 || (first.type == Scalar::i32 && vertex_count_ <= INT32_MAX));
     std::vector<std::uint32_t> corners;
     for (std::uint64_t row = 0; row < e.count; ++row) {
       const auto r = static_cast<std::size_t>(row);
+      if (fast && remaining() >= 13 && bytes_[pos_] == 3) {
+        const char* q = bytes_.data() + pos_ + 1;
+        // A negative int32 reads as >= 2^31 here and fails the range test.
+        const auto a = load<std::uint32_t>(q, swap_), b = load<std::uint32_t>(q + 4, swap_),
+                   c = load<std::uint32_t>(q + 8, swap_);
+        if (a < vertex_count_ && b < vertex_count_ && c < vertex_count_) {
+          faces->push_back({a, b, c});
+          pos_ += 13;
+          continue;
+        }
+      }
       for (const PropertyDecl& p : e.properties) {
         if (!p.is_list) {
           need(scalar_size(p.type), e, r, p);

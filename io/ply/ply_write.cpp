@@ -198,6 +198,12 @@ struct StringOut {
 std::string encode_ply(const PlyMesh& mesh, PlyFormat format, const PlyOptions& options) {
   validate(mesh, "PLY mesh", options);
   StringOut out;
+  if (format == PlyFormat::binary_little_endian) {
+    // The exact size: no regrowth of a buffer that can be hundreds of MB.
+    std::size_t stride = 0;
+    for (const PlyProperty& p : mesh.vertex) stride += std::visit([](const auto& v) { return sizeof(v[0]); }, p.values);
+    out.bytes.reserve(header(mesh, format).size() + mesh.vertex_count() * stride + mesh.faces.size() * 13);
+  }
   emit(mesh, format, out);
   return std::move(out.bytes);
 }

@@ -176,6 +176,8 @@ TEST(PlyRead, AcceptsAliasesWidensCharShortAndSkipsExtras) {
   const std::vector<std::array<std::uint32_t, 3>> faces = {{0, 1, 2}, {0, 1, 2}, {0, 2, 1}};
   EXPECT_EQ(faces, m.faces);
   EXPECT_THROW((void)m.column<double>("x"), PlyError);
+  EXPECT_EQ((std::vector<float>{3.0f, 1e-3f, 0.0f}), m.column_as<float>("z"));  // double -> float copy
+  EXPECT_THROW((void)m.column_as<float>("w"), PlyError);
   EXPECT_THROW((void)m.column<float>("nope"), PlyError);
 }
 
