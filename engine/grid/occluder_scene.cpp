@@ -31,16 +31,13 @@ OccluderScene::OccluderScene(const planning::GridGeometry& grid, std::uint32_t t
   rtcCommitScene(top_);
   check(device_, "creating the top scene");
   const std::size_t n = static_cast<std::size_t>(tiles_x_) * tiles_y_;
-  tile_scene_.assign(n, nullptr);
-  instance_.assign(n, nullptr);
+  tile_geometry_.assign(n, nullptr);
   tile_tris_.assign(n, 0);
 }
 
 OccluderScene::~OccluderScene() {
-  for (RTCGeometry g : instance_)
+  for (RTCGeometry g : tile_geometry_)
     if (g) rtcReleaseGeometry(g);
-  for (RTCScene s : tile_scene_)
-    if (s) rtcReleaseScene(s);
   if (top_) rtcReleaseScene(top_);
   if (device_) rtcReleaseDevice(device_);
 }
@@ -56,48 +53,29 @@ void OccluderScene::build_tile(const planning::CellsView& grid, std::uint32_t ti
   tile_tris_[tile] = static_cast<std::uint32_t>(mesh.triangles());
   triangles_ += tile_tris_[tile];
 
-  RTCScene fresh = nullptr;
-  if (mesh.triangles() > 0) {
-    fresh = rtcNewScene(device_);
-    RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                          mesh.xyz.size() / 3));
-    auto* i = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
-                                                             RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-                                                             mesh.triangles()));
-    if (v == nullptr || i == nullptr) {
-      rtcReleaseGeometry(geom);
-      rtcReleaseScene(fresh);
-      check(device_, "allocating tile buffers");
-      throw std::runtime_error("occluder scene: cannot allocate tile buffers");
-    }
-    std::memcpy(v, mesh.xyz.data(), mesh.xyz.size() * sizeof(float));
-    std::memcpy(i, mesh.indices.data(), mesh.indices.size() * sizeof(unsigned));
-    rtcCommitGeometry(geom);
-    rtcAttachGeometry(fresh, geom);
-    rtcReleaseGeometry(geom);
-    rtcCommitScene(fresh);
-    check(device_, "building a tile");
-  }
-  if (instance_[tile] == nullptr && fresh != nullptr) {
-    RTCGeometry inst = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
-    rtcSetGeometryInstancedScene(inst, fresh);
-    const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
-    rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, identity);
-    rtcCommitGeometry(inst);
-    rtcAttachGeometryByID(top_, inst, tile);
-    instance_[tile] = inst;
-  } else if (instance_[tile] != nullptr && fresh != nullptr) {
-    rtcSetGeometryInstancedScene(instance_[tile], fresh);
-    rtcCommitGeometry(instance_[tile]);
-  } else if (instance_[tile] != nullptr && fresh == nullptr) {
+  // Replace the tile's geometry (same id); the scene's commit refits the rest.
+  if (tile_geometry_[tile] != nullptr) {
     rtcDetachGeometry(top_, tile);
-    rtcReleaseGeometry(instance_[tile]);
-    instance_[tile] = nullptr;
+    rtcReleaseGeometry(tile_geometry_[tile]);
+    tile_geometry_[tile] = nullptr;
   }
-  if (tile_scene_[tile]) rtcReleaseScene(tile_scene_[tile]);
-  tile_scene_[tile] = fresh;
+  if (mesh.triangles() == 0) return;
+  RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                        3 * sizeof(float), mesh.xyz.size() / 3));
+  auto* i = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                           3 * sizeof(unsigned), mesh.triangles()));
+  if (v == nullptr || i == nullptr) {
+    rtcReleaseGeometry(geom);
+    check(device_, "allocating tile buffers");
+    throw std::runtime_error("occluder scene: cannot allocate tile buffers");
+  }
+  std::memcpy(v, mesh.xyz.data(), mesh.xyz.size() * sizeof(float));
+  std::memcpy(i, mesh.indices.data(), mesh.indices.size() * sizeof(unsigned));
+  rtcCommitGeometry(geom);
+  rtcAttachGeometryByID(top_, geom, tile);
+  tile_geometry_[tile] = geom;
+  check(device_, "building a tile");
 }
 
 void OccluderScene::update(const planning::CellsView& grid, std::span<const std::uint32_t> cells) {

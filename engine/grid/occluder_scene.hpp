@@ -1,6 +1,7 @@
 // The Embree scene of 3.3.3's height map: explored cells as solid columns
-// h_min..h_max, cut into tiles of cells. Each tile is its own Embree scene,
-// instanced into one top scene, so new scans rebuild only the tiles they touch.
+// h_min..h_max, cut into tiles of cells. Each tile is one Embree geometry of
+// the scene, so a new scan re-meshes only the tiles it touches; the commit
+// then rebuilds the scene's BVH (a fast low-quality build).
 #pragma once
 
 #include <embree3/rtcore.h>
@@ -35,8 +36,7 @@ class OccluderScene {
   std::uint32_t tile_cells_, tiles_x_, tiles_y_;
   RTCDevice device_ = nullptr;
   RTCScene top_ = nullptr;
-  std::vector<RTCScene> tile_scene_;      // null when the tile has no explored cell
-  std::vector<RTCGeometry> instance_;     // null until the tile first has geometry
+  std::vector<RTCGeometry> tile_geometry_;     // per tile; null when it has no explored cell
   std::vector<std::uint32_t> tile_tris_;
   std::size_t triangles_ = 0;
   std::size_t tiles_built_ = 0;

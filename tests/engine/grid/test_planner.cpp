@@ -1,0 +1,162 @@
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "engine/grid/planner.hpp"
+#include "synthetic.hpp"
+
+namespace vantage {
+namespace {
+
+// One site, three features: explored ground on [-15, 15]^2 inside a grid
+// reaching x = 30 (unknown space to the east), a poor-quality strip to the
+// west (AP 0.05, the rest 0.9) and interest zones to the north (overhangs at
+// 3 m facing down). The robot stands at the origin.
+struct Site {
+  InformationGrid grid{grid_covering(-15, -15, 30, 15)};
+  Eigen::Isometry3d robot = test::pose(0, 0, 1.0);
+  Site() {
+    test::SyntheticScan s;
+    s.ground(-15, -9, -15, 15, 0.0, 0.05f);
+    s.ground(-9, 15, -15, 15, 0.0, 0.9f);
+    s.zone_patch(-4, 4, 9, 15, 3.0, {0, 0, -1});
+    grid.project(s.make(1, test::pose(0, 0, 1.0)));
+  }
+};
+
+NbvPlannerConfig weights(double a, double q, double o, double c = 0.09) {
+  NbvPlannerConfig cfg;
+  cfg.w_A = a, cfg.w_Q = q, cfg.w_O = o, cfg.w_C = c;
+  cfg.candidate_radius_m = 14.0;
+  return cfg;
+}
+
+const planning::Candidate& winner(const Plan& p) { return p.candidates.at(static_cast<std::size_t>(p.winner)); }
+
+// Changing only the weights changes the winner, towards the feature each one favours.
+TEST(Planner, WeightsPickTheObviousWinner) {
+  Site site;
+  const Plan gain = plan(site.grid, site.robot, weights(1.0, 0.05, 0.05), 7);
+  const Plan quality = plan(site.grid, site.robot, weights(0.05, 1.0, 0.05), 7);
+  const Plan zones = plan(site.grid, site.robot, weights(0.05, 0.05, 1.0), 7);
+  ASSERT_TRUE(gain.found && quality.found && zones.found);
+  EXPECT_EQ(gain.candidates.size(), quality.candidates.size());  // same seed, same candidates
+  EXPECT_GT(winner(gain).x, 8.0) << "big unexplored area to the east";
+  EXPECT_LT(winner(quality).x, -6.0) << "poor-quality strip to the west";
+  EXPECT_GT(winner(zones).y, 6.0) << "interest zones to the north";
+  EXPECT_NE(gain.winner, quality.winner);
+  EXPECT_NE(quality.winner, zones.winner);
+  // The winner has the best normalised term its weight favours, or close to it.
+  EXPECT_GT(gain.A[static_cast<std::size_t>(gain.winner)], 0.8);
+  EXPECT_GT(quality.Q[static_cast<std::size_t>(quality.winner)], 0.8);
+  EXPECT_GT(zones.O[static_cast<std::size_t>(zones.winner)], 0.8);
+}
+
+TEST(Planner, EveryTermFiniteNonNegativeAndTheWinnerReachable) {
+  Site site;
+  for (const auto form : {planning::UtilityForm::geometric, planning::UtilityForm::additive}) {
+    NbvPlannerConfig cfg = weights(0.43, 0.35, 0.22);  // Table II, Exp. I
+    cfg.utility = form;
+    const Plan p = plan(site.grid, site.robot, cfg, 3);
+    ASSERT_TRUE(p.found);
+    ASSERT_EQ(p.candidates.size(), 300u);
+    for (std::size_t i = 0; i < p.candidates.size(); ++i) {
+      for (const double v : {p.A[i], p.Q[i], p.O[i], p.u[i], p.raw[i].A, p.raw[i].Q, p.raw[i].O}) {
+        EXPECT_TRUE(std::isfinite(v));
+        EXPECT_GE(v, 0.0);
+      }
+      EXPECT_LE(p.A[i], 1.0);
+      EXPECT_GE(p.C[i], 0.0);
+      if (p.reachable[i]) {
+        EXPECT_TRUE(std::isfinite(p.C[i]));
+        EXPECT_GE(p.A[i], cfg.term_floor);
+      }
+    }
+    const std::size_t w = static_cast<std::size_t>(p.winner);
+    EXPECT_TRUE(p.reachable[w]);
+    EXPECT_TRUE(std::isfinite(p.C[w]));
+    for (std::size_t i = 0; i < p.u.size(); ++i) EXPECT_LE(p.u[i], p.u[w]);
+    // The path: from the robot's cell to the winner, one 8-neighbour step at a time, all drivable.
+    const planning::CellsView v = site.grid.view();
+    ASSERT_GE(p.path.size(), 2u);
+    EXPECT_EQ(v.geometry.cell_at(p.path.front().x(), p.path.front().y()), v.geometry.cell_at(0, 0));
+    EXPECT_NEAR(p.path.back().x(), p.candidates[w].x, 1e-9);
+    double length = 0;
+    for (std::size_t k = 1; k < p.path.size(); ++k) {
+      const double step = std::hypot(p.path[k].x() - p.path[k - 1].x(), p.path[k].y() - p.path[k - 1].y());
+      length += step;
+      EXPECT_GT(v.nav[v.geometry.cell_at(p.path[k].x(), p.path[k].y())], 0.6f);
+    }
+    EXPECT_LE(length, p.C[w] + 0.5);  // a flat path costs about its length, never less
+    EXPECT_NEAR(p.T_world_target.translation().x(), p.candidates[w].x, 1e-9);
+    EXPECT_NEAR(p.T_world_target.translation().z(), 1.0, 1e-6);  // sensor height over flat ground
+    EXPECT_GT(p.rays_cast, 0u);
+  }
+}
+
+TEST(Planner, SameSeedSameWinnerAtOneAndTwoThreads) {
+  Site site;
+  const NbvPlannerConfig cfg = weights(0.65, 0.25, 0.10);
+  Plan one, two, other;
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+    one = plan(site.grid, site.robot, cfg, 11);
+  }
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+    two = plan(site.grid, site.robot, cfg, 11);
+    other = plan(site.grid, site.robot, cfg, 12);
+  }
+  EXPECT_EQ(one.winner, two.winner);
+  ASSERT_EQ(one.u.size(), two.u.size());
+  EXPECT_EQ(std::memcmp(one.u.data(), two.u.data(), one.u.size() * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(one.C.data(), two.C.data(), one.C.size() * sizeof(double)), 0);
+  EXPECT_EQ(one.rays_cast, two.rays_cast);
+  EXPECT_NE(one.candidates[0].x, other.candidates[0].x);  // another seed, other candidates
+}
+
+TEST(Planner, BaselinesUseTheSameInterface) {
+  Site site;
+  NbvPlannerConfig cfg = weights(0.65, 0.25, 0.10);
+  cfg.kind = PlannerKind::greedy;
+  const Plan greedy = plan(site.grid, site.robot, cfg, 5);
+  ASSERT_TRUE(greedy.found);
+  for (std::size_t i = 0; i < greedy.raw.size(); ++i) {
+    if (!greedy.reachable[i]) continue;
+    EXPECT_LE(greedy.raw[i].A, greedy.raw[static_cast<std::size_t>(greedy.winner)].A);
+  }
+  cfg.kind = PlannerKind::frontier;
+  const Plan frontier = plan(site.grid, site.robot, cfg, 5);
+  ASSERT_TRUE(frontier.found);
+  // The nearest frontier is the east edge of the explored square, about 15 m away.
+  EXPECT_NEAR(winner(frontier).x, 14.75, 0.01);
+  EXPECT_NEAR(winner(frontier).y, 0.0, 1.0);
+  EXPECT_EQ(frontier.winner, static_cast<int>(frontier.candidates.size()) - 1);
+}
+
+TEST(Planner, StopCriteria) {
+  Site site;
+  const NbvPlannerConfig cfg = weights(0.65, 0.25, 0.10);
+  const Plan p = plan(site.grid, site.robot, cfg, 1);
+  const ExplorationArea explored = ExplorationArea::rectangle(-15, -15, 15, 15);
+  const ExplorationArea all = ExplorationArea::rectangle(-15, -15, 30, 15);
+  EXPECT_DOUBLE_EQ(coverage(site.grid.view(), explored), 1.0);
+  EXPECT_NEAR(coverage(site.grid.view(), all), 30.0 / 45.0, 1e-9);
+  EXPECT_EQ(stop_reason(p, coverage(site.grid.view(), explored), cfg), StopReason::covered);
+  EXPECT_EQ(stop_reason(p, coverage(site.grid.view(), all), cfg), StopReason::keep_going);
+  EXPECT_GT(p.winner_absolute_utility, cfg.stop_min_utility);
+  NbvPlannerConfig strict = cfg;
+  strict.stop_min_utility = 2.0;  // nothing is ever that good
+  EXPECT_EQ(stop_reason(p, 0.5, strict), StopReason::low_utility);
+  // A robot boxed in by unknown space has no target.
+  InformationGrid empty(grid_covering(-15, -15, 30, 15));
+  const Plan none = plan(empty, site.robot, cfg, 1);
+  EXPECT_FALSE(none.found);
+  EXPECT_EQ(stop_reason(none, 0.0, cfg), StopReason::no_target);
+}
+
+}  // namespace
+}  // namespace vantage
