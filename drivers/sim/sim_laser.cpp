@@ -85,6 +85,7 @@ RawScan simulate_sweep(const World& world, const Eigen::Isometry3d& T_world_sens
   const RTCScene scene = world.scene();
   const auto& face_label = world.mesh().labels;
   const std::uint64_t stream = range_noise_stream ^ sequence;
+  const std::uint64_t pairs_per_row = (cols + 1) / 2;
 
   par::for_blocks(rows, 4, [&](std::size_t r_begin, std::size_t r_end) {
     FlushDenormals ftz;
@@ -118,11 +119,26 @@ RawScan simulate_sweep(const World& world, const Eigen::Isometry3d& T_world_sens
           rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
         }
         rtcIntersect16(valid, scene, &ctx, &rh);
+        // Range noise: one Box-Muller draw gives the two beams (c, c + 1) of a
+        // pair their independent normals (cos and sin branch), keyed by
+        // (seed, sequence, pair index) so no draw depends on the thread.
+        double normal[16];
+        for (int k = 0; k < 16; k += 2) {
+          const bool used = rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID ||
+                            (c0 + static_cast<std::uint32_t>(k) + 1 < cols &&
+                             rh.hit.geomID[k + 1] != RTC_INVALID_GEOMETRY_ID);
+          if (!used || c0 + static_cast<std::uint32_t>(k) >= cols) continue;
+          const std::uint64_t pair = r * pairs_per_row + (c0 + static_cast<std::uint32_t>(k)) / 2;
+          const double radius = std::sqrt(-2.0 * std::log(rng::uniform(seed, stream, 2 * pair)));
+          const double angle = 2.0 * std::numbers::pi * rng::uniform(seed, stream, 2 * pair + 1);
+          normal[k] = radius * std::cos(angle);
+          normal[k + 1] = radius * std::sin(angle);
+        }
         for (int k = 0; k < 16 && c0 + static_cast<std::uint32_t>(k) < cols; ++k) {
           if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
           const std::size_t i = r * cols + c0 + static_cast<std::uint32_t>(k);
           // Range = true distance + N(0, sigma), quantized to the device's unit.
-          const double noisy = rh.ray.tfar[k] + laser.range_sigma_m * rng::normal(seed, stream, i);
+          const double noisy = rh.ray.tfar[k] + laser.range_sigma_m * normal[k];
           const double q = std::round(noisy / laser.range_quantum_m) * laser.range_quantum_m;
           if (!(q > 0.0) || q > laser.max_range_m) continue;  // LMS: no return -> 0
           scan.range_m[i] = static_cast<float>(q);

@@ -36,8 +36,8 @@ FanGeometry fan_geometry(const LaserParams& laser);
 // rows angles psi_r = r * step in [0, 180) or [0, 360) degrees.
 std::vector<double> sweep_angles(const TurretParams& turret);
 
-// One sweep from the sensor pose T_world_sensor. Range noise for ray i is
-// N(0, sigma) keyed by (seed, sequence, i), independent of thread count.
+// One sweep from the sensor pose T_world_sensor. Range noise is N(0, sigma),
+// keyed by (seed, sequence, beam pair of the profile): independent of thread count.
 // Ray batches of 16 go to Embree (rtcIntersect16, coherent), profiles in
 // parallel through kernels/core/parallel.hpp.
 RawScan simulate_sweep(const World& world, const Eigen::Isometry3d& T_world_sensor,
