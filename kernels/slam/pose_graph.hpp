@@ -1,0 +1,70 @@
+// 6-DoF pose graph (paper §3.1.1, "back-propagate the error to previous
+// registered scans", after Nüchter et al. 2007): nodes are scan poses
+// T_world_node, edges relative measurements T_from_to with a 6x6 information.
+// Relaxed by Levenberg-Marquardt; the sparse normal equations are factored by
+// CHOLMOD's supernodal Cholesky, symbolic analysis done once.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "kernels/slam/se3.hpp"
+
+namespace vantage::slam {
+
+struct PoseEdge {
+  std::uint32_t from = 0, to = 0;
+  Eigen::Isometry3d T_from_to = Eigen::Isometry3d::Identity();  // measured
+  Matrix6d information = Matrix6d::Identity();  // order [x y z rx ry rz], see edge_residual
+};
+
+struct PoseGraph {
+  std::vector<Eigen::Isometry3d> T_world_node;
+  std::vector<std::uint8_t> fixed;  // 1 = held constant (the gauge); empty = node 0 fixed
+  std::vector<PoseEdge> edges;
+};
+
+// Residual of one edge, whitened by nothing (chi2 term = r^T information r):
+//   r_t = R_from^T (p_to - p_from) - t_meas            (position of `to` seen from `from`)
+//   r_w = Log(R_est R_meas^T),  R_est = R_from^T R_to   (rotation error)
+// This is the error of Ceres' pose_graph_3d example (2 vec(dq) there, the exact
+// log here; equal to second order), so chi2 values compare directly.
+// Jacobians are for the node increments p <- p + dp, R <- R Exp(dw), order [dp, dw].
+struct EdgeLinearisation {
+  Vector6d r;
+  Matrix6d J_from, J_to;
+};
+EdgeLinearisation edge_residual(const Eigen::Isometry3d& T_world_from,
+                                const Eigen::Isometry3d& T_world_to, const PoseEdge& e);
+
+// The node increment the Jacobians are taken for.
+Eigen::Isometry3d apply_increment(const Eigen::Isometry3d& T, const Vector6d& d);
+
+double chi2(const PoseGraph& g);  // sum over edges of r^T information r
+
+struct PoseGraphParams {
+  int max_iterations = 100;
+  double initial_lambda = 1e-8;       // relative to diag(H) (Marquardt scaling): near Gauss-Newton
+  double function_tolerance = 1e-6;   // stop: |d chi2| / chi2 below this
+  double gradient_tolerance = 1e-10;  // stop: max |g| below this
+  double parameter_tolerance = 1e-8;  // stop: |dx| <= tol (|x| + tol)
+  std::size_t grain = 256;            // edges per parallel block
+};
+
+struct PoseGraphResult {
+  double chi2_initial = 0.0;
+  double chi2_final = 0.0;
+  int iterations = 0;          // accepted and rejected LM steps
+  int accepted = 0;
+  bool converged = false;
+  std::string termination;     // which tolerance stopped it, or the failure
+  std::vector<double> chi2_history;  // after each accepted step (first entry: the start)
+};
+
+// Optimises g.T_world_node in place.
+PoseGraphResult optimise(PoseGraph& g, const PoseGraphParams& p = {});
+
+}  // namespace vantage::slam

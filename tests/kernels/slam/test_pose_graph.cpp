@@ -1,0 +1,130 @@
+// Pose graph: analytic Jacobians against central differences (GTSAM style),
+// a synthetic loop, the real parking-garage graph against Ceres' minimum.
+#include <gtest/gtest.h>
+
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cstring>
+
+#include "io/g2o/g2o.hpp"
+#include "kernels/core/random.hpp"
+#include "kernels/slam/pose_graph.hpp"
+#include "tests/support/data.hpp"
+
+namespace vantage::slam {
+namespace {
+
+Eigen::Isometry3d random_pose(std::uint64_t seed, std::uint64_t stream, double t_scale, double r_scale) {
+  Vector6d d;
+  for (int k = 0; k < 6; ++k) d(k) = rng::normal(seed, stream, static_cast<std::uint64_t>(k)) * (k < 3 ? t_scale : r_scale);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = so3_exp(d.tail<3>());
+  T.translation() = d.head<3>();
+  return T;
+}
+
+TEST(PoseGraphJacobian, MatchesCentralDifferences) {
+  for (std::uint64_t trial = 0; trial < 50; ++trial) {
+    const Eigen::Isometry3d Ta = random_pose(7, 3 * trial, 5.0, 1.0);
+    const Eigen::Isometry3d Tb = random_pose(7, 3 * trial + 1, 5.0, 1.0);
+    PoseEdge e;
+    // A measurement near, but not at, the estimate: a non-zero rotation residual.
+    e.T_from_to = Ta.inverse() * Tb * random_pose(7, 3 * trial + 2, 0.2, 0.3);
+    const auto lin = edge_residual(Ta, Tb, e);
+    const double h = 1e-6;
+    for (int k = 0; k < 6; ++k) {
+      Vector6d d = Vector6d::Zero();
+      d(k) = h;
+      const Vector6d num_a = (edge_residual(apply_increment(Ta, d), Tb, e).r -
+                              edge_residual(apply_increment(Ta, -d), Tb, e).r) / (2 * h);
+      const Vector6d num_b = (edge_residual(Ta, apply_increment(Tb, d), e).r -
+                              edge_residual(Ta, apply_increment(Tb, -d), e).r) / (2 * h);
+      EXPECT_LT((num_a - lin.J_from.col(k)).norm(), 1e-6) << "trial " << trial << " from column " << k;
+      EXPECT_LT((num_b - lin.J_to.col(k)).norm(), 1e-6) << "trial " << trial << " to column " << k;
+    }
+  }
+}
+
+TEST(PoseGraphJacobian, ResidualVanishesAtTheMeasurement) {
+  const Eigen::Isometry3d Ta = random_pose(9, 0, 3.0, 0.5), Tb = random_pose(9, 1, 3.0, 0.5);
+  PoseEdge e;
+  e.T_from_to = Ta.inverse() * Tb;
+  EXPECT_LT(edge_residual(Ta, Tb, e).r.norm(), 1e-12);
+  e.T_from_to.translation().x() += 0.1;
+  EXPECT_NEAR(edge_residual(Ta, Tb, e).r.norm(), 0.1, 1e-12);
+}
+
+// A square loop of 40 poses with odometry noise and one loop closure: the
+// optimiser reaches the exactly consistent solution of a noise-free graph.
+TEST(PoseGraphOptimise, RecoversANoiseFreeLoopFromDriftedStart) {
+  PoseGraph g;
+  std::vector<Eigen::Isometry3d> truth;
+  for (int i = 0; i < 40; ++i) {
+    const double a = 2.0 * 3.14159265358979 * i / 40.0;
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = so3_exp(Eigen::Vector3d(0.05 * std::sin(a), 0.0, a));
+    T.translation() = Eigen::Vector3d(10 * std::cos(a), 10 * std::sin(a), 0.5 * std::sin(2 * a));
+    truth.push_back(T);
+  }
+  for (std::uint32_t i = 0; i < 40; ++i) {
+    const std::uint32_t j = (i + 1) % 40;
+    g.edges.push_back(PoseEdge{i, j, truth[i].inverse() * truth[j], Matrix6d::Identity() * 10.0});
+  }
+  g.edges.push_back(PoseEdge{5, 25, truth[5].inverse() * truth[25], Matrix6d::Identity()});
+  g.T_world_node.push_back(truth[0]);
+  for (std::uint32_t i = 1; i < 40; ++i)  // drifting dead reckoning
+    g.T_world_node.push_back(g.T_world_node.back() * g.edges[i - 1].T_from_to * random_pose(3, i, 0.05, 0.02));
+  const double before = chi2(g);
+  const PoseGraphResult r = optimise(g);
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_GT(before, 1.0);
+  EXPECT_LT(r.chi2_final, 1e-12);
+  double worst = 0.0;
+  for (int i = 0; i < 40; ++i)
+    worst = std::max(worst, (g.T_world_node[static_cast<std::size_t>(i)].translation() - truth[static_cast<std::size_t>(i)].translation()).norm());
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST(PoseGraphOptimise, RejectsEdgesToMissingNodes) {
+  PoseGraph g;
+  g.T_world_node.assign(2, Eigen::Isometry3d::Identity());
+  g.edges.push_back(PoseEdge{0, 2, Eigen::Isometry3d::Identity(), Matrix6d::Identity()});
+  EXPECT_THROW(optimise(g), std::invalid_argument);
+}
+
+struct GarageRun {
+  PoseGraphResult result;
+  std::vector<Eigen::Isometry3d> poses;
+};
+
+GarageRun run_garage(const std::filesystem::path& file, int threads) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  io::G2oGraph g = io::read_g2o(file);
+  GarageRun run;
+  run.result = optimise(g.graph);
+  run.poses = g.graph.T_world_node;
+  return run;
+}
+
+TEST(PoseGraphOptimise, ParkingGarageReachesCeresMinimumDeterministically) {
+  VANTAGE_REQUIRE_DATA(file, "posegraph/parking_garage/parking-garage.g2o");
+  const auto t0 = std::chrono::steady_clock::now();
+  const GarageRun a = run_garage(file, 2);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "parking garage: chi2/2 " << a.result.chi2_initial / 2 << " -> " << a.result.chi2_final / 2 << " in "
+            << a.result.iterations << " iterations (" << a.result.accepted << " accepted, " << a.result.termination
+            << "), " << ms << " ms with reading\n";
+  // Ceres 2.1 from the same start: 1/2 chi2 8362.7 -> 0.6342.
+  EXPECT_NEAR(a.result.chi2_initial / 2, 8362.7, 0.1);
+  EXPECT_TRUE(a.result.converged) << a.result.termination;
+  EXPECT_NEAR(a.result.chi2_final / 2, 0.6342, 0.6342e-3);
+  const GarageRun b = run_garage(file, 1);
+  EXPECT_EQ(a.result.iterations, b.result.iterations);
+  EXPECT_EQ(a.result.chi2_final, b.result.chi2_final);
+  ASSERT_EQ(a.poses.size(), b.poses.size());
+  EXPECT_EQ(0, std::memcmp(a.poses.data(), b.poses.data(), a.poses.size() * sizeof(Eigen::Isometry3d)));
+}
+
+}  // namespace
+}  // namespace vantage::slam
