@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "kernels/core/random.hpp"
 
@@ -32,6 +33,28 @@ double tilt_rad(const Eigen::Isometry3d& T) {
 
 SimBase::SimBase(const World& world, BaseParams params, std::uint64_t seed)
     : world_(&world), params_(params), seed_(seed) {
+  const auto positive = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string("base: ") + name + " must be > 0, got " + std::to_string(v));
+  };
+  const auto non_negative = [](double v, const char* name) {
+    if (!(v >= 0.0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string("base: ") + name + " must be >= 0, got " + std::to_string(v));
+  };
+  positive(params.sensor_height_m, "sensor_height_m");
+  positive(params.wheelbase_m, "wheelbase_m");
+  positive(params.track_m, "track_m");
+  positive(params.drive_step_m, "drive_step_m");
+  positive(params.max_slope_deg, "max_slope_deg");
+  non_negative(params.max_step_m, "max_step_m");
+  non_negative(params.dgps_sigma_xy_m, "dgps_sigma_xy_m");
+  non_negative(params.dgps_sigma_z_m, "dgps_sigma_z_m");
+  non_negative(params.heading_sigma_deg, "heading_sigma_deg");
+  non_negative(params.roll_pitch_sigma_deg, "roll_pitch_sigma_deg");
+  non_negative(params.drift_xy_per_sqrt_m, "drift_xy_per_sqrt_m");
+  non_negative(params.drift_yaw_deg_per_sqrt_m, "drift_yaw_deg_per_sqrt_m");
+  if (params.max_slope_deg >= 90.0)
+    throw std::invalid_argument("base: max_slope_deg must be < 90, got " + std::to_string(params.max_slope_deg));
   const Eigen::Isometry3d& S = world.T_world_start();
   const double yaw = std::atan2(S.linear()(1, 0), S.linear()(0, 0));
   auto pose = rest_on_ground(S.translation().x(), S.translation().y(), yaw, S.translation().z() + 1.0);

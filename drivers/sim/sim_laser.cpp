@@ -43,6 +43,15 @@ struct FlushDenormals {
 }  // namespace
 
 FanGeometry fan_geometry(const LaserParams& laser) {
+  if (!(laser.fan_deg > 0.0 && laser.fan_deg <= 360.0))
+    throw std::invalid_argument("laser: fan_deg must be in (0, 360], got " + std::to_string(laser.fan_deg));
+  if (!(laser.min_range_m >= 0.0 && laser.max_range_m > laser.min_range_m))
+    throw std::invalid_argument("laser: need 0 <= min_range_m < max_range_m, got " +
+                                std::to_string(laser.min_range_m) + " and " + std::to_string(laser.max_range_m));
+  if (!(laser.range_sigma_m >= 0.0) || !(laser.range_quantum_m > 0.0))
+    throw std::invalid_argument("laser: need range_sigma_m >= 0 and range_quantum_m > 0, got " +
+                                std::to_string(laser.range_sigma_m) + " and " +
+                                std::to_string(laser.range_quantum_m));
   FanGeometry fan;
   fan.cols = steps(laser.fan_deg, laser.beam_step_deg, "beam") + 1;
   fan.first_beam_rad = -0.5 * laser.fan_deg * deg;

@@ -9,6 +9,7 @@
 #include "analytic_worlds.hpp"
 #include "drivers/sim/builtin_worlds.hpp"
 #include "drivers/sim/sim_base.hpp"
+#include "drivers/sim/sim_robot.hpp"
 
 namespace vantage::sim {
 namespace {
@@ -150,6 +151,42 @@ TEST(SimBase, OdometryDriftGrowsWithTheSquareRootOfDistance) {
     EXPECT_NEAR(base.pose_prior().sigma_xy_m, 0.02 * std::sqrt(d), 1e-12);
   }
   EXPECT_NEAR(std::sqrt(sxx / n), 0.02 * std::sqrt(d), 0.02 * std::sqrt(d) * 0.1);
+}
+
+TEST(SimBase, RejectsParametersThatCannotWork) {
+  const World w = test::plane_world();
+  BaseParams p;
+  p.drive_step_m = 0.0;  // would never advance
+  EXPECT_THROW(SimBase(w, p, 1), std::invalid_argument);
+  p = {};
+  p.dgps_sigma_xy_m = -0.1;
+  EXPECT_THROW(SimBase(w, p, 1), std::invalid_argument);
+  p = {};
+  p.max_slope_deg = 95;
+  EXPECT_THROW(SimBase(w, p, 1), std::invalid_argument);
+  LaserParams l;
+  l.range_quantum_m = 0.0;
+  EXPECT_THROW(fan_geometry(l), std::invalid_argument);
+  l = {};
+  l.max_range_m = 0.2;
+  EXPECT_THROW(fan_geometry(l), std::invalid_argument);
+}
+
+TEST(SimRobot, EachSweepIsCastFromTheBasesTrueSensorPose) {
+  const World w = test::box_world();
+  SimRobot robot(w, {}, 3);
+  Laser& laser = robot.laser;
+  Base& base = robot.base;
+  const RawScan at_start = laser.acquire_sweep(robot.turret, 0);
+  const std::size_t ahead = (90 + 135) * 2;  // psi 0, beta 90: straight along +x
+  EXPECT_NEAR(at_start.range_m[ahead], 4.0, 0.06);  // box front face at x = 4
+  const std::vector<Eigen::Vector2d> closer = {{2, 0}};
+  ASSERT_TRUE(base.follow(closer).reached);
+  const RawScan moved = laser.acquire_sweep(robot.turret, 1);
+  EXPECT_NEAR(moved.range_m[ahead], 2.0, 0.06);
+  EXPECT_EQ(moved.sequence, 1u);
+  EXPECT_NEAR(robot.turret.angle_rad(), 179.5 * deg, 1e-12);
+  EXPECT_GT(std::abs(base.pose_prior().T_world_sensor.translation().x() - 2.0), 0.0);
 }
 
 }  // namespace
