@@ -104,14 +104,15 @@ RawScan simulate_sweep(const World& world, const Eigen::Isometry3d& T_world_sens
     alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[16];
     for (std::size_t r = r_begin; r < r_end; ++r) {
-      const double cp = std::cos(turret_rad[r]), sp = std::sin(turret_rad[r]);
+      // d = R (cos psi sin beta, sin psi sin beta, cos beta) = sin beta * a + cos beta * R_z,
+      // with a = cos psi R_x + sin psi R_y fixed for the profile.
+      const Eigen::Vector3d a = std::cos(turret_rad[r]) * R.col(0) + std::sin(turret_rad[r]) * R.col(1);
       for (std::uint32_t c0 = 0; c0 < cols; c0 += 16) {
         for (int k = 0; k < 16; ++k) {
           const std::uint32_t c = c0 + static_cast<std::uint32_t>(k);
           valid[k] = c < cols ? -1 : 0;
           const std::uint32_t cc = c < cols ? c : cols - 1;
-          // d = (cos psi sin beta, sin psi sin beta, cos beta), sensor frame -> world.
-          const Eigen::Vector3d d = R * Eigen::Vector3d(cp * sin_beta[cc], sp * sin_beta[cc], cos_beta[cc]);
+          const Eigen::Vector3d d = sin_beta[cc] * a + cos_beta[cc] * R.col(2);
           rh.ray.org_x[k] = origin.x();
           rh.ray.org_y[k] = origin.y();
           rh.ray.org_z[k] = origin.z();
