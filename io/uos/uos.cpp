@@ -142,9 +142,12 @@ std::filesystem::path uos_scan_path(const std::filesystem::path& dir, unsigned i
 }
 
 PointBuffer read_uos_points(const std::filesystem::path& path, const UosOptions& options) {
-  if (options.cols == 0) throw UosError(path.string() + ": options.cols must be > 0");
-  const std::string text = slurp(path);
-  Lines lines(text, path.string());
+  return parse_uos_points(slurp(path), path.string(), options);
+}
+
+PointBuffer parse_uos_points(std::string_view text, const std::string& name, const UosOptions& options) {
+  if (options.cols == 0) throw UosError(name + ": options.cols must be > 0");
+  Lines lines(text, name);
   // A point needs at least 6 bytes ("0 0 0\n"): bounds the reservation.
   std::vector<float> xyz;
   xyz.reserve(text.size() / 6 * 3);
@@ -158,20 +161,21 @@ PointBuffer read_uos_points(const std::filesystem::path& path, const UosOptions&
     lines.expect_words(3, "x y z in cm");
     const Eigen::Vector3d p = uos::point_to_ours(
         {lines.number(0, "x"), lines.number(1, "y"), lines.number(2, "z")});
+    if (p.cwiseAbs().maxCoeff() > 1e5) lines.fail("coordinate beyond 100 km: not a laser scan point");
     for (int k = 0; k < 3; ++k) xyz.push_back(static_cast<float>(p[k]));
   }
   const std::size_t n = xyz.size() / 3;
-  if (n == 0) throw UosError(path.string() + ": no points");
+  if (n == 0) throw UosError(name + ": no points");
   std::uint32_t rows = options.rows;
   if (rows == 0) {
     if (n % options.cols != 0) {
-      throw UosError(path.string() + ": " + std::to_string(n) + " points are not a whole number of " +
+      throw UosError(name + ": " + std::to_string(n) + " points are not a whole number of " +
                      std::to_string(options.cols) + "-beam profiles");
     }
     rows = static_cast<std::uint32_t>(n / options.cols);
   }
   if (static_cast<std::size_t>(rows) * options.cols != n) {
-    throw UosError(path.string() + ": " + std::to_string(n) + " points, expected " + std::to_string(rows) +
+    throw UosError(name + ": " + std::to_string(n) + " points, expected " + std::to_string(rows) +
                    " profiles x " + std::to_string(options.cols) + " beams = " +
                    std::to_string(static_cast<std::size_t>(rows) * options.cols));
   }

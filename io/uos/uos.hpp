@@ -14,6 +14,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -61,6 +62,8 @@ std::filesystem::path uos_scan_path(const std::filesystem::path& dir, unsigned i
 
 // The parts on their own.
 PointBuffer read_uos_points(const std::filesystem::path& path, const UosOptions& options = {});
+// The same from text in memory; `name` stands for the file in messages.
+PointBuffer parse_uos_points(std::string_view text, const std::string& name, const UosOptions& options = {});
 Eigen::Isometry3d read_uos_pose(const std::filesystem::path& path);
 std::vector<UosFrame> read_uos_frames(const std::filesystem::path& path);
 

@@ -294,5 +294,38 @@ TEST(ColourMap, GridImageIsNorthUp) {
   EXPECT_THROW(colourize_grid(v, 2, 2, 1.0, 1.0), MapError);
 }
 
+// Truncations and byte flips of valid PGM and PNG files parse or throw MapError.
+TEST(MapsFuzz, PgmAndPngHeadersNeverCrash) {
+  const std::string inputs[] = {encode_pgm(random_gray(9, 5, 2), "c"), encode_png(random_gray(9, 5, 2))};
+  int parsed = 0, rejected = 0;
+  for (std::uint64_t which = 0; which < 2; ++which) {
+    for (std::uint64_t trial = 0; trial < 2000; ++trial) {
+      std::string bytes = inputs[which];
+      const auto pick = [&](std::uint64_t k, std::size_t n) {
+        return static_cast<std::size_t>(rng::key(91, which * 100000 + trial, k) % n);
+      };
+      // Flips concentrate on the header, where the parsing is.
+      for (std::size_t f = 0, flips = pick(0, 4); f < flips; ++f) {
+        bytes[pick(1 + 2 * f, std::min<std::size_t>(bytes.size(), 40))] = static_cast<char>(pick(2 + 2 * f, 256));
+      }
+      if (pick(20, 2) == 0) bytes.resize(pick(21, bytes.size() + 1));
+      try {
+        if (which == 0) {
+          (void)parse_pgm(bytes, "fuzz.pgm");
+        } else {
+          (void)parse_png_info(bytes, "fuzz.png");
+        }
+        ++parsed;
+      } catch (const MapError&) {
+        ++rejected;
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << "input " << which << " trial " << trial << ": not a MapError: " << e.what();
+      }
+    }
+  }
+  EXPECT_GT(parsed, 100);
+  EXPECT_GT(rejected, 100);
+}
+
 }  // namespace
 }  // namespace vantage::io

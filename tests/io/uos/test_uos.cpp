@@ -345,5 +345,31 @@ TEST(UosErrors, MalformedFilesNameFileAndLine) {
   EXPECT_EQ("", error_of(scan, three)) << "frames are optional";
 }
 
+// Truncations and byte flips of a valid scan text parse or throw UosError, never crash.
+TEST(UosFuzz, TruncationsAndFlipsNeverCrash) {
+  std::string good = "4 x 2\n";
+  for (int i = 0; i < 8; ++i) good += std::to_string(10 * i - 35) + ".25 -" + std::to_string(i) + "e1 " + std::to_string(90 + i) + "\n";
+  EXPECT_EQ(8u, parse_uos_points(good, "fuzz.3d", UosOptions{.cols = 4}).size());
+  int parsed = 0, rejected = 0;
+  for (std::uint64_t trial = 0; trial < 3000; ++trial) {
+    std::string bytes = good;
+    const auto pick = [&](std::uint64_t k, std::size_t n) { return static_cast<std::size_t>(rng::key(77, trial, k) % n); };
+    for (std::size_t f = 0, flips = pick(0, 4); f < flips; ++f) {
+      bytes[pick(1 + 2 * f, bytes.size())] = static_cast<char>(pick(2 + 2 * f, 256));
+    }
+    if (pick(20, 2) == 0) bytes.resize(pick(21, bytes.size() + 1));
+    try {
+      (void)parse_uos_points(bytes, "fuzz.3d", UosOptions{.cols = 4});
+      ++parsed;
+    } catch (const UosError&) {
+      ++rejected;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "trial " << trial << ": not a UosError: " << e.what();
+    }
+  }
+  EXPECT_GT(parsed, 100);
+  EXPECT_GT(rejected, 100);
+}
+
 }  // namespace
 }  // namespace vantage::io
