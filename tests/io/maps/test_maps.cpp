@@ -7,6 +7,7 @@
 #include <string>
 
 #include "io/maps/colour_map.hpp"
+#include "io/maps/draw.hpp"
 #include "io/maps/pgm.hpp"
 #include "io/maps/png.hpp"
 #include "io/maps/ros_map.hpp"
@@ -325,6 +326,49 @@ TEST(MapsFuzz, PgmAndPngHeadersNeverCrash) {
   }
   EXPECT_GT(parsed, 100);
   EXPECT_GT(rejected, 100);
+}
+
+// ------------------------------------------------------------- overlays --
+
+std::size_t count(const RgbImage& img, Rgb c) {
+  std::size_t n = 0;
+  for (std::uint32_t y = 0; y < img.height; ++y) {
+    for (std::uint32_t x = 0; x < img.width; ++x) n += img.at(x, y) == c;
+  }
+  return n;
+}
+
+TEST(Draw, LinesDiscsDigitsAndGridPixels) {
+  const Rgb red = {255, 0, 0}, white = {255, 255, 255};
+  RgbImage img(20, 10);
+  draw_line(img, 2, 3, 12, 3, red);
+  EXPECT_EQ(11u, count(img, red));  // pixels 2..12 of row 3
+  EXPECT_EQ(red, img.at(2, 3));
+  EXPECT_EQ(red, img.at(12, 3));
+  EXPECT_NE(red, img.at(13, 3));
+  // Clipped and ignored input never writes outside or crashes.
+  draw_line(img, -100, -100, 500, 500, white, 3);
+  draw_line(img, NAN, 0, 5, 5, white);
+  fill_disc(img, 1e9, 1e9, 1e9, white);
+  fill_disc(img, 5, 5, -1, white);
+  RgbImage disc(41, 41);
+  fill_disc(disc, 20, 20, 10, white);
+  EXPECT_NEAR(3.14159 * 100, static_cast<double>(count(disc, white)), 20.0);
+  // "1" is 3x5: column pattern 010 110 010 010 111 -> 8 cells, 32 pixels at scale 2.
+  RgbImage digits(12, 12);
+  draw_digits(digits, 1, 1, "1", white, 2);
+  EXPECT_EQ(32u, count(digits, white));
+  EXPECT_EQ(white, digits.at(1 + 2, 1));       // top row, middle column
+  EXPECT_NE(white, digits.at(1, 1));           // top row, left column is off
+  // Upscaling and world -> pixel: the south-west cell is the bottom-left block.
+  const RgbImage big = upscale(colourize_grid(std::vector<float>{0.0f, 1.0f, 1.0f, 1.0f}, 2, 2, 0, 1), 4);
+  EXPECT_EQ(8u, big.width);
+  EXPECT_EQ(kWarmEnd, big.at(1, 6));
+  const GridPixels gp{.origin_x = -1.0, .origin_y = 2.0, .cell_m = 0.5, .rows = 2, .scale = 4};
+  EXPECT_EQ(kWarmEnd, big.at(static_cast<std::uint32_t>(std::lround(gp.px(-0.75))),
+                             static_cast<std::uint32_t>(std::lround(gp.py(2.25)))));
+  EXPECT_NEAR(7.5, gp.py(2.0), 1e-12);  // the south edge is the bottom of the image
+  EXPECT_NEAR(-0.5, gp.px(-1.0), 1e-12);
 }
 
 }  // namespace
