@@ -22,15 +22,15 @@
 namespace vantage::slam {
 
 struct IcpParams {
-  VoxelParams source_voxel{0.2, 0.5, 120.0};
-  VoxelParams target_voxel{0.2, 0.5, 120.0};
+  VoxelParams source_voxel{0.05, 0.5, 120.0};
+  VoxelParams target_voxel{0.05, 0.5, 120.0};
   NormalParams normals{};
   double initial_max_distance_m = 2.0;  // first correspondence gate
   double final_max_distance_m = 0.5;    // last gate; also the inlier distance of fitness
   double kernel_ratio = 1.0 / 3.0;      // Geman-McClure scale = ratio * gate
   int max_iterations = 80;              // over all stages
-  double translation_tolerance_m = 1e-5;
-  double rotation_tolerance_rad = 1e-6;
+  double translation_tolerance_m = 1e-4;
+  double rotation_tolerance_rad = 1e-5;
   double min_fitness = 0.3;             // below: registration failed
   std::size_t min_correspondences = 50;
   std::size_t grain = 1024;             // points per reduction block

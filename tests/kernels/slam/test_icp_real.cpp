@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "io/pcd/pcd.hpp"
+#include "io/uos/uos.hpp"
 #include "io/vtk/csv_cloud.hpp"
 #include "kernels/slam/icp.hpp"
 #include "tests/support/data.hpp"
@@ -71,6 +72,28 @@ TEST(IcpReal, LibpointmatcherCarCloudsFromIdentity) {
             << r.iterations << " iterations, fitness " << r.fitness << "\n";
   EXPECT_LT(dt, 0.05);
   EXPECT_LT(dr, 0.5);
+}
+
+TEST(IcpReal, ThreeDtkScan001ToScan000FromOdometryPrior) {
+  VANTAGE_REQUIRE_DATA(dir, "scans/3dtk_ordered");
+  const io::UosScan s0 = io::read_uos_scan(io::uos_scan_path(dir, 0));
+  const io::UosScan s1 = io::read_uos_scan(io::uos_scan_path(dir, 1));
+  ASSERT_TRUE(s0.T_world_scan_registered && s1.T_world_scan_registered);
+  const Eigen::Isometry3d T_prior = s0.T_world_scan_prior.inverse() * s1.T_world_scan_prior;
+  const Eigen::Isometry3d T_ref = s0.T_world_scan_registered->inverse() * *s1.T_world_scan_registered;
+  const IcpParams p;
+  const auto& a = s0.scan.points;
+  const auto& b = s1.scan.points;
+  const IcpTarget tgt = prepare_target(CloudView{a.x, a.y, a.z}, p);
+  const IcpResult r = align(CloudView{b.x, b.y, b.z}, tgt, T_prior, p);
+  const double dt = translation_error_m(r.T_target_source, T_ref);
+  const double dr = rotation_error_rad(r.T_target_source, T_ref) / deg;
+  std::cout << "3dtk: prior " << translation_error_m(T_prior, T_ref) * 100 << " cm, "
+            << rotation_error_rad(T_prior, T_ref) / deg << " deg; ICP " << dt * 100 << " cm, " << dr
+            << " deg from .frames, " << r.iterations << " iterations, fitness " << r.fitness << "\n";
+  EXPECT_TRUE(r.success) << r.message;
+  EXPECT_LT(dt, 0.05);
+  EXPECT_LT(dr, 1.0);
 }
 
 }  // namespace
