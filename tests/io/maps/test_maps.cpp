@@ -8,6 +8,7 @@
 
 #include "io/maps/colour_map.hpp"
 #include "io/maps/draw.hpp"
+#include "io/maps/map_figure.hpp"
 #include "io/maps/pgm.hpp"
 #include "io/maps/png.hpp"
 #include "io/maps/ros_map.hpp"
@@ -369,6 +370,34 @@ TEST(Draw, LinesDiscsDigitsAndGridPixels) {
                              static_cast<std::uint32_t>(std::lround(gp.py(2.25)))));
   EXPECT_NEAR(7.5, gp.py(2.0), 1e-12);  // the south edge is the bottom of the image
   EXPECT_NEAR(-0.5, gp.px(-1.0), 1e-12);
+}
+
+TEST(Draw, MapFigureHasPathAndNumberedScans) {
+  const fs::path dir = scratch("figure");
+  const MapGrid grid{.cols = 40, .rows = 30, .cell_m = 0.5, .origin_x = -10.0, .origin_y = -5.0};
+  std::vector<float> q(grid.cols * grid.rows, std::numeric_limits<float>::quiet_NaN());
+  for (std::uint32_t r = 0; r < 15; ++r) {
+    for (std::uint32_t c = 0; c < grid.cols; ++c) q[r * grid.cols + c] = static_cast<float>(c) / grid.cols;
+  }
+  const std::vector<std::array<double, 2>> path = {{-8.0, -4.0}, {0.0, -4.0}, {0.0, 8.0}};
+  const std::vector<std::array<double, 2>> scans = {{-8.0, -4.0}, {0.0, 8.0}};
+  const MapFigureStyle style;
+  const RgbImage img = map_figure(q, grid, path, scans, style);
+  ASSERT_EQ(160u, img.width);
+  ASSERT_EQ(120u, img.height);
+  const GridPixels gp{grid.origin_x, grid.origin_y, grid.cell_m, grid.rows, style.scale};
+  auto at = [&](double x, double y) {
+    return img.at(static_cast<std::uint32_t>(std::lround(gp.px(x))), static_cast<std::uint32_t>(std::lround(gp.py(y))));
+  };
+  EXPECT_EQ(style.path, at(-4.0, -4.0));   // on the first leg
+  EXPECT_EQ(style.path, at(0.0, 2.0));     // on the second leg
+  EXPECT_EQ(style.unknown, at(-8.0, 6.0)); // the unexplored north half
+  EXPECT_EQ(kWarmEnd, at(-9.9, -4.9));     // quality 0 in the west, bottom-left
+  EXPECT_GT(count(img, style.scan_label), 10u) << "the numbers are drawn";
+  EXPECT_GT(count(img, style.scan), 50u) << "the scan discs are drawn";
+  write_png(dir / "quality.png", img);
+  EXPECT_EQ(160u, read_png_info(dir / "quality.png").width);
+  EXPECT_THROW(map_figure(std::span<const float>(q.data(), 10), grid, path, scans), MapError);
 }
 
 }  // namespace
