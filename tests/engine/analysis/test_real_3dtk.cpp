@@ -112,7 +112,7 @@ void check_scan(unsigned index, double min_agreement) {
 
 TEST(Real3dtk, Scan000GroundAgreesWithPlane) { check_scan(0, 0.90); }
 TEST(Real3dtk, Scan001GroundAgreesWithPlane) { check_scan(1, 0.90); }
-// Not yet the 90 %: the ground within 6 m of scan 2 is inclined 6.6 deg
+// Not yet the 90 %: the ground within 6 m of scan 2 is inclined 6.7 deg
 // to the (level) sensor, and (2) measures h from the plane along the sensor's
 // own axis, so F_pl ~ 1 - tan(6.6)/sin(20) = 0.66 sits at eps_f and only 9 %
 // of the plane is extracted, 86 % of it on the plane (docs/analysis.md).
