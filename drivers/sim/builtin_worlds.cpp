@@ -196,7 +196,7 @@ World make_cluttered_world(std::uint64_t seed) {
                      draw.uniform(6.0, 10.0)});
   // Steep mounds (slopes well over 20 degrees) away from the start and the track.
   std::vector<Hill> mounds;
-  for (int k = 0; k < 5; ++k) {
+  for (int k = 0; k < 3; ++k) {
     Vector2d c;
     do c = Vector2d(draw.uniform(-30, 30), draw.uniform(-30, 30));
     while (c.norm() < 12.0 || std::abs(c.y()) < 9.0);
