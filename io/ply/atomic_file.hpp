@@ -72,6 +72,14 @@ class AtomicFile {
     if (::close(fd) != 0) fail("cannot close");
     if (std::rename(temp_.c_str(), target_.c_str()) != 0) fail("cannot rename temporary file onto it");
     committed_ = true;
+    // Make the rename itself durable. The file is complete either way, so a
+    // failure here (e.g. a file system without directory sync) is not an error.
+    const std::filesystem::path dir = target_.has_parent_path() ? target_.parent_path() : ".";
+    const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd >= 0) {
+      (void)::fsync(dfd);
+      ::close(dfd);
+    }
   }
 
   const std::filesystem::path& target() const { return target_; }
