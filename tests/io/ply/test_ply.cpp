@@ -8,6 +8,7 @@
 #include <limits>
 #include <string>
 
+#include "io/ply/atomic_file.hpp"
 #include "io/ply/ply.hpp"
 #include "kernels/core/random.hpp"
 
@@ -365,6 +366,33 @@ TEST(PlyWrite, ReplacesAnExistingFileWhole) {
   write_ply(dir / "m.ply", m, PlyFormat::ascii);
   expect_identical(m, read_ply(dir / "m.ply"));
   EXPECT_EQ(1, std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+
+// A writer that stops before commit() (an exception, a crash) leaves the old
+// file untouched and no temporary behind.
+TEST(AtomicFileTest, UncommittedWritesLeaveNoTrace) {
+  const fs::path dir = scratch("atomic");
+  {
+    AtomicFile<PlyError> f(dir / "new.ply");
+    f.write("half a file");
+  }
+  EXPECT_EQ(0, std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+  spit(dir / "old.ply", "old contents");
+  try {
+    AtomicFile<PlyError> f(dir / "old.ply");
+    f.write(std::string(3u << 20, 'x'));  // past the buffer: bytes reach the temporary on disk
+    EXPECT_EQ(2, std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+    throw std::runtime_error("writer failed");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_EQ("old contents", slurp(dir / "old.ply"));
+  EXPECT_EQ(1, std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+  {
+    AtomicFile<PlyError> f(dir / "old.ply");
+    f.write("new");
+    f.commit();
+  }
+  EXPECT_EQ("new", slurp(dir / "old.ply"));
 }
 
 // Random truncations and byte flips of valid files either parse or throw
