@@ -6,6 +6,9 @@
 
 #include <tbb/global_control.h>
 
+#include "drivers/sim/builtin_worlds.hpp"
+#include "drivers/sim/sim_base.hpp"
+#include "drivers/sim/sim_laser.hpp"
 #include "engine/analysis/analyse_scan.hpp"
 #include "kernels/analysis/interest_zones.hpp"
 #include "kernels/analysis/normals_area.hpp"
@@ -131,6 +134,31 @@ void BM_AnalyseScan(benchmark::State& state) {
   });
 }
 
+// The same steps on a simulated full-turn scan of the cluttered world (Embree,
+// 12 mm noise; the sky gives no returns, so fewer triangles than above).
+void BM_AnalyseSimulatedScan(benchmark::State& state) {
+  static const sim::World world = sim::make_builtin_world("cluttered", 1);
+  static Scan scan = [] {
+    sim::SimBase base(world, sim::BaseParams{}, 1);
+    base.place(0.0, 0.0, 0.0);
+    sim::TurretParams turret;
+    turret.full_turn = true;
+    PosePrior prior;
+    prior.T_world_sensor = base.T_world_sensor();
+    return scan_from_raw(sim::simulate_sweep(world, base.T_world_sensor(), sim::LaserParams{},
+                                             sim::sweep_angles(turret), 1, 0),
+                         0, prior);
+  }();
+  static AnalysisWorkspace ws;
+  const AnalysisConfig config;
+  two_threads(state, [&] {
+    analyse_scan(scan, config, ws);
+    benchmark::ClobberMemory();
+  });
+  state.counters["points"] = static_cast<double>(scan.points.size());
+  state.counters["triangles"] = static_cast<double>(scan.triangles.size());
+}
+
 BENCHMARK(BM_Triangulate)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_NormalsArea)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_Ground)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
@@ -138,6 +166,7 @@ BENCHMARK(BM_Obstacle)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->
 BENCHMARK(BM_Quality)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_InterestZones)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_AnalyseScan)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_AnalyseSimulatedScan)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 }  // namespace
 }  // namespace vantage

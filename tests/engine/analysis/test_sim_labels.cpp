@@ -4,7 +4,10 @@
 // (5) as written (incidence factor |P^.N|, the default) and without it.
 #include <gtest/gtest.h>
 
+#include <tbb/global_control.h>
+
 #include <cstdio>
+#include <cstring>
 
 #include "sim_truth.hpp"
 
@@ -64,6 +67,41 @@ TEST(SimLabels, ClutteredWorld) {
   // Few obstacle points in the band here (trunks and rocks, ~450); measured
   // recall 0.21 with (5) as written, 0.56 without the incidence factor.
   EXPECT_GE(s.without_incidence.obstacle.recall(), 0.50);
+}
+
+template <class V>
+bool same_bits(const V& a, const V& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);
+}
+
+TEST(SimLabels, SimulatedFullTurnIsBitIdenticalAtOneAndTwoThreads) {
+  const sim::World world = sim::make_builtin_world("cluttered", 3);
+  sim::SimBase base(world, sim::BaseParams{}, 3);
+  base.place(-4.0, 1.0, 0.5);
+  sim::TurretParams turret;
+  turret.full_turn = true;
+  PosePrior prior;
+  prior.T_world_sensor = base.T_world_sensor();
+  const Scan input = scan_from_raw(
+      sim::simulate_sweep(world, base.T_world_sensor(), sim::LaserParams{}, sim::sweep_angles(turret), 3, 0), 0, prior);
+  Scan one = input, two = input;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    analyse_scan(one);
+  }
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    analyse_scan(two);
+  }
+  ASSERT_EQ(one.points.size(), 720u * 541u);
+  EXPECT_GT(one.triangles.size(), 100000u);
+  EXPECT_TRUE(same_bits(one.triangles.kept, two.triangles.kept));
+  EXPECT_TRUE(same_bits(one.points.nx, two.points.nx) && same_bits(one.points.area, two.points.area));
+  EXPECT_TRUE(same_bits(one.points.ground, two.points.ground));
+  EXPECT_TRUE(same_bits(one.points.obstacle, two.points.obstacle));
+  EXPECT_TRUE(same_bits(one.points.quality, two.points.quality));
+  EXPECT_TRUE(same_bits(one.interest_zones.cx, two.interest_zones.cx) &&
+              same_bits(one.interest_zones.nz, two.interest_zones.nz));
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "helpers.hpp"
 #include "kernels/core/random.hpp"
@@ -153,6 +155,27 @@ TEST(Properties, BitIdenticalAtOneAndTwoThreads) {
   const auto& z = two.interest_zones;
   EXPECT_TRUE(same_bits(y.cx, z.cx) && same_bits(y.nz, z.nz) && same_bits(y.triangle, z.triangle));
   EXPECT_GT(one.triangles.size(), 100000u);
+}
+
+}  // namespace
+}  // namespace vantage
+
+namespace vantage {
+namespace {
+
+TEST(Properties, MismatchedArraysAreAClearError) {
+  Scan scan = test::cast_scan({test::ground_plane()}, 10, 541, 0.0, test::deg(1.0));
+  scan.id = 42;
+  scan.points.z.pop_back();
+  try {
+    analyse_scan(scan);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("scan 42"), std::string::npos) << what;
+    EXPECT_NE(what.find("points.z"), std::string::npos) << what;
+    EXPECT_NE(what.find("5409"), std::string::npos) << what;  // the value found
+  }
 }
 
 }  // namespace
