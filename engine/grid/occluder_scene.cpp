@@ -26,8 +26,8 @@ OccluderScene::OccluderScene(const planning::GridGeometry& grid, std::uint32_t t
   device_ = rtcNewDevice(nullptr);
   if (device_ == nullptr) throw std::runtime_error("occluder scene: cannot create an Embree device");
   top_ = rtcNewScene(device_);
-  rtcSetSceneFlags(top_, RTC_SCENE_FLAG_DYNAMIC);
-  rtcSetSceneBuildQuality(top_, RTC_BUILD_QUALITY_LOW);
+  // Rebuilt once per scan but traversed by every plan: a high-quality BVH (spatial splits).
+  rtcSetSceneBuildQuality(top_, RTC_BUILD_QUALITY_HIGH);
   rtcCommitScene(top_);
   check(device_, "creating the top scene");
   const std::size_t n = static_cast<std::size_t>(tiles_x_) * tiles_y_;

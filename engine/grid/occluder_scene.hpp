@@ -1,7 +1,7 @@
 // The Embree scene of 3.3.3's height map: explored cells as solid columns
 // h_min..h_max, cut into tiles of cells. Each tile is one Embree geometry of
 // the scene, so a new scan re-meshes only the tiles it touches; the commit
-// then rebuilds the scene's BVH (a fast low-quality build).
+// then rebuilds the scene's BVH.
 #pragma once
 
 #include <embree3/rtcore.h>

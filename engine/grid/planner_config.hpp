@@ -1,6 +1,6 @@
 // Everything the next-best-view planner reads, with the paper's defaults
-// (Table I; weights of Table II, Exp. II). engine/grid/config_bridge.hpp fills
-// it from the run's TOML configuration.
+// (Table I; weights of Table II, Exp. II). The session fills it from the run's
+// TOML configuration (engine/session/settings_bridge.hpp).
 #pragma once
 
 #include <cstdint>

@@ -15,9 +15,8 @@ namespace {
 enum : std::uint8_t { kind_unexplored = 0, kind_explored = 1 };
 
 struct RayJob {
-  float tx, ty, tz;      // target point
-  std::uint32_t cell;
-  std::uint8_t kind;
+  float tx, ty, tz;       // target point
+  float start_m, end_m;   // the ray runs from start_m past the sensor to end_m short of the target (x/y)
   std::uint8_t occluded;
 };
 
@@ -41,19 +40,36 @@ double expected_incidence_quality(const float nn[6], std::uint32_t n_normal, dou
   return std::sqrt(std::clamp(q / n_normal, 0.0, 1.0));
 }
 
+namespace {
+
+// (19)-(22) for one cell from its centre (cx, cy, mean z), current mean AP and
+// normal second moment already divided by the normal count.
+double gain_at(double dx, double dy, double dz, double mean_ap, const float nn[6], bool has_normals,
+               const ViewParams& p, double sin_pt) {
+  const double r2 = dx * dx + dy * dy + dz * dz;
+  const double pa = r2 * sin_pt;                                          // (19), sin_pt = sin res_p sin res_t
+  const double eq = pa >= p.a_max_m2 ? p.a_max_m2 / pa : 1.0;            // (20)
+  double el = r2 > 0 ? 0.0 : 1.0;
+  if (has_normals && r2 > 0) {  // (21): RMS of |R.N| from the second moment
+    const double q = dx * dx * nn[0] + 2 * dx * dy * nn[1] + 2 * dx * dz * nn[2] + dy * dy * nn[3] +
+                     2 * dy * dz * nn[4] + dz * dz * nn[5];
+    el = std::sqrt(std::clamp(q / r2, 0.0, 1.0));
+  }
+  const double ea = p.omega_a * eq, en = p.omega_n * el;
+  return std::sqrt((ea * ea + en * en) / (p.omega_a * p.omega_a + p.omega_n * p.omega_n)) - mean_ap;  // (22)
+}
+
+}  // namespace
+
 double cell_quality_gain(const CellsView& g, std::uint32_t cell, const SensorAt& s,
                          const ViewParams& p) {
   const double dx = g.geometry.centre_x(cell) - s.x, dy = g.geometry.centre_y(cell) - s.y;
   const double dz = g.mean_z(cell) - s.z;
-  const double r_e = std::sqrt(dx * dx + dy * dy + dz * dz);
-  const double eq = expected_area_quality(r_e, p);
-  const float nn[6] = {g.nn_xx[cell], g.nn_xy[cell], g.nn_xz[cell],
-                       g.nn_yy[cell], g.nn_yz[cell], g.nn_zz[cell]};
-  const double el = r_e > 0 ? expected_incidence_quality(nn, g.n_normal[cell], dx / r_e, dy / r_e, dz / r_e)
-                            : 1.0;
-  const double expected = std::sqrt(std::pow(p.omega_a * eq, 2) + std::pow(p.omega_n * el, 2)) /
-                          std::sqrt(p.omega_a * p.omega_a + p.omega_n * p.omega_n);  // (22), first part
-  return expected - g.mean_quality(cell);  // minus (1/np) sum AP
+  const std::uint32_t n = g.n_normal[cell];
+  const float k = n > 0 ? 1.0f / static_cast<float>(n) : 0.0f;
+  const float nn[6] = {g.nn_xx[cell] * k, g.nn_xy[cell] * k, g.nn_xz[cell] * k,
+                       g.nn_yy[cell] * k, g.nn_yz[cell] * k, g.nn_zz[cell] * k};
+  return gain_at(dx, dy, dz, g.mean_quality(cell), nn, n > 0, p, std::sin(p.res_p_rad) * std::sin(p.res_t_rad));
 }
 
 void fill_unknown_ground(const CellsView& g, double robot_x, double robot_y, double robot_ground_z,
@@ -86,6 +102,112 @@ void fill_unknown_ground(const CellsView& g, double robot_x, double robot_y, dou
   });
 }
 
+namespace {
+
+// Cells around a sensor in order of bearing (then distance), the same for
+// every candidate: consecutive rays leave in nearly the same direction, so a
+// packet of 16 stays coherent.
+struct Offset {
+  int dc, dr;
+};
+
+std::vector<Offset> bearing_order(double range_m, double cell_m) {
+  const int reach = static_cast<int>(std::ceil(range_m / cell_m)) + 1;
+  const double lim = (range_m + 1.5 * cell_m) / cell_m;
+  std::vector<std::pair<std::pair<double, int>, Offset>> keyed;
+  for (int dr = -reach; dr <= reach; ++dr)
+    for (int dc = -reach; dc <= reach; ++dc)
+      if (dc * dc + dr * dr <= lim * lim)
+        keyed.push_back({{std::atan2(static_cast<double>(dr), static_cast<double>(dc)), dc * dc + dr * dr}, {dc, dr}});
+  std::sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) {
+    if (a.first != b.first) return a.first < b.first;
+    return a.second.dr != b.second.dr ? a.second.dr < b.second.dr : a.second.dc < b.second.dc;
+  });
+  std::vector<Offset> out;
+  out.reserve(keyed.size());
+  for (const auto& k : keyed) out.push_back(k.second);
+  return out;
+}
+
+// What the view terms read of a cell, packed in one cache line: the
+// candidates visit cells in bearing order, so the grid's columns would cost a
+// cache miss each.
+struct alignas(64) CellInfo {
+  float h_max, mean_z, mean_ap, ground;
+  float nn[6];  // normal second moment / n_normal
+  std::uint32_t count, zone_begin, zone_end, has_normals;
+};
+
+// One cell's share of the sums: its rays are jobs[first, first + n).
+struct Item {
+  std::uint32_t cell;
+  std::uint32_t first;
+  std::uint8_t n;
+  std::uint8_t kind;
+  double gain;
+};
+
+// Casts every job (rtcOccluded16 packets, or single rays) and marks the occluded ones.
+void cast(RTCScene scene, const SensorAt& s, const ViewParams& p, std::vector<RayJob>& jobs, ViewTerms& v) {
+  for (std::size_t k0 = 0; k0 < jobs.size(); k0 += 16) {
+    alignas(64) RTCRay16 ray;
+    alignas(64) int valid[16];
+    bool any = false;
+    for (int l = 0; l < 16; ++l) {
+      valid[l] = 0;
+      ray.org_x[l] = ray.org_y[l] = ray.org_z[l] = 0.0f;
+      ray.dir_x[l] = ray.dir_y[l] = 0.0f;
+      ray.dir_z[l] = 1.0f;
+      ray.tnear[l] = 0.0f;
+      ray.tfar[l] = 0.0f;
+      ray.time[l] = 0.0f;
+      ray.mask[l] = 0xFFFFFFFFu;
+      ray.id[l] = static_cast<unsigned>(l);
+      ray.flags[l] = 0;
+      const std::size_t k = k0 + static_cast<std::size_t>(l);
+      if (k >= jobs.size()) continue;
+      const RayJob& j = jobs[k];
+      const double dx = j.tx - s.x, dy = j.ty - s.y, dz = j.tz - s.z;
+      const double dxy = std::sqrt(dx * dx + dy * dy);
+      const double t_hi = dxy > 0 ? 1.0 - j.end_m / dxy : 0.0;
+      const double t_lo = dxy > 0 ? std::min(j.start_m / dxy, 1.0) : 1.0;
+      if (!(t_hi > t_lo) || scene == nullptr) continue;  // next to the sensor: seen
+      ray.org_x[l] = static_cast<float>(s.x);
+      ray.org_y[l] = static_cast<float>(s.y);
+      ray.org_z[l] = static_cast<float>(s.z);
+      ray.dir_x[l] = static_cast<float>(dx);
+      ray.dir_y[l] = static_cast<float>(dy);
+      ray.dir_z[l] = static_cast<float>(dz);
+      ray.tnear[l] = static_cast<float>(t_lo);
+      ray.tfar[l] = static_cast<float>(t_hi);
+      valid[l] = -1;
+      any = true;
+      ++v.rays;
+    }
+    if (!any) continue;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    if (p.packets) {
+      ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      rtcOccluded16(valid, scene, &ctx, &ray);
+    } else {
+      ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+      for (int l = 0; l < 16; ++l) {
+        if (!valid[l]) continue;
+        RTCRay one{ray.org_x[l], ray.org_y[l], ray.org_z[l], ray.tnear[l], ray.dir_x[l], ray.dir_y[l],
+                   ray.dir_z[l], 0.0f, ray.tfar[l], 0xFFFFFFFFu, 0u, 0u};
+        rtcOccluded1(scene, &ctx, &one);
+        ray.tfar[l] = one.tfar;
+      }
+    }
+    for (int l = 0; l < 16; ++l)
+      if (valid[l] && ray.tfar[l] == -std::numeric_limits<float>::infinity())
+        jobs[k0 + static_cast<std::size_t>(l)].occluded = 1;
+  }
+}
+
+}  // namespace
+
 void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> unknown_ground,
                 std::span<const SensorAt> sensors, const ViewParams& p, std::span<ViewTerms> out) {
   const GridGeometry& geo = g.geometry;
@@ -98,123 +220,153 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
                                 std::to_string(geo.size()));
   const double R = p.range_m, R2 = R * R;
   const double disk = std::numbers::pi * R2;
+  const std::vector<Offset> offsets = bearing_order(R, geo.cell_m);
+  const float cell_start = static_cast<float>(0.71 * geo.cell_m);   // leave the sensor's own cell
+  const float cell_end = static_cast<float>(p.ray_end_cells * geo.cell_m);
+  // A block ray stops before the 2 x 2 block it looks at.
+  const float block_end = static_cast<float>((std::numbers::sqrt2 + 0.5 * p.ray_end_cells) * geo.cell_m);
+  const int hb = static_cast<int>(std::ceil(R / (2 * geo.cell_m))) + 2;  // block window half size
+  const double lod2 = p.block_visibility_beyond_m * p.block_visibility_beyond_m;
+  const double sin_pt = std::sin(p.res_p_rad) * std::sin(p.res_t_rad);
+  const double tan_fan_min = std::tan(p.fan_min_elevation_rad);  // fan_min in (-90, 0] degrees
+  const bool fan_down = p.fan_min_elevation_rad > -std::numbers::pi / 2;  // straight down is blind
+
+  // Pack the cells the sensors can reach: window [wc0, wc1) x [wr0, wr1).
+  int wc0 = static_cast<int>(geo.cols), wr0 = static_cast<int>(geo.rows), wc1 = 0, wr1 = 0;
+  const int reach = static_cast<int>(std::ceil(R / geo.cell_m)) + 2;
+  for (const SensorAt& s : sensors) {
+    const int c = static_cast<int>(std::floor((s.x - geo.origin_x) / geo.cell_m));
+    const int r = static_cast<int>(std::floor((s.y - geo.origin_y) / geo.cell_m));
+    wc0 = std::min(wc0, c - reach), wr0 = std::min(wr0, r - reach);
+    wc1 = std::max(wc1, c + reach + 1), wr1 = std::max(wr1, r + reach + 1);
+  }
+  wc0 = std::max(wc0, 0), wr0 = std::max(wr0, 0);
+  wc1 = std::min(wc1, static_cast<int>(geo.cols)), wr1 = std::min(wr1, static_cast<int>(geo.rows));
+  const int ww = std::max(0, wc1 - wc0);
+  std::vector<CellInfo> info(static_cast<std::size_t>(ww) * static_cast<std::size_t>(std::max(0, wr1 - wr0)));
+  par::for_each(info.size(), 2048, [&](std::size_t k) {
+    const std::uint32_t cell = static_cast<std::uint32_t>(wr0 + static_cast<int>(k / ww)) * geo.cols +
+                               static_cast<std::uint32_t>(wc0 + static_cast<int>(k % ww));
+    CellInfo& ci = info[k];
+    ci.count = g.count[cell];
+    ci.zone_begin = g.zone_begin[cell];
+    ci.zone_end = g.zone_begin[cell + 1];
+    ci.ground = unknown_ground[cell];
+    ci.h_max = g.h_max[cell];
+    ci.mean_z = ci.count > 0 ? g.mean_z(cell) : 0.0f;
+    ci.mean_ap = ci.count > 0 ? g.mean_quality(cell) : 0.0f;
+    const std::uint32_t n = g.n_normal[cell];
+    ci.has_normals = n > 0;
+    const float inv = n > 0 ? 1.0f / static_cast<float>(n) : 0.0f;
+    const float nn[6] = {g.nn_xx[cell], g.nn_xy[cell], g.nn_xz[cell], g.nn_yy[cell], g.nn_yz[cell], g.nn_zz[cell]};
+    for (int j = 0; j < 6; ++j) ci.nn[j] = nn[j] * inv;
+  });
+  auto info_at = [&](int c, int r) -> const CellInfo& {
+    return info[static_cast<std::size_t>(r - wr0) * static_cast<std::size_t>(ww) + static_cast<std::size_t>(c - wc0)];
+  };
 
   par::for_blocks(sensors.size(), 1, [&](std::size_t begin, std::size_t end) {
     std::vector<RayJob> jobs;
-    std::vector<double> gain;  // per explored job
+    std::vector<Item> items;
+    std::vector<std::int32_t> block_job(static_cast<std::size_t>(2 * hb + 1) * (2 * hb + 1));
     for (std::size_t t = begin; t < end; ++t) {
       const SensorAt s = sensors[t];
       ViewTerms v;
       jobs.clear();
-      gain.clear();
-      const int reach = static_cast<int>(std::ceil(R / geo.cell_m));
+      items.clear();
+      std::fill(block_job.begin(), block_job.end(), -1);
       const int sc = static_cast<int>(std::floor((s.x - geo.origin_x) / geo.cell_m));
       const int sr = static_cast<int>(std::floor((s.y - geo.origin_y) / geo.cell_m));
-      const int c0 = std::max(0, sc - reach), c1 = std::min(static_cast<int>(geo.cols) - 1, sc + reach);
-      const int r0 = std::max(0, sr - reach), r1 = std::min(static_cast<int>(geo.rows) - 1, sr + reach);
-      auto below_fan = [&](double d, double z) { return std::atan2(z - s.z, d) < p.fan_min_elevation_rad; };
-      for (int r = r0; r <= r1; ++r)
-        for (int c = c0; c <= c1; ++c) {
-          const std::uint32_t cell = static_cast<std::uint32_t>(r) * geo.cols + static_cast<std::uint32_t>(c);
-          const double cx = geo.centre_x(cell), cy = geo.centre_y(cell);
-          const double d2 = (cx - s.x) * (cx - s.x) + (cy - s.y) * (cy - s.y);
-          if (d2 > R2) continue;
-          const double d = std::sqrt(d2);
-          if (g.count[cell] == 0) {
-            // (16)-(17): three points, ground, the highest the scanner reaches, the middle.
-            ++v.unexplored;
-            const double z_lo = unknown_ground[cell];
-            const double z_hi = s.z + std::sqrt(R2 - d2);
-            if (!std::isfinite(z_lo) || z_hi < z_lo) {
-              v.occluded += 3;
+      // Below the fan: elevation atan2(z - s.z, d) < fan_min, without the atan2.
+      auto below_fan = [&](double d, double z) {
+        return d > 0 ? (z - s.z) < d * tan_fan_min : (fan_down && z < s.z);
+      };
+      // The ray that tells whether the 2 x 2 block holding (c, r) is seen: to its
+      // centre at the top of its highest column.
+      auto block_ray = [&](int c, int r) -> std::int32_t {
+        const int bc = c >> 1, br = r >> 1;
+        const std::size_t slot =
+            static_cast<std::size_t>(br - (sr >> 1) + hb) * (2 * hb + 1) + static_cast<std::size_t>(bc - (sc >> 1) + hb);
+        if (block_job[slot] >= 0) return block_job[slot];
+        float top = -std::numeric_limits<float>::infinity();
+        for (int k = 0; k < 4; ++k) {
+          const int cc = 2 * bc + (k & 1), rr = 2 * br + (k >> 1);
+          if (cc < wc0 || rr < wr0 || cc >= wc1 || rr >= wr1) continue;
+          const CellInfo& q = info_at(cc, rr);
+          if (q.count > 0) top = std::max(top, q.h_max);
+        }
+        const float x = static_cast<float>(geo.origin_x + (2 * bc + 1) * geo.cell_m);
+        const float y = static_cast<float>(geo.origin_y + (2 * br + 1) * geo.cell_m);
+        block_job[slot] = static_cast<std::int32_t>(jobs.size());
+        jobs.push_back({x, y, top, cell_start, block_end, 0});
+        return block_job[slot];
+      };
+      for (const Offset& off : offsets) {
+        const int c = sc + off.dc, r = sr + off.dr;
+        if (c < 0 || r < 0 || c >= static_cast<int>(geo.cols) || r >= static_cast<int>(geo.rows)) continue;
+        const std::uint32_t cell = static_cast<std::uint32_t>(r) * geo.cols + static_cast<std::uint32_t>(c);
+        const double cx = geo.centre_x(cell), cy = geo.centre_y(cell);
+        const double d2 = (cx - s.x) * (cx - s.x) + (cy - s.y) * (cy - s.y);
+        if (d2 > R2) continue;
+        const double d = std::sqrt(d2);
+        const CellInfo& ci = info_at(c, r);
+        const bool zones = p.want_O && ci.zone_end > ci.zone_begin;
+        if (ci.count == 0) {
+          if (!p.want_A && !zones) continue;
+          // (16)-(17): three points, ground, the highest the scanner reaches, the middle.
+          ++v.unexplored;
+          const double z_lo = ci.ground;
+          const double z_hi = s.z + std::sqrt(R2 - d2);
+          if (!std::isfinite(z_lo) || z_hi < z_lo) {
+            v.occluded += 3;
+            continue;
+          }
+          Item it{cell, static_cast<std::uint32_t>(jobs.size()), 0, kind_unexplored, 0.0};
+          for (const double z : {z_lo, 0.5 * (z_lo + z_hi), z_hi}) {
+            if (below_fan(d, z)) {
+              ++v.occluded;  // outside the fan: never seen
               continue;
             }
-            for (const double z : {z_lo, 0.5 * (z_lo + z_hi), z_hi}) {
-              if (below_fan(d, z)) {
-                ++v.occluded;
-                continue;
-              }
-              jobs.push_back({static_cast<float>(cx), static_cast<float>(cy), static_cast<float>(z), cell,
-                              kind_unexplored, 0});
-            }
-          } else {
-            // A scan adds points, it never lowers quality (DESIGN.md reading of (22)).
-            const double q = std::max(0.0, cell_quality_gain(g, cell, s, p));
-            const bool zones = g.zone_begin[cell + 1] > g.zone_begin[cell];
-            if (q <= 0.0 && !zones) continue;  // nothing a ray could add
-            const double z = g.h_max[cell];
-            if (below_fan(d, z)) continue;
-            jobs.push_back({static_cast<float>(cx), static_cast<float>(cy), static_cast<float>(z), cell,
-                            kind_explored, 0});
-            gain.push_back(q);
+            jobs.push_back({static_cast<float>(cx), static_cast<float>(cy), static_cast<float>(z), cell_start,
+                            cell_end, 0});
+            ++it.n;
           }
+          if (it.n > 0) items.push_back(it);
+        } else {
+          // A scan adds points, it never lowers quality (DESIGN.md reading of (22)).
+          const double q =
+              p.want_Q ? std::max(0.0, gain_at(cx - s.x, cy - s.y, ci.mean_z - s.z, ci.mean_ap, ci.nn,
+                                               ci.has_normals != 0, p, sin_pt))
+                       : 0.0;
+          if (q <= 0.0 && !zones) continue;  // nothing a ray could add
+          if (below_fan(d, ci.h_max)) continue;
+          std::int32_t job;
+          if (d2 > lod2 && lod2 > 0) {
+            job = block_ray(c, r);
+          } else {
+            job = static_cast<std::int32_t>(jobs.size());
+            jobs.push_back({static_cast<float>(cx), static_cast<float>(cy), ci.h_max, cell_start, cell_end, 0});
+          }
+          items.push_back({cell, static_cast<std::uint32_t>(job), 1, kind_explored, q});
         }
-
-      // Cast in packets of 16 (rtcOccluded16).
-      for (std::size_t k0 = 0; k0 < jobs.size(); k0 += 16) {
-        alignas(64) RTCRay16 ray;
-        alignas(64) int valid[16];
-        bool any = false;
-        for (int l = 0; l < 16; ++l) {
-          valid[l] = 0;
-          ray.org_x[l] = ray.org_y[l] = ray.org_z[l] = 0.0f;
-          ray.dir_x[l] = ray.dir_y[l] = 0.0f;
-          ray.dir_z[l] = 1.0f;
-          ray.tnear[l] = 0.0f;
-          ray.tfar[l] = 0.0f;
-          ray.time[l] = 0.0f;
-          ray.mask[l] = 0xFFFFFFFFu;
-          ray.id[l] = static_cast<unsigned>(l);
-          ray.flags[l] = 0;
-          const std::size_t k = k0 + static_cast<std::size_t>(l);
-          if (k >= jobs.size()) continue;
-          const RayJob& j = jobs[k];
-          const double dx = j.tx - s.x, dy = j.ty - s.y, dz = j.tz - s.z;
-          const double dxy = std::hypot(dx, dy);
-          const double t_hi = dxy > 0 ? 1.0 - p.ray_end_cells * geo.cell_m / dxy : 0.0;
-          const double t_lo = dxy > 0 ? std::min(0.71 * geo.cell_m / dxy, 1.0) : 1.0;
-          if (!(t_hi > t_lo) || occluders == nullptr) continue;  // adjacent: seen
-          ray.org_x[l] = static_cast<float>(s.x);
-          ray.org_y[l] = static_cast<float>(s.y);
-          ray.org_z[l] = static_cast<float>(s.z);
-          ray.dir_x[l] = static_cast<float>(dx);
-          ray.dir_y[l] = static_cast<float>(dy);
-          ray.dir_z[l] = static_cast<float>(dz);
-          ray.tnear[l] = static_cast<float>(t_lo);
-          ray.tfar[l] = static_cast<float>(t_hi);
-          valid[l] = -1;
-          any = true;
-          ++v.rays;
-        }
-        if (!any) continue;
-        RTCIntersectContext ctx;
-        rtcInitIntersectContext(&ctx);
-        ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        rtcOccluded16(valid, occluders, &ctx, &ray);
-        for (int l = 0; l < 16; ++l)
-          if (valid[l] && ray.tfar[l] == -std::numeric_limits<float>::infinity())
-            jobs[k0 + static_cast<std::size_t>(l)].occluded = 1;
       }
 
-      // Sums in cell order.
-      std::size_t e = 0;
-      for (std::size_t k = 0; k < jobs.size();) {
-        const std::uint32_t cell = jobs[k].cell;
+      cast(occluders, s, p, jobs, v);
+
+      // Sums in the fixed bearing order.
+      for (const Item& it : items) {
         bool seen = false;
-        if (jobs[k].kind == kind_unexplored) {
-          for (; k < jobs.size() && jobs[k].cell == cell; ++k) {
-            if (jobs[k].occluded) ++v.occluded;  // n_il (17)
-            else seen = true;
-          }
-        } else {
-          seen = !jobs[k].occluded;
-          if (seen) v.Q += gain[e];  // (22)
-          ++e;
-          ++k;
+        for (std::uint32_t k = it.first; k < it.first + it.n; ++k) {
+          if (!jobs[k].occluded) seen = true;
+          else if (it.kind == kind_unexplored) ++v.occluded;  // n_il (17)
         }
         if (!seen) continue;
-        if (g.count[cell] > 0) ++v.visible;
-        for (std::uint32_t z = g.zone_begin[cell]; z < g.zone_begin[cell + 1]; ++z) {
+        if (it.kind == kind_explored) {
+          v.Q += it.gain;  // (22)
+          ++v.visible;
+        }
+        if (!p.want_O) continue;
+        for (std::uint32_t z = g.zone_begin[it.cell]; z < g.zone_begin[it.cell + 1]; ++z) {
           const WorldZone& iz = g.zones[z];
           const double ex = iz.cx - s.x, ey = iz.cy - s.y, ez = iz.cz - s.z;
           const double len = std::sqrt(ex * ex + ey * ey + ez * ez);
@@ -222,7 +374,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
         }
       }
       const double a_c = geo.cell_area();
-      v.A = std::max(0.0, (a_c * v.unexplored - v.occluded * a_c / 3.0) / disk);  // (16)-(18)
+      if (p.want_A) v.A = std::max(0.0, (a_c * v.unexplored - v.occluded * a_c / 3.0) / disk);  // (16)-(18)
       out[t] = v;
     }
   });
