@@ -58,7 +58,8 @@ class SimTurret final : public Turret {
 };
 
 // The laser, cast into a world from the pose the caller sets (the simulated
-// base's ground truth, in a SimRobot).
+// base's ground truth, in a SimRobot). Keeps the world's address: the world
+// must outlive it and stay where it is.
 class SimLaser final : public Laser {
  public:
   SimLaser(const World& world, LaserParams params, std::uint64_t seed)
