@@ -49,6 +49,11 @@ GroundFrame ground_frame(const Scan& scan, const AnalysisConfig& config) {
     for (int k = 0; k < 3; ++k) f.up[k] = static_cast<float>(up[k] / len);
   }
   f.sensor_height_m = static_cast<float>(config.sensor_height_m);
+  const Eigen::Vector3d robot_up(config.robot_up[0], config.robot_up[1], config.robot_up[2]);
+  const double robot_len = robot_up.norm();
+  if (robot_len > 0.0 && std::isfinite(robot_len)) {
+    for (int k = 0; k < 3; ++k) f.robot_up[k] = static_cast<float>(robot_up[k] / robot_len);
+  }
   return f;
 }
 

@@ -19,6 +19,9 @@ struct AnalysisConfig {
   ObstacleParams obstacle;
   QualityParams quality;
   double sensor_height_m = 1.0;  // sensor above the ground the robot stands on
+  // The base's up axis in the sensor frame (mount calibration): the ground
+  // under the robot is the plane across it, sensor_height_m below the sensor.
+  double robot_up[3] = {0.0, 0.0, 1.0};
   // dtheta of the shape test is max(|fan.beam_step_rad|, profile_step_rad); when
   // the scan has no fan geometry (beam step 0) mesh.angular_step_rad is used.
   double profile_step_rad = 0.5 * 3.14159265358979323846 / 180.0;

@@ -60,7 +60,9 @@ Plane ground_plane_fit(const PointBuffer& p) {
   return Plane{n / len, -abc.z() / len};
 }
 
-void check_scan(unsigned index, double min_agreement) {
+// calibrated: also take the base's up axis from the plane (the data set has no
+// mount calibration; the sensor's z is a few degrees off the ground's normal).
+void check_scan(unsigned index, double min_agreement, bool calibrated = false) {
   VANTAGE_REQUIRE_DATA(path, "scans/3dtk_ordered/scan00" + std::to_string(index) + ".3d");
   io::UosScan uos = io::read_uos_scan(path);
   Scan& scan = uos.scan;
@@ -68,6 +70,9 @@ void check_scan(unsigned index, double min_agreement) {
   const Plane plane = ground_plane_fit(scan.points);
   AnalysisConfig cfg;
   cfg.sensor_height_m = plane.offset;  // the plane passes this far below the sensor
+  if (calibrated) {
+    for (int k = 0; k < 3; ++k) cfg.robot_up[k] = plane.normal[k];
+  }
   analyse_scan(scan, cfg);
 
   std::size_t kept = 0;
@@ -93,9 +98,9 @@ void check_scan(unsigned index, double min_agreement) {
   }
   const double agreement = double(on_plane) / double(std::max<std::size_t>(extracted, 1));
   const double found = double(plane_found) / double(std::max<std::size_t>(plane_points, 1));
-  std::printf("scan%03u: %zu triangles (%zu kept), %zu zones; plane n=(%.3f %.3f %.3f), sensor %.3f m above it;"
+  std::printf("scan%03u%s: %zu triangles (%zu kept), %zu zones; plane n=(%.3f %.3f %.3f), sensor %.3f m above it;"
               " F>=eps_f within 6 m: %zu, on the plane %.4f (%.4f within 0.1 m); plane points found by F %.4f\n",
-              index, scan.triangles.size(), kept, scan.interest_zones.size(), plane.normal.x(), plane.normal.y(),
+              index, calibrated ? " (robot up from the plane)" : "", scan.triangles.size(), kept, scan.interest_zones.size(), plane.normal.x(), plane.normal.y(),
               plane.normal.z(), plane.offset, extracted, agreement,
               double(on_tight) / double(std::max<std::size_t>(extracted, 1)), found);
   EXPECT_GT(kept, 50000u);                     // a real mesh, not a few scraps
@@ -112,11 +117,15 @@ void check_scan(unsigned index, double min_agreement) {
 
 TEST(Real3dtk, Scan000GroundAgreesWithPlane) { check_scan(0, 0.90); }
 TEST(Real3dtk, Scan001GroundAgreesWithPlane) { check_scan(1, 0.90); }
-// Not yet the 90 %: the ground within 6 m of scan 2 is inclined 6.7 deg
-// to the (level) sensor, and (2) measures h from the plane along the sensor's
-// own axis, so F_pl ~ 1 - tan(6.6)/sin(20) = 0.66 sits at eps_f and only 9 %
-// of the plane is extracted, 86 % of it on the plane (docs/analysis.md).
+// Not the 90 % with defaults: the ground within 6 m of scan 2 is
+// inclined 6.7 deg to the sensor's z axis, and (2) measures h from the plane
+// across that axis, so F_pl ~ 1 - tan(6.7)/sin(20) = 0.65 sits at eps_f: only
+// 9 % of the plane is extracted, 86 % of it on the plane. With the base's up
+// axis calibrated (robot_up from the plane) it is 91 % (docs/analysis.md).
 TEST(Real3dtk, Scan002GroundAgreesWithPlane) { check_scan(2, 0.80); }
+TEST(Real3dtk, Scan000WithMountCalibration) { check_scan(0, 0.90, true); }
+TEST(Real3dtk, Scan001WithMountCalibration) { check_scan(1, 0.90, true); }
+TEST(Real3dtk, Scan002WithMountCalibration) { check_scan(2, 0.90, true); }
 
 }  // namespace
 }  // namespace vantage
