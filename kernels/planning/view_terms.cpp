@@ -305,16 +305,16 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
         const int c = sc + off.dc, r = sr + off.dr;
         if (c < 0 || r < 0 || c >= static_cast<int>(geo.cols) || r >= static_cast<int>(geo.rows)) continue;
         const std::uint32_t cell = static_cast<std::uint32_t>(r) * geo.cols + static_cast<std::uint32_t>(c);
-        const double cx = geo.centre_x(cell), cy = geo.centre_y(cell);
+        const double cx = geo.origin_x + (c + 0.5) * geo.cell_m, cy = geo.origin_y + (r + 0.5) * geo.cell_m;
         const double d2 = (cx - s.x) * (cx - s.x) + (cy - s.y) * (cy - s.y);
         if (d2 > R2) continue;
-        const double d = std::sqrt(d2);
         const CellInfo& ci = info_at(c, r);
         const bool zones = p.want_O && ci.zone_end > ci.zone_begin;
         if (ci.count == 0) {
           if (!p.want_A && !zones) continue;
           // (16)-(17): three points, ground, the highest the scanner reaches, the middle.
           ++v.unexplored;
+          const double d = std::sqrt(d2);
           const double z_lo = ci.ground;
           const double z_hi = s.z + std::sqrt(R2 - d2);
           if (!std::isfinite(z_lo) || z_hi < z_lo) {
@@ -339,7 +339,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
                                                ci.has_normals != 0, p, sin_pt))
                        : 0.0;
           if (q <= 0.0 && !zones) continue;  // nothing a ray could add
-          if (below_fan(d, ci.h_max)) continue;
+          if (below_fan(std::sqrt(d2), ci.h_max)) continue;
           std::int32_t job;
           if (d2 > lod2 && lod2 > 0) {
             job = block_ray(c, r);
