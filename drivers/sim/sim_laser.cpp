@@ -95,6 +95,7 @@ RawScan simulate_sweep(const World& world, const Eigen::Isometry3d& T_world_sens
   const auto& face_label = world.mesh().labels;
   const std::uint64_t stream = range_noise_stream ^ sequence;
   const std::uint64_t pairs_per_row = (cols + 1) / 2;
+  const std::uint32_t padded_cols = (cols + 15) / 16 * 16;
 
   par::for_blocks(rows, 4, [&](std::size_t r_begin, std::size_t r_end) {
     FlushDenormals ftz;
@@ -103,30 +104,38 @@ RawScan simulate_sweep(const World& world, const Eigen::Isometry3d& T_world_sens
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[16];
+    // Embree writes only tfar and the hit; the rest of the packet is set once.
+    for (int k = 0; k < 16; ++k) {
+      rh.ray.org_x[k] = origin.x();
+      rh.ray.org_y[k] = origin.y();
+      rh.ray.org_z[k] = origin.z();
+      rh.ray.tnear[k] = 0.0f;
+      rh.ray.time[k] = 0.0f;
+      rh.ray.mask[k] = 0xFFFFFFFFu;
+      rh.ray.flags[k] = 0;
+      rh.ray.id[k] = static_cast<unsigned>(k);
+      rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    std::vector<float> dir_x(padded_cols), dir_y(padded_cols), dir_z(padded_cols);
     for (std::size_t r = r_begin; r < r_end; ++r) {
       // d = R (cos psi sin beta, sin psi sin beta, cos beta) = sin beta * a + cos beta * R_z,
       // with a = cos psi R_x + sin psi R_y fixed for the profile.
       const Eigen::Vector3d a = std::cos(turret_rad[r]) * R.col(0) + std::sin(turret_rad[r]) * R.col(1);
+      for (std::uint32_t c = 0; c < padded_cols; ++c) {
+        const std::uint32_t cc = c < cols ? c : cols - 1;  // padding repeats the last beam
+        const Eigen::Vector3d d = sin_beta[cc] * a + cos_beta[cc] * R.col(2);
+        dir_x[c] = static_cast<float>(d.x());
+        dir_y[c] = static_cast<float>(d.y());
+        dir_z[c] = static_cast<float>(d.z());
+      }
       for (std::uint32_t c0 = 0; c0 < cols; c0 += 16) {
         for (int k = 0; k < 16; ++k) {
-          const std::uint32_t c = c0 + static_cast<std::uint32_t>(k);
-          valid[k] = c < cols ? -1 : 0;
-          const std::uint32_t cc = c < cols ? c : cols - 1;
-          const Eigen::Vector3d d = sin_beta[cc] * a + cos_beta[cc] * R.col(2);
-          rh.ray.org_x[k] = origin.x();
-          rh.ray.org_y[k] = origin.y();
-          rh.ray.org_z[k] = origin.z();
-          rh.ray.dir_x[k] = static_cast<float>(d.x());
-          rh.ray.dir_y[k] = static_cast<float>(d.y());
-          rh.ray.dir_z[k] = static_cast<float>(d.z());
-          rh.ray.tnear[k] = 0.0f;
+          valid[k] = c0 + static_cast<std::uint32_t>(k) < cols ? -1 : 0;
+          rh.ray.dir_x[k] = dir_x[c0 + k];
+          rh.ray.dir_y[k] = dir_y[c0 + k];
+          rh.ray.dir_z[k] = dir_z[c0 + k];
           rh.ray.tfar[k] = t_far;
-          rh.ray.time[k] = 0.0f;
-          rh.ray.mask[k] = 0xFFFFFFFFu;
-          rh.ray.id[k] = c;
-          rh.ray.flags[k] = 0;
           rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-          rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
         }
         rtcIntersect16(valid, scene, &ctx, &rh);
         // Range noise: one Box-Muller draw gives the two beams (c, c + 1) of a
