@@ -29,8 +29,8 @@ struct IcpParams {
   double final_max_distance_m = 0.5;    // last gate; also the inlier distance of fitness
   double kernel_ratio = 1.0 / 3.0;      // Geman-McClure scale = ratio * gate
   int max_iterations = 80;              // over all stages
-  double translation_tolerance_m = 1e-4;
-  double rotation_tolerance_rad = 1e-5;
+  double translation_tolerance_m = 5e-4;
+  double rotation_tolerance_rad = 5e-5;
   double min_fitness = 0.3;             // below: registration failed
   std::size_t min_correspondences = 50;
   std::size_t grain = 1024;             // points per reduction block

@@ -1,0 +1,1 @@
+vantage_test(NAME io_pcd DEPS vantage::io_pcd)

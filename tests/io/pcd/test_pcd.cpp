@@ -1,0 +1,94 @@
+// PCD reader: round trips, the real Velodyne file, and clear errors.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "io/pcd/pcd.hpp"
+#include "tests/support/data.hpp"
+
+namespace vantage::io {
+namespace {
+
+std::filesystem::path temp(const std::string& name) {
+  return std::filesystem::path(VANTAGE_BINARY_DIR) / ("pcd_test_" + name);
+}
+
+void write_text(const std::filesystem::path& p, const std::string& s) {
+  std::ofstream(p, std::ios::binary) << s;
+}
+
+std::string error_of(const std::filesystem::path& p) {
+  try {
+    read_pcd(p);
+  } catch (const PcdError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Pcd, RoundTripsBinaryAndAscii) {
+  slam::PointCloud c;
+  c.push_back(1.5f, -2.25f, 3.0f);
+  c.push_back(0.1f, 0.2f, 0.3f);
+  for (PcdData d : {PcdData::binary, PcdData::ascii}) {
+    const auto p = temp(d == PcdData::binary ? "rt.bin.pcd" : "rt.ascii.pcd");
+    write_pcd(p, c, d);
+    EXPECT_FALSE(std::filesystem::exists(p.string() + ".tmp"));
+    const PcdCloud r = read_pcd(p);
+    ASSERT_EQ(r.points.size(), 2u);
+    EXPECT_EQ(r.points.x, c.x);
+    EXPECT_EQ(r.points.y, c.y);
+    EXPECT_EQ(r.points.z, c.z);
+  }
+}
+
+TEST(Pcd, AsciiWithExtraFieldsAndNanDropsNonFinite) {
+  const auto p = temp("extra.pcd");
+  write_text(p, "VERSION .7\nFIELDS rgb x y z\nSIZE 4 4 4 4\nTYPE U F F F\nCOUNT 1 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+                "POINTS 3\nDATA ascii\n7 1 2 3\n8 nan nan nan\n9 4 5 6\n");
+  const PcdCloud r = read_pcd(p);
+  ASSERT_EQ(r.points.size(), 2u);
+  EXPECT_FLOAT_EQ(r.points.x[1], 4.0f);
+  EXPECT_FLOAT_EQ(r.points.z[0], 3.0f);
+}
+
+TEST(Pcd, ErrorsNameFileLineAndField) {
+  const auto p = temp("bad.pcd");
+  write_text(p, "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nPOINTS 2\nDATA ascii\n1 2 3\n4 oops 6\n");
+  std::string e = error_of(p);
+  EXPECT_NE(e.find("bad.pcd"), std::string::npos) << e;
+  EXPECT_NE(e.find("line 8"), std::string::npos) << e;
+  EXPECT_NE(e.find("field y"), std::string::npos) << e;
+  EXPECT_NE(e.find("oops"), std::string::npos) << e;
+
+  write_text(p, "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nPOINTS 2\nDATA binary\n0123456789");
+  e = error_of(p);
+  EXPECT_NE(e.find("truncated"), std::string::npos) << e;
+  EXPECT_NE(e.find("byte"), std::string::npos) << e;
+
+  write_text(p, "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n");
+  EXPECT_NE(error_of(p).find("SIZE"), std::string::npos);
+  write_text(p, "FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nDATA ascii\n1 2\n");
+  EXPECT_NE(error_of(p).find("x, y and z"), std::string::npos);
+  write_text(p, "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA binary_compressed\n");
+  EXPECT_NE(error_of(p).find("binary_compressed"), std::string::npos);
+  write_text(p, "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nPOINTS 3\nDATA ascii\n");
+  EXPECT_NE(error_of(p).find("POINTS"), std::string::npos);
+  EXPECT_NE(error_of(temp("does_not_exist.pcd")).find("cannot read"), std::string::npos);
+}
+
+TEST(Pcd, ReadsTheRealVelodyneFrame) {
+  VANTAGE_REQUIRE_DATA(file, "scans/velodyne_pair/251370668.pcd");
+  const PcdCloud r = read_pcd(file);
+  EXPECT_EQ(r.width, 69088u);
+  EXPECT_EQ(r.fields.size(), 4u);
+  EXPECT_GT(r.points.size(), 60000u);
+  double max_r = 0.0;
+  for (std::size_t i = 0; i < r.points.size(); ++i)
+    max_r = std::max(max_r, static_cast<double>(std::hypot(r.points.x[i], r.points.y[i], r.points.z[i])));
+  EXPECT_GT(max_r, 20.0);
+  EXPECT_LT(max_r, 150.0);
+}
+
+}  // namespace
+}  // namespace vantage::io

@@ -1,0 +1,1 @@
+vantage_test(NAME io_vtk DEPS vantage::io_vtk)
