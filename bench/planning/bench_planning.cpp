@@ -80,11 +80,13 @@ std::vector<planning::SensorAt> candidate_sensors(const Site& s, std::vector<std
   return out;
 }
 
-void BM_PlanAllTerms(benchmark::State& state) {
+void plan_bench(benchmark::State& state, double block_beyond_m) {
   Site& s = site();
+  NbvPlannerConfig cfg = s.config;
+  cfg.visibility_block_beyond_m = block_beyond_m;
   Plan p;
   for (auto _ : state) {
-    p = plan(*s.grid, s.robot, s.config, seed, 0);
+    p = plan(*s.grid, s.robot, cfg, seed, 0);
     benchmark::DoNotOptimize(p.winner);
   }
   std::size_t reachable = 0;
@@ -98,7 +100,22 @@ void BM_PlanAllTerms(benchmark::State& state) {
   std::size_t explored = 0;
   for (const auto c : s.grid->view().count) explored += c > 0 ? 1 : 0;
   state.counters["explored_cells"] = static_cast<double>(explored);
+  state.counters["winner"] = p.winner;
+  const Plan per_cell = [&] {
+    NbvPlannerConfig c = cfg;
+    c.visibility_block_beyond_m = 0.0;
+    return plan(*s.grid, s.robot, c, seed, 0);
+  }();
+  double dq = 0, qn = 0;
+  for (std::size_t i = 0; i < p.raw.size(); ++i) dq += std::abs(p.raw[i].Q - per_cell.raw[i].Q), qn += per_cell.raw[i].Q;
+  state.counters["winner_per_cell_rays"] = per_cell.winner;
+  state.counters["Q_rel_diff_vs_per_cell"] = qn > 0 ? dq / qn : 0.0;
 }
+
+// All terms and the cost search, as the session calls it (one ray per cell).
+void BM_PlanAllTerms(benchmark::State& state) { plan_bench(state, 0.0); }
+// The same with the 2 x 2 block level of detail beyond 5 m.
+void BM_PlanAllTerms_BlockRays5m(benchmark::State& state) { plan_bench(state, 5.0); }
 
 void view_term_bench(benchmark::State& state, bool a, bool q, bool o, bool packets = true, bool occlude = true) {
   Site& s = site();
@@ -171,6 +188,7 @@ void BM_ReprojectScan(benchmark::State& state) {
 }
 
 BENCHMARK(BM_PlanAllTerms)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_PlanAllTerms_BlockRays5m)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermsAQO)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermsAQO_SingleRays)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermsAQO_NoRays)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();

@@ -38,7 +38,7 @@ struct NbvPlannerConfig {
   double a_max_m2 = 0.0025;
   double omega_a = 0.93, omega_n = 0.07;
   double fan_min_elevation_deg = -45.0;
-  double visibility_block_beyond_m = 5.0;  // farther explored cells share a ray per 2 x 2 block (0 = off)
+  double visibility_block_beyond_m = 0.0;  // > 0: farther explored cells share a ray per 2 x 2 block
   // Stop criteria (paper 4).
   double stop_coverage = 0.9;            // stop above this covered fraction of the area
   double stop_min_utility = 0.001;       // stop when the winner's absolute utility is below

@@ -27,9 +27,10 @@ struct ViewParams {
   // A ray stops this many cells (in x/y) short of its target, so the target
   // cell's own column and its grazing neighbour do not hide it.
   double ray_end_cells = 0.75;
-  // Level of detail: explored cells farther than this share one ray per 2 x 2
-  // block of cells (to the top of its highest column); 0 = one ray per cell.
-  double block_visibility_beyond_m = 5.0;
+  // Level of detail (off by default): explored cells farther than this share
+  // one ray per 2 x 2 block of cells (to the top of its highest column); 0 =
+  // one ray per cell, as (22) and (11) are written. See docs/planner.md.
+  double block_visibility_beyond_m = 0.0;
   // Which terms to evaluate (all by default); a term left out casts no rays.
   bool want_A = true, want_Q = true, want_O = true;
   bool packets = true;  // rtcOccluded16; false: one rtcOccluded1 per ray (for comparison)

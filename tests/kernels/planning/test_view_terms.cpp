@@ -119,7 +119,9 @@ TEST(Occlusion, WallHidesTheFarSideOnly) {
   // Farther than block_visibility_beyond_m the explored cells share a ray per
   // 2 x 2 block; the wall still hides the zone cell from 7 m west.
   std::vector<ViewTerms> far(1);
-  view_terms(g, scene.scene, ground, std::vector<SensorAt>{{9.25, 10.25, 1.0}}, ViewParams{}, far);
+  ViewParams lod;
+  lod.block_visibility_beyond_m = 5.0;
+  view_terms(g, scene.scene, ground, std::vector<SensorAt>{{9.25, 10.25, 1.0}}, lod, far);
   EXPECT_EQ(far[0].O, 0.0);
   EXPECT_GE(far[0].occluded, strip_cells);
   // Same candidates without the wall: nothing is occluded from either side.
