@@ -1,5 +1,6 @@
 #include "io/uos/uos.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -133,6 +134,24 @@ std::uint32_t scan_id_of(const std::filesystem::path& path) {
   return 0;
 }
 
+// Median angle between beam c of profile r and of profile r + 1 over the middle beams.
+double measured_profile_step(const PointBuffer& p) {
+  std::vector<double> steps;
+  for (std::uint32_t c = p.cols / 2 - std::min(p.cols / 2, 2u); c <= p.cols / 2 + 2 && c < p.cols; ++c) {
+    for (std::uint32_t r = 0; r + 1 < p.rows; ++r) {
+      const std::size_t i = static_cast<std::size_t>(r) * p.cols + c;
+      const std::size_t j = i + p.cols;
+      if (!is_valid(p.flags[i]) || !is_valid(p.flags[j])) continue;
+      const Eigen::Vector3d a(p.x[i], p.y[i], p.z[i]);
+      const Eigen::Vector3d b(p.x[j], p.y[j], p.z[j]);
+      steps.push_back(std::atan2(a.cross(b).norm(), a.dot(b)));
+    }
+  }
+  if (steps.empty()) return 0.0;
+  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+  return steps[steps.size() / 2];
+}
+
 }  // namespace
 
 std::filesystem::path uos_scan_path(const std::filesystem::path& dir, unsigned index) {
@@ -261,6 +280,7 @@ UosScan read_uos_scan(const std::filesystem::path& path, const UosOptions& optio
   scan.fan.beam_step_rad = options.beam_step_deg * kPi / 180.0;
   scan.fan.min_range_m = options.min_range_m;
   scan.fan.max_range_m = options.max_range_m;
+  out.profile_step_rad = measured_profile_step(scan.points);
 
   const std::filesystem::path pose = sibling(path, ".pose");
   if (options.require_pose || std::filesystem::exists(pose)) out.T_world_scan_prior = read_uos_pose(pose);

@@ -52,6 +52,10 @@ struct UosScan {
   Eigen::Isometry3d T_world_scan_prior = Eigen::Isometry3d::Identity();   // from .pose
   std::optional<Eigen::Isometry3d> T_world_scan_registered;               // last .frames line
   std::vector<UosFrame> frames;                                           // whole .frames history
+  // Angle between neighbouring profiles, measured on the data (median over
+  // the middle beam; 0 when fewer than two valid neighbours), for the
+  // triangulation's angular step alongside Scan::fan.beam_step_rad.
+  double profile_step_rad = 0.0;
 };
 
 // Reads `path` (the .3d file) and the .pose / .frames beside it.
