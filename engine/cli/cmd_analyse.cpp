@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "drivers/sim/sim_base.hpp"
 #include "drivers/sim/sim_laser.hpp"
@@ -24,7 +25,7 @@ namespace {
 struct AnalyseOptions {
   std::string world = "simple";
   std::uint64_t seed = 1;
-  std::string pose, scan, out;
+  std::string pose, scan, out, robot_up;
   std::string step = "0.5";
   bool full_turn = false;
   bool ascii = false;
@@ -96,6 +97,7 @@ static const RegisterCommand register_analyse{"analyse", [](CLI::App& app) {
   cmd->add_flag("--full-turn", o->full_turn, "turn the simulated turret 360 degrees instead of 180");
   cmd->add_option("--sensor-height", o->sensor_height_m, "sensor height above the ground under the robot, m")
       ->capture_default_str();
+  cmd->add_option("--robot-up", o->robot_up, "the base's up axis in the sensor frame X,Y,Z (mount calibration)");
   cmd->add_option("--gamma-min", o->gamma_min, "shape test: keep triangles with gamma >= this")->capture_default_str();
   cmd->add_option("--gamma-max", o->gamma_max, "shape test: keep triangles with gamma <= this")->capture_default_str();
   cmd->add_option("--out", o->out, "output PLY mesh")->required();
@@ -114,6 +116,12 @@ static const RegisterCommand register_analyse{"analyse", [](CLI::App& app) {
       cfg.sensor_height_m = o->sensor_height_m;
       cfg.mesh.gamma_min = o->gamma_min;
       cfg.mesh.gamma_max = o->gamma_max;
+      if (!o->robot_up.empty()) {
+        const std::vector<double> up = sim::parse_numbers(o->robot_up, "--robot-up");
+        if (up.size() != 3 || !(up[0] * up[0] + up[1] * up[1] + up[2] * up[2] > 1e-12))
+          throw std::invalid_argument("--robot-up '" + o->robot_up + "': expected a non-zero X,Y,Z");
+        for (int k = 0; k < 3; ++k) cfg.robot_up[k] = up[static_cast<std::size_t>(k)];
+      }
       if (!o->scan.empty()) {
         scan = std::move(io::read_uos_scan(o->scan).scan);
         source = o->scan;
