@@ -1,0 +1,110 @@
+#include "engine/registration/scan_registration.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace vantage {
+namespace {
+
+slam::CloudView cloud_of(const Scan& s) { return slam::CloudView{s.points.x, s.points.y, s.points.z}; }
+
+// Information of the relative prior between two stops, from their 1-sigma
+// uncertainties (used only when ICP finds no edge, to keep the graph connected).
+slam::Matrix6d prior_information(const PosePrior& a, const PosePrior& b) {
+  slam::Vector6d var;
+  var << a.sigma_xy_m * a.sigma_xy_m + b.sigma_xy_m * b.sigma_xy_m,
+      a.sigma_xy_m * a.sigma_xy_m + b.sigma_xy_m * b.sigma_xy_m,
+      a.sigma_z_m * a.sigma_z_m + b.sigma_z_m * b.sigma_z_m,
+      2 * a.sigma_roll_pitch_rad * a.sigma_roll_pitch_rad + 2 * b.sigma_roll_pitch_rad * b.sigma_roll_pitch_rad,
+      2 * a.sigma_roll_pitch_rad * a.sigma_roll_pitch_rad + 2 * b.sigma_roll_pitch_rad * b.sigma_roll_pitch_rad,
+      a.sigma_yaw_rad * a.sigma_yaw_rad + b.sigma_yaw_rad * b.sigma_yaw_rad;
+  return var.cwiseMax(1e-12).cwiseInverse().asDiagonal();
+}
+
+}  // namespace
+
+slam::Matrix6d edge_information_from_icp(const Eigen::Isometry3d& T_target_source,
+                                         const slam::Matrix6d& icp_information) {
+  // r = A d with d = [dt, dw] the ICP increment: r_t = dt - [t]x dw, r_w = dw.
+  // Information in r: A^-T H A^-1, A^-1 = [[I, [t]x], [0, I]].
+  slam::Matrix6d Ainv = slam::Matrix6d::Identity();
+  Ainv.block<3, 3>(0, 3) = slam::skew(T_target_source.translation());
+  slam::Matrix6d info = Ainv.transpose() * icp_information * Ainv;
+  return 0.5 * (info + info.transpose());
+}
+
+ScanRegistrar::ScanRegistrar(RegistrationParams params) : params_(std::move(params)) {}
+
+RegistrationReport ScanRegistrar::add(std::vector<Scan>& scans) {
+  if (scans.empty()) throw std::invalid_argument("ScanRegistrar::add: no scans");
+  const std::uint32_t k = static_cast<std::uint32_t>(scans.size() - 1);
+  if (graph_.T_world_node.size() != k)
+    throw std::invalid_argument("ScanRegistrar::add: scan " + std::to_string(k) + " arrives after " +
+                                std::to_string(graph_.T_world_node.size()) + " registered scans");
+  RegistrationReport rep;
+  rep.scan = k;
+  Scan& s = scans[k];
+  sources_.push_back(slam::voxel_downsample(cloud_of(s), params_.icp.source_voxel));
+  targets_.push_back(slam::prepare_target(cloud_of(s), params_.icp));
+  if (k == 0) {
+    s.T_world_scan = s.prior.T_world_sensor;
+    graph_.T_world_node.push_back(s.T_world_scan);
+    graph_.fixed.push_back(1);
+    rep.registered = true;
+    return rep;
+  }
+  // Start: the previous scan's corrected pose moved by the prior's relative motion.
+  const Scan& prev = scans[k - 1];
+  const Eigen::Isometry3d T_world_init =
+      graph_.T_world_node[k - 1] * (prev.prior.T_world_sensor.inverse() * s.prior.T_world_sensor);
+
+  // Closest previous scans by pose distance (ties: the more recent first).
+  std::vector<std::pair<double, std::uint32_t>> near;
+  for (std::uint32_t j = 0; j < k; ++j) {
+    const double d = (graph_.T_world_node[j].translation() - T_world_init.translation()).norm();
+    if (d <= params_.neighbour_radius_m || j + 1 == k) near.emplace_back(d, j);
+  }
+  std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first < b.first : a.second > b.second;
+  });
+  if (near.size() > params_.max_neighbours) near.resize(params_.max_neighbours);
+  // Always try the previous scan; then the closest one fixes the initial pose.
+  if (std::none_of(near.begin(), near.end(), [&](const auto& n) { return n.second + 1 == k; }))
+    near.back() = {0.0, k - 1};
+
+  Eigen::Isometry3d T_world_k = T_world_init;
+  bool placed = false;
+  for (const auto& [dist, j] : near) {
+    (void)dist;
+    const Eigen::Isometry3d T_j_init = graph_.T_world_node[j].inverse() * (placed ? T_world_k : T_world_init);
+    slam::IcpResult r = slam::align(sources_[k], targets_[j], T_j_init, params_.icp);
+    ++rep.attempts;
+    const bool loop = k - j >= params_.loop_min_gap;
+    if (!r.success || r.fitness < (loop ? params_.loop_min_fitness : params_.min_fitness)) continue;
+    if (!placed) {
+      T_world_k = graph_.T_world_node[j] * r.T_target_source;
+      placed = true;
+    }
+    rep.edges.push_back(RegistrationEdge{j, k, loop, r});
+  }
+  graph_.T_world_node.push_back(T_world_k);
+  graph_.fixed.push_back(0);
+  for (const auto& e : rep.edges)
+    graph_.edges.push_back(slam::PoseEdge{e.from, e.to, e.icp.T_target_source,
+                                          edge_information_from_icp(e.icp.T_target_source, e.icp.information)});
+  if (rep.edges.empty()) {  // no overlap found: keep the graph connected by the prior
+    graph_.edges.push_back(slam::PoseEdge{k - 1, k, prev.prior.T_world_sensor.inverse() * s.prior.T_world_sensor,
+                                          prior_information(prev.prior, s.prior)});
+  }
+  rep.registered = !rep.edges.empty();
+  rep.loop_closed = std::any_of(rep.edges.begin(), rep.edges.end(), [](const auto& e) { return e.loop; });
+  if (rep.loop_closed) {
+    rep.relaxation = slam::optimise(graph_, params_.graph);
+    for (std::uint32_t j = 0; j <= k; ++j) scans[j].T_world_scan = graph_.T_world_node[j];
+  } else {
+    s.T_world_scan = T_world_k;
+  }
+  return rep;
+}
+
+}  // namespace vantage

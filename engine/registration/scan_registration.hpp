@@ -1,0 +1,75 @@
+// Step 3 of the loop (paper §3.1.1, after Nüchter et al. 2007): each new scan
+// is registered by ICP against its closest previous scans (by pose distance;
+// overlap checked by the ICP fitness), started from the localization prior.
+// Every successful ICP becomes an edge of a 6-DoF pose graph over all scans.
+// An edge to a scan that is not a recent neighbour in time is a loop closure:
+// the whole graph is relaxed (Levenberg-Marquardt over CHOLMOD) and the
+// corrected poses are written back into every Scan::T_world_scan.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/scan.hpp"
+#include "kernels/slam/icp.hpp"
+#include "kernels/slam/pose_graph.hpp"
+
+namespace vantage {
+
+struct RegistrationParams {
+  slam::IcpParams icp = [] {
+    slam::IcpParams p;  // the real-data set, with coarser voxels for full 0.5-degree turns
+    p.source_voxel.voxel_m = p.target_voxel.voxel_m = 0.25;
+    p.source_voxel.max_range_m = p.target_voxel.max_range_m = 20.0;
+    return p;
+  }();
+  std::size_t max_neighbours = 3;    // ICP against this many closest previous scans
+  double neighbour_radius_m = 12.0;  // ... within this distance of the new scan's initial pose
+  std::uint32_t loop_min_gap = 3;    // an edge to a scan this many or more steps back closes a loop
+  double min_fitness = 0.4;          // overlap needed to keep an edge
+  double loop_min_fitness = 0.5;     // stricter for loop closures
+  slam::PoseGraphParams graph{};
+};
+
+struct RegistrationEdge {
+  std::uint32_t from = 0, to = 0;
+  bool loop = false;
+  slam::IcpResult icp;
+};
+
+struct RegistrationReport {
+  std::uint32_t scan = 0;
+  std::vector<RegistrationEdge> edges;  // kept edges (failed attempts are not listed)
+  std::size_t attempts = 0;             // ICP runs
+  bool registered = false;              // at least one edge; else the prior placed the scan
+  bool loop_closed = false;
+  slam::PoseGraphResult relaxation;     // when loop_closed
+};
+
+// Owns the pose graph and the prepared ICP targets of registered scans.
+class ScanRegistrar {
+ public:
+  explicit ScanRegistrar(RegistrationParams params = {});
+
+  // Registers scans.back() (id = its index) against scans[0 .. n-2], which
+  // must all have been added before. Its prior (Scan::prior) gives the start.
+  RegistrationReport add(std::vector<Scan>& scans);
+
+  const slam::PoseGraph& graph() const { return graph_; }
+  const RegistrationParams& params() const { return params_; }
+
+ private:
+  RegistrationParams params_;
+  slam::PoseGraph graph_;
+  std::vector<slam::IcpTarget> targets_;               // per scan, its own frame
+  std::vector<std::vector<Eigen::Vector3d>> sources_;  // per scan, downsampled
+};
+
+// Converts an ICP information (left increment [dt, dw] of T_target_source)
+// into the pose-graph residual coordinates of an edge target -> source.
+slam::Matrix6d edge_information_from_icp(const Eigen::Isometry3d& T_target_source,
+                                         const slam::Matrix6d& icp_information);
+
+}  // namespace vantage

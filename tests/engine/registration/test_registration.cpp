@@ -1,0 +1,98 @@
+// Scan registration over a simulated drive: 20 stops around a loop in the
+// `simple` world with the simulator's default localization noise. Ground truth
+// comes from the simulator; errors are taken relative to the first scan (the
+// absolute offset of the first DGPS fix is not observable by ICP).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "drivers/sim/builtin_worlds.hpp"
+#include "drivers/sim/sim_base.hpp"
+#include "drivers/sim/sim_laser.hpp"
+#include "engine/registration/scan_registration.hpp"
+
+namespace vantage {
+namespace {
+
+constexpr double deg = std::numbers::pi / 180.0;
+
+struct Errors {
+  double rms_m = 0.0, rms_deg = 0.0;
+};
+
+Errors relative_errors(const std::vector<Eigen::Isometry3d>& est, const std::vector<Eigen::Isometry3d>& truth) {
+  Errors e;
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    const Eigen::Isometry3d a = est[0].inverse() * est[i];
+    const Eigen::Isometry3d b = truth[0].inverse() * truth[i];
+    e.rms_m += slam::translation_error_m(a, b) * slam::translation_error_m(a, b);
+    e.rms_deg += std::pow(slam::rotation_error_rad(a, b) / deg, 2);
+  }
+  e.rms_m = std::sqrt(e.rms_m / static_cast<double>(est.size()));
+  e.rms_deg = std::sqrt(e.rms_deg / static_cast<double>(est.size()));
+  return e;
+}
+
+TEST(ScanRegistration, TwentyScanLoopInSimpleWorldClosesTheLoop) {
+  const sim::World world = sim::make_builtin_world("simple", 1);
+  sim::SimBase base(world, sim::BaseParams{}, 7);
+  const sim::LaserParams laser;
+  const std::vector<double> turret = sim::sweep_angles(sim::TurretParams{});
+  const Eigen::Vector2d start = world.T_world_start().translation().head<2>();
+  const double radius = 4.0;
+  const Eigen::Vector2d centre = start - Eigen::Vector2d(radius, 0.0);
+  ScanRegistrar registrar;
+  std::vector<Scan> scans;
+  std::vector<Eigen::Isometry3d> truth, prior;
+  int loops = 0;
+  for (int i = 0; i < 20; ++i) {
+    if (i > 0) {
+      const double a = 2.0 * std::numbers::pi * i / 20.0;
+      const Eigen::Vector2d wp[] = {centre + radius * Eigen::Vector2d(std::cos(a), std::sin(a))};
+      base.follow(wp);
+    }
+    const PosePrior p = base.pose_prior();
+    truth.push_back(base.T_world_sensor());
+    prior.push_back(p.T_world_sensor);
+    const RawScan raw = sim::simulate_sweep(world, base.T_world_sensor(), laser, turret, 3, static_cast<std::uint64_t>(i));
+    scans.push_back(scan_from_raw(raw, static_cast<std::uint32_t>(i), p));
+    const RegistrationReport rep = registrar.add(scans);
+    EXPECT_TRUE(rep.registered) << "scan " << i;
+    if (rep.loop_closed) {
+      ++loops;
+      EXPECT_TRUE(rep.relaxation.converged) << rep.relaxation.termination;
+    }
+  }
+  std::vector<Eigen::Isometry3d> est;
+  for (const auto& s : scans) est.push_back(s.T_world_scan);
+  const Errors e_prior = relative_errors(prior, truth);
+  const Errors e_slam = relative_errors(est, truth);
+  std::cout << "20-scan loop: prior RMS " << e_prior.rms_m * 100 << " cm / " << e_prior.rms_deg << " deg; after SLAM "
+            << e_slam.rms_m * 100 << " cm / " << e_slam.rms_deg << " deg; " << loops << " loop closures, "
+            << registrar.graph().edges.size() << " edges\n";
+  EXPECT_GE(loops, 1);
+  EXPECT_GE(e_prior.rms_m, 0.30);
+  EXPECT_LE(e_slam.rms_m, 0.05);
+  EXPECT_LE(e_slam.rms_deg, 0.3);
+}
+
+TEST(ScanRegistration, IcpInformationMapsIntoEdgeResidualCoordinates) {
+  // A pure rotation uncertainty about the target origin appears, for an edge
+  // whose translation is t, as a coupled translation-rotation uncertainty.
+  slam::Matrix6d H = slam::Matrix6d::Identity();
+  const Eigen::Isometry3d T = slam::pose_from_xyzrpy(2.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+  const slam::Matrix6d info = edge_information_from_icp(T, H);
+  EXPECT_NEAR((info - info.transpose()).norm(), 0.0, 1e-12);
+  EXPECT_GT(std::abs(info(1, 5)), 0.1);  // y couples to yaw through t = (2, 0, 0)
+  EXPECT_EQ(edge_information_from_icp(Eigen::Isometry3d::Identity(), H), H);
+}
+
+TEST(ScanRegistration, RejectsScansOutOfOrder) {
+  ScanRegistrar r;
+  std::vector<Scan> scans(2);
+  EXPECT_THROW(r.add(scans), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vantage
