@@ -90,3 +90,48 @@ TEST(Obj, FileErrorsNameTheFile) {
 
 }  // namespace
 }  // namespace vantage::io
+
+namespace vantage::io {
+namespace {
+
+// Property: whatever the bytes, the reader returns a mesh whose indices are in
+// range, or throws ObjError; it never crashes or throws anything else.
+TEST(Obj, MutatedFilesEitherParseConsistentlyOrThrowObjError) {
+  const std::string base =
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\ng a\nf 1 2 3 4\nvn 0 0 1\ng b\nf -1 -2 -3\nf 1/1/1 2/2/2 3/3/3\n";
+  const char alphabet[] = "0123456789 -+./\n#vfgoe\t\rnaixX";
+  std::uint64_t state = 12345;
+  const auto next = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<std::size_t>(state >> 33);
+  };
+  int parsed = 0, rejected = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string text = base;
+    const int edits = 1 + static_cast<int>(next() % 4);
+    for (int e = 0; e < edits; ++e) {
+      const std::size_t at = next() % (text.size() + 1);
+      switch (next() % 3) {
+        case 0: text.insert(at, 1, alphabet[next() % (sizeof(alphabet) - 1)]); break;
+        case 1: if (at < text.size()) text.erase(at, 1); break;
+        default: if (at < text.size()) text[at] = alphabet[next() % (sizeof(alphabet) - 1)]; break;
+      }
+    }
+    try {
+      const ObjMesh m = parse_obj(text, "fuzz.obj");
+      ++parsed;
+      ASSERT_EQ(m.faces.size(), m.face_group.size());
+      for (const auto& f : m.faces)
+        for (auto i : f) ASSERT_LT(i, m.vertices.size()) << text;
+      for (auto g : m.face_group) ASSERT_LT(g, m.groups.size());
+    } catch (const ObjError& e) {
+      ++rejected;
+      ASSERT_EQ(std::string(e.what()).rfind("fuzz.obj:", 0), 0u) << e.what();
+    }
+  }
+  EXPECT_GT(parsed, 100);
+  EXPECT_GT(rejected, 100);
+}
+
+}  // namespace
+}  // namespace vantage::io
