@@ -1,5 +1,6 @@
 #include "io/maps/ros_map.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <set>
@@ -14,6 +15,22 @@ namespace {
 constexpr std::uint8_t kOccupied = 0;
 constexpr std::uint8_t kFree = 254;
 constexpr std::uint8_t kUnknown = 205;
+
+// map_server's occupancy of a pixel (negate 0).
+double pixel_occupancy(int v) { return (255.0 - v) / 255.0; }
+
+// The pixel for unknown cells: map_saver's 205 when map_server reads it as
+// unknown under these thresholds (free_thresh <= 0.196), else the pixel nearest
+// the middle of the band between them.
+std::uint8_t unknown_pixel(const RosMapOptions& o) {
+  const auto inside = [&](int v) {
+    const double p = pixel_occupancy(v);
+    return p >= o.free_thresh && p <= o.occupied_thresh;
+  };
+  if (inside(kUnknown)) return kUnknown;
+  const int mid = static_cast<int>(std::lround(255.0 * (1.0 - 0.5 * (o.free_thresh + o.occupied_thresh))));
+  return static_cast<std::uint8_t>(std::clamp(mid, 1, 253));
+}
 
 std::string number(double v) {
   char buf[32];
@@ -30,9 +47,12 @@ void check(const OccupancyGrid& g, const RosMapOptions& o, const std::string& na
   }
   if (!(g.cell_m > 0.0) || !std::isfinite(g.cell_m)) fail("cell_m " + number(g.cell_m) + " must be > 0");
   if (!std::isfinite(g.origin_x) || !std::isfinite(g.origin_y)) fail("origin must be finite");
-  if (!(o.free_thresh >= 0.0 && o.free_thresh < o.occupied_thresh && o.occupied_thresh <= 1.0)) {
-    fail("thresholds need 0 <= free_thresh (" + number(o.free_thresh) + ") < occupied_thresh (" +
-         number(o.occupied_thresh) + ") <= 1");
+  // Strict inside (0, 1), and a free pixel (254), an occupied one (0) and an
+  // unknown one must each read back as such.
+  if (!(o.free_thresh > pixel_occupancy(kFree) && o.free_thresh + 1.0 / 255.0 < o.occupied_thresh &&
+        o.occupied_thresh < 1.0)) {
+    fail("thresholds need 1/255 < free_thresh (" + number(o.free_thresh) + ") < occupied_thresh (" +
+         number(o.occupied_thresh) + ") - 1/255 and occupied_thresh < 1");
   }
   for (std::size_t i = 0; i < g.occupancy.size(); ++i) {
     const float p = g.occupancy[i];
@@ -73,14 +93,15 @@ double parse_double(const std::string& text, const std::string& file, const Yaml
 
 GrayImage occupancy_image(const OccupancyGrid& grid, const RosMapOptions& options) {
   check(grid, options, "occupancy grid");
-  GrayImage image(grid.cols, grid.rows, kUnknown);
+  const std::uint8_t unknown = unknown_pixel(options);
+  GrayImage image(grid.cols, grid.rows, unknown);
   for (std::uint32_t row = 0; row < grid.rows; ++row) {
     const std::uint32_t y = grid.rows - 1 - row;  // north up
     for (std::uint32_t col = 0; col < grid.cols; ++col) {
       const float p = grid.occupancy[static_cast<std::size_t>(row) * grid.cols + col];
-      std::uint8_t v = kUnknown;
+      std::uint8_t v = unknown;
       if (std::isnan(p)) {
-        v = kUnknown;
+        v = unknown;
       } else if (options.mode == MapMode::scale) {
         v = static_cast<std::uint8_t>(std::lround(255.0 * (1.0 - p)));
       } else if (p > options.occupied_thresh) {

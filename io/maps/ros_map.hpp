@@ -5,7 +5,9 @@
 // trinary mode: p > occupied_thresh -> occupied, p < free_thresh -> free,
 // otherwise unknown; scale mode: the same ends, linear in between. We write
 // occupied 0, free 254 and unknown 205 (p = 0.196, which the default
-// free_thresh of 0.196 keeps unknown), the values map_saver writes.
+// free_thresh of 0.196 keeps unknown), the values map_saver writes; with a
+// free_thresh above 0.196 unknown cells get the pixel in the middle of the
+// band between the thresholds instead, so they never read back as free.
 #pragma once
 
 #include <array>

@@ -143,6 +143,24 @@ TEST(RosMap, TrinaryRoundTripNorthUp) {
   EXPECT_EQ(0, img.at(1, 2));
 }
 
+TEST(RosMap, UnknownStaysUnknownUnderOtherThresholds) {
+  const fs::path dir = scratch("ros_thresholds");
+  OccupancyGrid g;
+  g.cols = 3;
+  g.rows = 1;
+  g.occupancy = {0.0f, std::numeric_limits<float>::quiet_NaN(), 1.0f};
+  // Free up to C_nc > 0.6 (p < 0.4): map_saver's 205 (p = 0.196) would read as free.
+  write_ros_map(dir / "m", g, RosMapOptions{.occupied_thresh = 0.65, .free_thresh = 0.4});
+  const RosMapInfo info = read_ros_map_yaml(dir / "m.yaml");
+  EXPECT_EQ(0.4, info.free_thresh);
+  const GrayImage img = read_pgm(dir / "m.pgm");
+  EXPECT_EQ(0, map_server_reads(img.at(0, 0), info));
+  EXPECT_EQ(-1, map_server_reads(img.at(1, 0), info));
+  EXPECT_EQ(1, map_server_reads(img.at(2, 0), info));
+  expect_parts(error_of([&] { write_ros_map(dir / "n", g, RosMapOptions{.occupied_thresh = 1.0}); }),
+               {"occupied_thresh"});
+}
+
 TEST(RosMap, ScaleModeKeepsTheProbability) {
   const fs::path dir = scratch("ros_scale");
   OccupancyGrid g;
