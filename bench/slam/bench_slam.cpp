@@ -1,0 +1,118 @@
+// 6D SLAM benchmarks on 2 threads: one ICP of two simulated full-turn scans
+// (about 390k points each, 0.25 m voxels as the engine registers them), the
+// real Velodyne pair with the real-data parameters (5 cm voxels), and the
+// parking-garage pose graph. Times are wall clock (UseRealTime) and the
+// process CPU time is recorded beside them.
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include <filesystem>
+#include <numbers>
+
+#include "drivers/sim/builtin_worlds.hpp"
+#include "drivers/sim/sim_laser.hpp"
+#include "engine/registration/scan_registration.hpp"
+#include "engine/scan.hpp"
+#include "io/g2o/g2o.hpp"
+#include "io/pcd/pcd.hpp"
+#include "kernels/slam/icp.hpp"
+#include "kernels/slam/pose_graph.hpp"
+
+namespace {
+
+using namespace vantage;
+constexpr double deg = std::numbers::pi / 180.0;
+const std::filesystem::path data = VANTAGE_DATA_DIR;
+
+struct FullTurnPair {
+  Scan source, target;
+  Eigen::Isometry3d T_target_source_true;
+};
+
+const FullTurnPair& full_turn_pair() {
+  static const FullTurnPair pair = [] {
+    const sim::World world = sim::make_builtin_world("simple", 1);
+    sim::TurretParams turret;
+    turret.full_turn = true;
+    const auto angles = sim::sweep_angles(turret);
+    const Eigen::Isometry3d T_world_target = world.T_world_start() * slam::pose_from_xyzrpy(0, 0, 1.0, 0, 0, 0);
+    const Eigen::Isometry3d T_move = slam::pose_from_xyzrpy(0.8, 0.4, 0.05, 0.0, 0.0, 6 * deg);
+    FullTurnPair p;
+    p.T_target_source_true = T_move;
+    p.target = scan_from_raw(sim::simulate_sweep(world, T_world_target, {}, angles, 1, 0), 0, {});
+    p.source = scan_from_raw(sim::simulate_sweep(world, T_world_target * T_move, {}, angles, 1, 1), 1, {});
+    return p;
+  }();
+  return pair;
+}
+
+slam::CloudView view(const Scan& s) { return {s.points.x, s.points.y, s.points.z}; }
+
+// Downsampling of both scans, target normals and kd-tree, and the ICP itself.
+void BM_IcpFullTurnScans(benchmark::State& state) {
+  const FullTurnPair& p = full_turn_pair();
+  const slam::IcpParams params = RegistrationParams{}.icp;
+  slam::IcpResult r;
+  for (auto _ : state) {
+    const slam::IcpTarget target = slam::prepare_target(view(p.target), params);
+    r = slam::align(view(p.source), target, Eigen::Isometry3d::Identity(), params);
+    benchmark::DoNotOptimize(r.T_target_source);
+  }
+  state.counters["points_each"] = static_cast<double>(p.source.points.size());
+  state.counters["voxel_m"] = params.source_voxel.voxel_m;
+  state.counters["iterations"] = r.iterations;
+  state.counters["error_cm"] = 100 * slam::translation_error_m(r.T_target_source, p.T_target_source_true);
+  state.counters["error_deg"] = slam::rotation_error_rad(r.T_target_source, p.T_target_source_true) / deg;
+}
+BENCHMARK(BM_IcpFullTurnScans)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+
+void BM_IcpVelodynePair(benchmark::State& state) {
+  const auto dir = data / "scans/velodyne_pair";
+  if (!std::filesystem::exists(dir)) {
+    state.SkipWithError("data set scans/velodyne_pair is absent");
+    return;
+  }
+  const auto source = io::read_pcd(dir / "251371071.pcd");
+  const auto target = io::read_pcd(dir / "251370668.pcd");
+  const slam::IcpParams params;
+  slam::IcpResult r;
+  for (auto _ : state) {
+    const slam::IcpTarget t = slam::prepare_target(target.points.view(), params);
+    r = slam::align(source.points.view(), t, Eigen::Isometry3d::Identity(), params);
+    benchmark::DoNotOptimize(r.T_target_source);
+  }
+  state.counters["iterations"] = r.iterations;
+  state.counters["source_points"] = static_cast<double>(r.source_points);
+}
+BENCHMARK(BM_IcpVelodynePair)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+
+void BM_ParkingGarage(benchmark::State& state) {
+  const auto file = data / "posegraph/parking_garage/parking-garage.g2o";
+  if (!std::filesystem::exists(file)) {
+    state.SkipWithError("data set posegraph/parking_garage is absent");
+    return;
+  }
+  const io::G2oGraph g = io::read_g2o(file);
+  slam::PoseGraphResult r;
+  for (auto _ : state) {
+    state.PauseTiming();
+    slam::PoseGraph graph = g.graph;
+    state.ResumeTiming();
+    r = slam::optimise(graph);
+    benchmark::DoNotOptimize(graph.T_world_node.data());
+  }
+  state.counters["half_chi2_final"] = r.chi2_final / 2;
+  state.counters["iterations"] = r.iterations;
+}
+BENCHMARK(BM_ParkingGarage)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
