@@ -1,5 +1,7 @@
 #include "kernels/planning/occluders.hpp"
 
+#include <algorithm>
+
 namespace vantage::planning {
 namespace {
 
@@ -27,21 +29,36 @@ void column_mesh(const CellsView& g, std::uint32_t col0, std::uint32_t row0, std
       const float z0 = g.h_min[cell], z1 = g.h_max[cell];
       const float t00[3] = {x0, y0, z1}, t10[3] = {x1, y0, z1}, t11[3] = {x1, y1, z1},
                   t01[3] = {x0, y1, z1};
-      const float b00[3] = {x0, y0, z0}, b10[3] = {x1, y0, z0}, b11[3] = {x1, y1, z0},
-                  b01[3] = {x0, y1, z0};
       quad(out, t00, t10, t11, t01);
-      auto hidden = [&](int dc, int dr) {
-        const long nc = static_cast<long>(c) + dc, nr = static_cast<long>(r) + dr;
-        if (nc < 0 || nr < 0 || nc >= static_cast<long>(geo.cols) || nr >= static_cast<long>(geo.rows))
-          return false;
-        const auto n = static_cast<std::uint32_t>(nr * geo.cols + nc);
-        return g.count[n] > 0 && g.h_min[n] <= z0 && g.h_max[n] >= z1;
-      };
       if (z1 <= z0) continue;  // a single height: the top face is all there is
-      if (!hidden(0, -1)) quad(out, b00, b10, t10, t00);  // south
-      if (!hidden(1, 0)) quad(out, b10, b11, t11, t10);   // east
-      if (!hidden(0, 1)) quad(out, b11, b01, t01, t11);   // north
-      if (!hidden(-1, 0)) quad(out, b01, b00, t00, t01);  // west
+      // Side faces, only where they bound the union of the columns: the parts
+      // of this column's side not inside the neighbour's column.
+      auto side = [&](int dc, int dr, float ax, float ay, float bx, float by) {
+        const long nc = static_cast<long>(c) + dc, nr = static_cast<long>(r) + dr;
+        float lo_top = z1, hi_bottom = z0;  // exposed: [z0, lo_top] and [hi_bottom, z1]
+        if (nc >= 0 && nr >= 0 && nc < static_cast<long>(geo.cols) && nr < static_cast<long>(geo.rows)) {
+          const auto n = static_cast<std::uint32_t>(nr * geo.cols + nc);
+          if (g.count[n] > 0) {
+            lo_top = std::min(z1, g.h_min[n]);
+            hi_bottom = std::max(z0, g.h_max[n]);
+          }
+        }
+        auto band = [&](float lo, float hi) {
+          if (!(hi > lo)) return;
+          const float a[3] = {ax, ay, lo}, b[3] = {bx, by, lo}, cc[3] = {bx, by, hi}, d[3] = {ax, ay, hi};
+          quad(out, a, b, cc, d);
+        };
+        if (lo_top >= hi_bottom) {
+          band(z0, z1);  // the neighbour covers none of it (or is unknown)
+        } else {
+          band(z0, lo_top);
+          band(hi_bottom, z1);
+        }
+      };
+      side(0, -1, x0, y0, x1, y0);  // south
+      side(1, 0, x1, y0, x1, y1);   // east
+      side(0, 1, x1, y1, x0, y1);   // north
+      side(-1, 0, x0, y1, x0, y0);  // west
     }
 }
 

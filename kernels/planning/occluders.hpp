@@ -17,7 +17,8 @@ struct ColumnMesh {
 };
 
 // Columns of the explored cells in [col0, col1) x [row0, row1): the top face,
-// and each side face unless the neighbouring column hides it completely.
+// and the parts of each side face outside the neighbouring column (faces
+// inside the union of the columns cannot change an occlusion answer).
 void column_mesh(const CellsView& grid, std::uint32_t col0, std::uint32_t row0, std::uint32_t col1,
                  std::uint32_t row1, ColumnMesh& out);
 
