@@ -2,6 +2,8 @@
 // trip, area and start defaults, errors name the file.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -16,10 +18,20 @@ namespace vantage::sim {
 namespace {
 
 std::filesystem::path scratch(const std::string& name) {
-  const auto dir = std::filesystem::path(testing::TempDir()) / "vantage_mesh_world_test";
+  // One folder per process: ctest runs these tests in parallel, other build trees too.
+  const auto dir = std::filesystem::path(testing::TempDir()) / ("vantage_mesh_world_test_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   return dir / name;
 }
+
+// Removes the scratch folder when the process's tests are done.
+struct CleanScratch : testing::Environment {
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(scratch("x").parent_path(), ec);
+  }
+};
+testing::Environment* const clean_scratch = testing::AddGlobalTestEnvironment(new CleanScratch);
 
 // A 20 x 10 m ground (group "yard") with a 2 m cube (group "shed") on its centre.
 void write_yard(const std::filesystem::path& p) {

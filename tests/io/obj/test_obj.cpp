@@ -2,6 +2,8 @@
 // line gives an error naming the file and the line.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -71,7 +73,7 @@ TEST(Obj, MalformedLinesNameFileLineAndValue) {
 }
 
 TEST(Obj, FileErrorsNameTheFile) {
-  const auto dir = std::filesystem::path(testing::TempDir()) / "vantage_obj_test";
+  const auto dir = std::filesystem::path(testing::TempDir()) / ("vantage_obj_test_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const auto path = dir / "broken.obj";
   {

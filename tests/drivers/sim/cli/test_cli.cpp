@@ -2,6 +2,7 @@
 // reader reads back, the same numbers as the library, one-line errors, exit 2.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -24,10 +25,20 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch() {
-  const fs::path dir = fs::path(testing::TempDir()) / "vantage_cli_test";
+  // One folder per process: ctest runs the tests of this file in parallel.
+  const fs::path dir = fs::path(testing::TempDir()) / ("vantage_cli_test_" + std::to_string(getpid()));
   fs::create_directories(dir);
   return dir;
 }
+
+// Removes the scratch folder when the process's tests are done.
+struct CleanScratch : testing::Environment {
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(scratch(), ec);
+  }
+};
+testing::Environment* const clean_scratch = testing::AddGlobalTestEnvironment(new CleanScratch);
 
 struct CliRun {
   int code = -1;
@@ -35,7 +46,7 @@ struct CliRun {
 };
 
 CliRun vantage(const std::string& args) {
-  const fs::path err = scratch() / "stderr.txt";
+  const fs::path err = scratch() / "stderr.txt";  // per process, so per test
   const std::string cmd = std::string("\"") + VANTAGE_CLI + "\" " + args + " > /dev/null 2> \"" + err.string() + "\"";
   const int status = std::system(cmd.c_str());
   CliRun r;
