@@ -7,6 +7,7 @@
 #include <tbb/global_control.h>
 
 #include <filesystem>
+#include <memory>
 #include <numbers>
 
 #include "drivers/sim/builtin_worlds.hpp"
@@ -17,6 +18,8 @@
 #include "io/pcd/pcd.hpp"
 #include "kernels/slam/icp.hpp"
 #include "kernels/slam/pose_graph.hpp"
+#include "kernels/slam/voxel_hash_map.hpp"
+#include "kernels/core/parallel.hpp"
 
 namespace {
 
@@ -65,6 +68,60 @@ void BM_IcpFullTurnScans(benchmark::State& state) {
   state.counters["error_deg"] = slam::rotation_error_rad(r.T_target_source, p.T_target_source_true) / deg;
 }
 BENCHMARK(BM_IcpFullTurnScans)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+
+// Nearest-neighbour structures for the correspondence search: the downsampled
+// full-turn target, queried with the source points moved by the true motion,
+// gate 0.5 m (the last ICP stage). Build time included.
+struct NnQueries {
+  std::vector<Eigen::Vector3d> target, queries;
+};
+const NnQueries& nn_queries() {
+  static const NnQueries q = [] {
+    const FullTurnPair& p = full_turn_pair();
+    const slam::IcpParams params = RegistrationParams{}.icp;
+    NnQueries n;
+    n.target = slam::voxel_downsample(view(p.target), params.target_voxel);
+    for (const auto& s : slam::voxel_downsample(view(p.source), params.source_voxel))
+      n.queries.push_back(p.T_target_source_true * s);
+    return n;
+  }();
+  return q;
+}
+
+template <class Build>
+void run_nn(benchmark::State& state, Build&& build) {
+  const NnQueries& n = nn_queries();
+  std::size_t hits = 0;
+  for (auto _ : state) {
+    const auto index = build(n.target);
+    hits = par::reduce(
+        n.queries.size(), 1024, std::size_t{0},
+        [&](std::size_t b, std::size_t e) {
+          std::size_t h = 0;
+          for (std::size_t i = b; i < e; ++i) {
+            std::size_t j = 0;
+            double d2 = 0.0;
+            h += index->nearest(n.queries[i], 0.25, j, d2) ? 1 : 0;
+          }
+          return h;
+        },
+        [](std::size_t a, std::size_t b) { return a + b; });
+    benchmark::DoNotOptimize(hits);
+  }
+  state.counters["target_points"] = static_cast<double>(n.target.size());
+  state.counters["queries"] = static_cast<double>(n.queries.size());
+  state.counters["hits"] = static_cast<double>(hits);
+}
+
+void BM_NearestKdTree(benchmark::State& state) {
+  run_nn(state, [](const std::vector<Eigen::Vector3d>& t) { return std::make_unique<slam::KdTree>(t); });
+}
+BENCHMARK(BM_NearestKdTree)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+
+void BM_NearestVoxelHashMap(benchmark::State& state) {
+  run_nn(state, [](const std::vector<Eigen::Vector3d>& t) { return std::make_unique<slam::VoxelHashMap>(t, 0.5); });
+}
+BENCHMARK(BM_NearestVoxelHashMap)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 void BM_IcpVelodynePair(benchmark::State& state) {
   const auto dir = data / "scans/velodyne_pair";
