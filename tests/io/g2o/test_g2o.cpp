@@ -64,6 +64,23 @@ TEST(G2o, ErrorsNameFileLineTagAndField) {
   EXPECT_NE(error_of(p).find("defined twice"), std::string::npos);
 }
 
+TEST(G2o, EveryTruncationIsACleanError) {
+  const std::string text = std::string("VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n"
+                                       "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1") + kInfo + "\n";
+  const auto p = temp("cut.g2o");
+  std::size_t errors = 0;
+  for (std::size_t n = 0; n < text.size(); ++n) {
+    write_text(p, text.substr(0, n));
+    try {
+      const G2oGraph g = read_g2o(p);
+      EXPECT_LE(g.graph.edges.size(), 1u);
+    } catch (const G2oError&) {
+      ++errors;
+    }
+  }
+  EXPECT_GT(errors, text.size() / 2);
+}
+
 TEST(G2o, ReadsTheParkingGarage) {
   VANTAGE_REQUIRE_DATA(file, "posegraph/parking_garage/parking-garage.g2o");
   const G2oGraph g = read_g2o(file);

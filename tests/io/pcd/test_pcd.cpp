@@ -77,6 +77,31 @@ TEST(Pcd, ErrorsNameFileLineAndField) {
   EXPECT_NE(error_of(temp("does_not_exist.pcd")).find("cannot read"), std::string::npos);
 }
 
+// Every prefix of a valid file either reads or throws PcdError: never a crash
+// and never another exception.
+TEST(Pcd, EveryTruncationIsACleanError) {
+  slam::PointCloud c;
+  for (int i = 0; i < 5; ++i) c.push_back(0.5f * i, 1.0f, -2.0f);
+  for (PcdData d : {PcdData::binary, PcdData::ascii}) {
+    const auto full = temp("full.pcd");
+    write_pcd(full, c, d);
+    std::ifstream in(full, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::size_t errors = 0;
+    for (std::size_t n = 0; n < bytes.size(); ++n) {
+      const auto p = temp("cut.pcd");
+      write_text(p, bytes.substr(0, n));
+      try {
+        const PcdCloud r = read_pcd(p);
+        EXPECT_LE(r.points.size(), 5u);
+      } catch (const PcdError&) {
+        ++errors;
+      }
+    }
+    EXPECT_GT(errors, bytes.size() / 2);
+  }
+}
+
 TEST(Pcd, ReadsTheRealVelodyneFrame) {
   VANTAGE_REQUIRE_DATA(file, "scans/velodyne_pair/251370668.pcd");
   const PcdCloud r = read_pcd(file);
