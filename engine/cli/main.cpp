@@ -25,8 +25,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? exit_ok : exit_bad_input;
+    // --help and --version print and succeed; anything else is one error line.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "vantage: " << e.what() << "\n";
+    return exit_bad_input;
   }
   try {
     for (auto* sub : app.get_subcommands()) return runners.at(sub->get_name())();
