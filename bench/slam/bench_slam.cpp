@@ -4,6 +4,7 @@
 // parking-garage pose graph. Times are wall clock (UseRealTime) and the
 // process CPU time is recorded beside them.
 #include <benchmark/benchmark.h>
+#include <omp.h>
 #include <tbb/global_control.h>
 
 #include <filesystem>
@@ -166,6 +167,9 @@ BENCHMARK(BM_ParkingGarage)->Unit(benchmark::kMillisecond)->UseRealTime()->Measu
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The program owns the thread policy: 2 TBB threads, and CHOLMOD's internal
+  // OpenMP regions run serially so they do not fight TBB for the 2 cores.
+  omp_set_max_active_levels(0);
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
