@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -18,6 +19,9 @@
 #include "engine/cli/command.hpp"
 #include "engine/config/config.hpp"
 #include "engine/explore/explore.hpp"
+#include "io/maps/map_figure.hpp"
+#include "io/maps/png.hpp"
+#include "io/maps/ros_map.hpp"
 #include "io/ply/ply.hpp"
 #include "io/report/files.hpp"
 #include "io/report/report.hpp"
@@ -35,7 +39,7 @@ struct ExploreOptions {
   std::string config_file;
   std::optional<std::uint64_t> seed;
   std::optional<std::int64_t> max_scans;
-  fs::path out;
+  std::filesystem::path out;
   int threads = 0;       // 0: all cores
   bool progress = true;
   bool write_model = true;
@@ -124,6 +128,45 @@ io::PlyMesh merged_model(const Session& session) {
   return mesh;
 }
 
+// navmap.pgm + navmap.yaml (ROS map_server; occupancy = 1 - C_nc, unknown
+// cells unknown), navmap.png and quality.png (mean AP per cell, colder =
+// better) with the driven path and the numbered scan positions.
+void write_maps(const fs::path& out, const Session& session, const RunRecord& run) {
+  const planning::CellsView g = session.grid().view();
+  const planning::GridGeometry& geo = g.geometry;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  io::OccupancyGrid occ;
+  occ.cols = geo.cols;
+  occ.rows = geo.rows;
+  occ.cell_m = geo.cell_m;
+  occ.origin_x = geo.origin_x;
+  occ.origin_y = geo.origin_y;
+  occ.occupancy.assign(geo.size(), nan);
+  std::vector<float> nav(geo.size(), nan), quality(geo.size(), nan);
+  for (std::uint32_t c = 0; c < geo.size(); ++c) {
+    if (!g.explored(c)) continue;
+    nav[c] = g.nav[c];
+    occ.occupancy[c] = 1.0f - g.nav[c];
+    quality[c] = g.mean_quality(c);
+  }
+  io::write_ros_map(out / "navmap", occ);
+  std::vector<std::array<double, 2>> path, scans;
+  for (const auto& r : run.scans) {
+    const Eigen::Vector3d t = r.T_world_scan.translation();
+    scans.push_back({t.x(), t.y()});
+    path.insert(path.end(), r.plan.path.begin(), r.plan.path.end());
+  }
+  if (!run.scans.empty() && run.scans.back().plan.found) {
+    // the last plan was never driven
+    path.resize(path.size() - run.scans.back().plan.path.size());
+  }
+  const io::MapGrid mg{geo.cols, geo.rows, geo.cell_m, geo.origin_x, geo.origin_y};
+  io::MapFigureStyle style;
+  style.first_number = 0;  // scan numbers as in the reports
+  io::write_png(out / "navmap.png", io::map_figure(nav, mg, path, scans, style));
+  io::write_png(out / "quality.png", io::map_figure(quality, mg, path, scans, style));
+}
+
 std::string progress_line(const ScanRecord& r) {
   std::ostringstream o;
   const StageTimes& t = r.time;
@@ -182,6 +225,7 @@ RunRecord run_simulated(const Config& config, const ExploreOptions& o) {
   run.world = o.world;
 
   if (o.write_model) io::write_ply(o.out / "model.ply", merged_model(session));
+  write_maps(o.out, session, run);
   io::write_reports(o.out, run);
   return run;
 }

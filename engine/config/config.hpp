@@ -48,6 +48,7 @@ struct AnalysisSettings {
 // The 2D information grid and navigation map (12)-(15).
 struct GridSettings {
   double cell_size_m = 0.5;
+  double margin_m = 0.0;    // the grid spans the exploration area's bounding box plus this
   double epsilon_f = 0.65;  // points with F >= epsilon_f count as ground (set phi)
   double epsilon_o = 0.83;  // points with B >= epsilon_o count as obstacles (set alpha)
 };

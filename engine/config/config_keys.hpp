@@ -62,6 +62,7 @@ void visit_keys(C& c, V&& v) {
 
   auto& g = c.grid;
   v("grid", "cell_size_m", g.cell_size_m, Range{0.0, 5.0, true}, "side of a square cell of the 2D information grid, metres");
+  v("grid", "margin_m", g.margin_m, Range{0.0, 1000.0}, "the grid spans the exploration area's bounding box plus this margin, metres (cells off the grid count for no term)");
   v("grid", "epsilon_f", g.epsilon_f, Range{0.0, 1.0}, "(13) epsilon_f: points with F >= it are ground (set phi)");
   v("grid", "epsilon_o", g.epsilon_o, Range{0.0, 1.0}, "(14) epsilon_o: points with B >= it are obstacles (set alpha)");
 

@@ -42,7 +42,7 @@ struct PlanRecord {
 struct RegistrationRecord {
   bool attempted = false;
   bool converged = false;
-  double fitness = 0.0;       // RMS of inlier residuals, metres
+  double fitness = 0.0;       // share of source points with a match within the last gate
   double inlier_ratio = 0.0;
   std::uint32_t loop_closures = 0;  // new loop-closure edges this scan
   double correction_m = 0.0;        // |t(prior) - t(registered)|

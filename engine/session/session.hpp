@@ -70,6 +70,7 @@ class Session {
   AnalysisWorkspace workspace_;
   InformationGrid grid_;
   std::vector<Scan> scans_;
+  std::vector<std::vector<Eigen::Vector3d>> icp_points_;  // per scan, downsampled, sensor frame
   std::size_t plans_ = 0;
 };
 

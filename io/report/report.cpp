@@ -102,7 +102,7 @@ nlohmann::json report_json(const RunRecord& run) {
                      {"quality_score", s.quality},
                      {"registration", {{"attempted", s.registration.attempted},
                                        {"converged", s.registration.converged},
-                                       {"fitness_m", s.registration.fitness},
+                                       {"fitness", s.registration.fitness},
                                        {"inlier_ratio", s.registration.inlier_ratio},
                                        {"loop_closures", s.registration.loop_closures},
                                        {"correction_m", s.registration.correction_m}}},
@@ -129,7 +129,7 @@ std::string report_markdown(const RunRecord& run) {
   md << "| " << run.planner << " | " << fixed(run.distance_m, 1) << " m | " << fixed(run.quality, 4)
      << " | " << fixed(100.0 * run.coverage, 1) << " % | " << run.scans.size() << " |\n\n";
   md << "## Scans\n\n";
-  md << "| scan | x m | y m | yaw deg | distance m | coverage % | quality | ICP fitness m | loops | next u |\n";
+  md << "| scan | x m | y m | yaw deg | distance m | coverage % | quality | ICP fitness | loops | next u |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : run.scans) {
     const Eigen::Vector3d t = s.T_world_scan.translation();

@@ -155,6 +155,11 @@ std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) {
 }
 
 SessionLogSummary replay_session_log(const std::filesystem::path& path, const ScanVisitor& on_scan) {
+  return replay_session_log(path, [](const std::string&) {}, on_scan);
+}
+
+SessionLogSummary replay_session_log(const std::filesystem::path& path, const ConfigVisitor& on_config,
+                                     const ScanVisitor& on_scan) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SessionLogError(path.string() + ": cannot open the session log");
   in.seekg(0, std::ios::end);
@@ -214,6 +219,7 @@ SessionLogSummary replay_session_log(const std::filesystem::path& path, const Sc
       if (record != 0)
         throw SessionLogError(where + " at byte " + std::to_string(offset) + ": a second configuration record");
       summary.config_toml = payload;
+      on_config(summary.config_toml);
     } else if (type == kTypeScan) {
       Decoder d{payload, 0, offset + kRecordHeader, where + " (scan)"};
       decode_scan(d, raw, prior);

@@ -41,8 +41,12 @@ struct SessionLogSummary {
 };
 
 using ScanVisitor = std::function<void(const RawScan& raw, const PosePrior& prior)>;
+using ConfigVisitor = std::function<void(const std::string& config_toml)>;
 
-// Reads the whole log in order, calling on_scan for every scan record.
+// Reads the whole log in order: on_config with the configuration first, then
+// on_scan for every scan record (so a Session can be built and fed in one pass).
+SessionLogSummary replay_session_log(const std::filesystem::path& path, const ConfigVisitor& on_config,
+                                     const ScanVisitor& on_scan);
 SessionLogSummary replay_session_log(const std::filesystem::path& path, const ScanVisitor& on_scan);
 
 class SessionLogWriter {
