@@ -106,7 +106,7 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
     }
   });
   // (5), local term, gated by the height band.
-  const float top = static_cast<float>(params.robot_height_m);
+  const float top = static_cast<float>(params.robot_height_m + params.band_margin_m);
   const float bottom = -static_cast<float>(params.below_ground_m);
   par::for_each(n, 4096, [&](std::size_t i) {
     if (!is_valid(points.flags[i])) {
@@ -136,9 +136,11 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
     const float nxy2 = normals.nx[i] * normals.nx[i] + normals.ny[i] * normals.ny[i] +
                        normals.nz[i] * normals.nz[i] - nv * nv;
     const float nxy = nxy2 > 0.0f ? std::sqrt(nxy2) : 0.0f;
+    // Issue reading B_l = |N_xy| (default) or DESIGN's literal |N_xy| |P^.N|.
     local[i] = clamp01(params.incidence_weighting ? nxy * incidence_cosine(points, normals, i) : nxy);
   });
-  // (6) and (7). Out-of-band neighbours count with B_l = 0.
+  // (6) and (7). Out-of-band neighbours are left out of the mean (default) or
+  // count with B_l = 0.
   const float wl = static_cast<float>(params.w_local), wg = static_cast<float>(params.w_global);
   const std::uint32_t cols = points.cols;
   par::for_each(points.rows, 4, [&](std::size_t r) {
@@ -151,6 +153,7 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
       float sum = 0.0f;
       int count = 0;
       for_each_neighbour(mesh, triangles, static_cast<std::int64_t>(r), c, [&](std::size_t j) {
+        if (local[j] == out_of_band && params.in_band_neighbours_only) return;
         sum += local[j] > 0.0f ? local[j] : 0.0f;
         ++count;
       });

@@ -1,8 +1,11 @@
 // Step 4c (paper 3.2.1): probability B(p) that a point belongs to an obstacle.
-//   (5) B_l = |N_xy| * |P/|P| . N|: a surface standing up and facing the sensor.
-//   (6) B_g = mean of B_l over the point's mesh neighbours.
+//   (5) B_l = |N_xy|: a surface standing up, however it is seen (the issue's
+//       reading, default); DESIGN's literal B_l = |N_xy| * |P/|P| . N| is
+//       ObstacleParams::incidence_weighting = true.
+//   (6) B_g = mean of B_l over the point's in-band mesh neighbours.
 //   (7) B = w_bl B_l + w_bg B_g.
-// Only points between the local ground and the robot's height above it can be
+// Only points between the local ground and the robot's height (plus a margin
+// for the local-ground estimate) above it can be
 // obstacles (DESIGN "Reading the equations"): a bridge deck or a crown above the
 // robot is not one, the robot drives under it. The local ground is the lowest
 // flat point (normal within the climbable angle of up) in the point's horizontal
@@ -28,9 +31,20 @@ struct ObstacleParams {
   double flat_angle_rad = 20.0 * 3.14159265358979323846 / 180.0;  // "flat": theta (Table I)
   double ground_cell_m = 0.5;                                     // local-ground cell size
   double ground_extent_m = 100.0;                                 // cells beyond: no local ground
-  // (5) as written weighs by the incidence |P^.N|; false drops that factor
-  // (B_l = |N_xy|), for comparison only: docs/analysis.md has both numbers.
-  bool incidence_weighting = true;
+  // (5) with the incidence factor, B_l = |N_xy| |P^.N| (DESIGN "Reading the
+  // equations"), makes a wall seen at incidence a score cos(a): from most stops
+  // a building drops below eps_o. The issue and the paper ("valid for objects
+  // at different heights and with different sizes") want it found however it
+  // is seen, so the default drops the factor, B_l = |N_xy|; true selects
+  // DESIGN's literal reading. docs/analysis.md has the numbers of both.
+  bool incidence_weighting = false;
+  // The local ground is the lowest flat point of a 0.5 m cell: on a slope it
+  // lies up to ~0.1 m below the ground at the point, which pushes the top of a
+  // wall out of the band. The band top is raised by this estimation margin.
+  double band_margin_m = 0.1;
+  // (6) over the in-band neighbours only (true) or with out-of-band ones as
+  // B_l = 0 (false): a wall point at the band's edge is not less of a wall.
+  bool in_band_neighbours_only = true;
 };
 
 // Side (in cells) of the square local-ground grid centred on the sensor that

@@ -1,7 +1,7 @@
 // Acceptance against the simulator's surface labels (issue: scan analysis):
 // ground by F >= eps_f and obstacles by B >= eps_o on the simple and cluttered
-// worlds, three stops each, Table I defaults. Obstacles are scored twice: with
-// (5) as written (incidence factor |P^.N|, the default) and without it.
+// worlds, three stops each and two world seeds, Table I defaults. Obstacles are
+// scored under each reading of (5) that ObstacleParams offers.
 #include <gtest/gtest.h>
 
 #include <tbb/global_control.h>
@@ -18,55 +18,96 @@ struct Stop {
   double x, y, yaw;
 };
 
+// Obstacle readings scored side by side (ObstacleParams, docs/analysis.md).
+enum Variant { kDefault, kLiteral, kNoMargin, kZeroNeighbours, kFormer, kVariants };
+constexpr const char* kVariantNames[kVariants] = {
+    "default (|N_xy|, band margin, in-band mean)",
+    "literal (5) |N_xy||P^.N| (DESIGN), otherwise default",
+    "no band margin",
+    "out-of-band neighbours as B_l = 0",
+    "former default (literal, no margin, zeros)"};
+
+AnalysisConfig variant(Variant v) {
+  AnalysisConfig c;
+  ObstacleParams& o = c.obstacle;
+  if (v == kLiteral || v == kFormer) o.incidence_weighting = true;
+  if (v == kNoMargin || v == kFormer) o.band_margin_m = 0.0;
+  if (v == kZeroNeighbours || v == kFormer) o.in_band_neighbours_only = false;
+  return c;
+}
+
 struct WorldScores {
-  test::LabelScores literal;            // defaults
-  test::LabelScores without_incidence;  // obstacle.incidence_weighting = false
+  test::Confusion ground;                // defaults
+  test::Confusion obstacle[kVariants];
 };
 
-WorldScores run_world(const char* name, std::initializer_list<Stop> stops) {
-  const sim::World world = sim::make_builtin_world(name, 1);
-  AnalysisConfig literal, flat;
-  flat.obstacle.incidence_weighting = false;
+WorldScores run_world(const char* name, std::uint64_t world_seed, std::initializer_list<Stop> stops) {
+  const sim::World world = sim::make_builtin_world(name, world_seed);
   WorldScores total;
   std::uint64_t seed = 100;
   for (const Stop& s : stops) {
     Scan scan = test::simulate(world, s.x, s.y, s.yaw, seed++);
-    analyse_scan(scan, literal);
-    const test::LabelScores a = test::score(world, scan, literal);
-    analyse_scan(scan, flat);
-    const test::LabelScores b = test::score(world, scan, flat);
-    std::printf("%s at (%.1f, %.1f, %.1f)\n  ground   %s\n  obstacle %s\n  obstacle without incidence %s\n", name,
-                s.x, s.y, s.yaw, a.ground.str().c_str(), a.obstacle.str().c_str(), b.obstacle.str().c_str());
-    total.literal.ground += a.ground;
-    total.literal.obstacle += a.obstacle;
-    total.without_incidence.obstacle += b.obstacle;
+    std::printf("%s (world seed %llu) at (%.1f, %.1f, %.1f)\n", name, static_cast<unsigned long long>(world_seed),
+                s.x, s.y, s.yaw);
+    for (int v = 0; v < kVariants; ++v) {
+      const AnalysisConfig cfg = variant(static_cast<Variant>(v));
+      analyse_scan(scan, cfg);
+      const test::LabelScores a = test::score(world, scan, cfg);
+      if (v == kDefault) {
+        total.ground += a.ground;
+        std::printf("  ground   %s\n", a.ground.str().c_str());
+      }
+      std::printf("  obstacle %s: %s\n", kVariantNames[v], a.obstacle.str().c_str());
+      total.obstacle[v] += a.obstacle;
+    }
   }
-  std::printf("%s total\n  ground   %s\n  obstacle %s\n  obstacle without incidence %s\n", name,
-              total.literal.ground.str().c_str(), total.literal.obstacle.str().c_str(),
-              total.without_incidence.obstacle.str().c_str());
+  std::printf("%s (world seed %llu) total\n  ground   %s\n", name, static_cast<unsigned long long>(world_seed),
+              total.ground.str().c_str());
+  for (int v = 0; v < kVariants; ++v)
+    std::printf("  obstacle %s: %s\n", kVariantNames[v], total.obstacle[v].str().c_str());
   return total;
 }
 
 TEST(SimLabels, SimpleWorld) {
-  const auto s = run_world("simple", {{0, 0, 0}, {6, -4, 1.0}, {-5, 5, 2.0}});
-  EXPECT_GE(s.literal.ground.precision(), 0.95);
-  EXPECT_GE(s.literal.ground.recall(), 0.90);
-  // Obstacles: the issue asks recall >= 0.90; measured 0.08 with (5) as written
-  // (walls seen obliquely have |P^.N| < eps_o) and 0.88 without the factor.
-  // These bounds guard the measured behaviour; docs/analysis.md discusses it.
-  EXPECT_GE(s.literal.obstacle.precision(), 0.95);
-  EXPECT_GE(s.without_incidence.obstacle.recall(), 0.85);
-  EXPECT_GE(s.without_incidence.obstacle.precision(), 0.95);
-  EXPECT_GT(s.without_incidence.obstacle.recall(), s.literal.obstacle.recall());
+  const auto s = run_world("simple", 1, {{0, 0, 0}, {6, -4, 1.0}, {-5, 5, 2.0}});
+  EXPECT_GE(s.ground.precision(), 0.95);
+  EXPECT_GE(s.ground.recall(), 0.90);
+  // The issue: obstacles by B >= eps_o catch >= 0.90 of the building and trunk
+  // points in the height band (measured 0.91 with the defaults).
+  EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
+  EXPECT_GE(s.obstacle[kDefault].precision(), 0.95);
+  // DESIGN's literal (5): walls seen obliquely score cos(incidence) < eps_o.
+  EXPECT_LT(s.obstacle[kLiteral].recall(), 0.5);
+  EXPECT_GE(s.obstacle[kLiteral].precision(), 0.95);
+  // Each default choice pays for itself.
+  for (int v = kLiteral; v < kVariants; ++v) EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[v].recall()) << v;
+}
+
+TEST(SimLabels, SimpleWorldSecondSeed) {
+  const auto s = run_world("simple", 2, {{0, 0, 0}, {4, 6, -1.0}, {-6, -3, 2.5}});
+  EXPECT_GE(s.ground.precision(), 0.95);
+  EXPECT_GE(s.ground.recall(), 0.90);
+  EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
+  EXPECT_GE(s.obstacle[kDefault].precision(), 0.95);
+  EXPECT_LT(s.obstacle[kLiteral].recall(), s.obstacle[kDefault].recall());
 }
 
 TEST(SimLabels, ClutteredWorld) {
-  const auto s = run_world("cluttered", {{0, 0, 0}, {-8, 0, 3.14}, {6, 0.5, 0.0}});
-  EXPECT_GE(s.literal.ground.precision(), 0.95);
-  EXPECT_GE(s.literal.ground.recall(), 0.90);
-  // Few obstacle points in the band here (trunks and rocks, ~450); measured
-  // recall 0.21 with (5) as written, 0.56 without the incidence factor.
-  EXPECT_GE(s.without_incidence.obstacle.recall(), 0.50);
+  const auto s = run_world("cluttered", 1, {{0, 0, 0}, {-8, 0, 3.14}, {6, 0.5, 0.0}});
+  EXPECT_GE(s.ground.precision(), 0.95);
+  EXPECT_GE(s.ground.recall(), 0.90);
+  // Not the issue's 0.90: about a third of the in-band rock points lie on
+  // shoulders tilted 25-55 deg (|N_xy| 0.4-0.8), and (5) keeps B <= max |N_xy|
+  // < eps_o there whatever the weights (docs/analysis.md). Trunks are caught.
+  EXPECT_GE(s.obstacle[kDefault].recall(), 0.55);  // measured 0.58 (former default 0.22)
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kFormer].recall());
+}
+
+TEST(SimLabels, ClutteredWorldSecondSeed) {
+  const auto s = run_world("cluttered", 2, {{0, 0, 0}, {-6, 4, 2.0}, {5, -5, -0.5}});
+  EXPECT_GE(s.ground.precision(), 0.95);
+  EXPECT_GE(s.ground.recall(), 0.90);
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kFormer].recall());
 }
 
 template <class V>
