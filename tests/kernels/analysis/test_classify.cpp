@@ -71,6 +71,36 @@ TEST(Ground, WallFacingTheSensorIsObstacleNotGround) {
   EXPECT_GT(checked, 100);
 }
 
+// (5) both readings: a wall seen obliquely is an obstacle however it is seen
+// (default, B_l = |N_xy|); DESIGN's literal B_l = |N_xy| |P^.N| scores it about
+// cos(incidence), below eps_o = 0.83 past ~34 degrees.
+TEST(Obstacle, ObliqueWallUnderBothReadingsOf5) {
+  const double a = deg(65.0);  // wall normal 65 degrees off the x axis
+  const Plane wall{{std::cos(a), std::sin(a), 0.0}, 4.0};
+  Scan scan = front_scan({test::ground_plane(), wall});
+  analyse_scan(scan);
+  const std::vector<float> issue_reading(scan.points.obstacle.begin(), scan.points.obstacle.end());
+  AnalysisConfig literal;
+  literal.obstacle.incidence_weighting = true;
+  analyse_scan(scan, literal);
+  const auto& p = scan.points;
+  int checked = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!is_valid(p.flags[i])) continue;
+    const double on = wall.n[0] * p.x[i] + wall.n[1] * p.y[i] - wall.offset;
+    const float h = p.z[i] + 1.0f;
+    if (std::fabs(on) > 1e-3 || h < 0.2f || h > 1.0f) continue;
+    const double len = std::sqrt(double(p.x[i]) * p.x[i] + double(p.y[i]) * p.y[i] + double(p.z[i]) * p.z[i]);
+    const double incidence = std::fabs(wall.n[0] * p.x[i] + wall.n[1] * p.y[i]) / len;
+    if (incidence > 0.7) continue;  // oblique only (> 45 degrees)
+    ++checked;
+    EXPECT_GT(issue_reading[i], 0.95f) << "point " << i;
+    EXPECT_LT(p.obstacle[i], 0.83f) << "point " << i;
+    EXPECT_NEAR(p.obstacle[i], incidence, 0.05) << "point " << i;
+  }
+  EXPECT_GT(checked, 100);
+}
+
 TEST(Ground, SlopeSteeperThanTheClimbableAngleIsNotGround) {
   // A 30 degree ramp rising from x = 2 m; theta = 20 degrees.
   const double a = deg(30.0);
