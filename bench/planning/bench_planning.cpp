@@ -80,10 +80,11 @@ std::vector<planning::SensorAt> candidate_sensors(const Site& s, std::vector<std
   return out;
 }
 
-void plan_bench(benchmark::State& state, double block_beyond_m) {
+void plan_bench(benchmark::State& state, double block_beyond_m, bool column_bound = false) {
   Site& s = site();
   NbvPlannerConfig cfg = s.config;
   cfg.visibility_block_beyond_m = block_beyond_m;
+  cfg.visibility_column_bound = column_bound;
   Plan p;
   for (auto _ : state) {
     p = plan(*s.grid, s.robot, cfg, seed, 0);
@@ -94,6 +95,7 @@ void plan_bench(benchmark::State& state, double block_beyond_m) {
   state.counters["candidates"] = static_cast<double>(p.candidates.size());
   state.counters["reachable"] = static_cast<double>(reachable);
   state.counters["rays"] = static_cast<double>(p.rays_cast);
+  state.counters["rays_embree"] = static_cast<double>(p.rays_embree);
   state.counters["states"] = static_cast<double>(p.states_settled);
   state.counters["scans"] = static_cast<double>(s.grid->scans());
   state.counters["zones"] = static_cast<double>(s.grid->view().zones.size());
@@ -104,11 +106,18 @@ void plan_bench(benchmark::State& state, double block_beyond_m) {
   const Plan per_cell = [&] {
     NbvPlannerConfig c = cfg;
     c.visibility_block_beyond_m = 0.0;
+    c.visibility_column_bound = false;  // every ray through Embree: the reference
     return plan(*s.grid, s.robot, c, seed, 0);
   }();
   double dq = 0, qn = 0;
   for (std::size_t i = 0; i < p.raw.size(); ++i) dq += std::abs(p.raw[i].Q - per_cell.raw[i].Q), qn += per_cell.raw[i].Q;
   state.counters["winner_per_cell_rays"] = per_cell.winner;
+  // 1 when every raw term and utility is bit-identical to the all-Embree reference.
+  bool same = p.u == per_cell.u;
+  for (std::size_t i = 0; same && i < p.raw.size(); ++i)
+    same = p.raw[i].A == per_cell.raw[i].A && p.raw[i].Q == per_cell.raw[i].Q && p.raw[i].O == per_cell.raw[i].O &&
+           p.raw[i].occluded == per_cell.raw[i].occluded && p.raw[i].visible == per_cell.raw[i].visible;
+  state.counters["same_as_reference"] = same ? 1.0 : 0.0;
   state.counters["Q_rel_diff_vs_per_cell"] = qn > 0 ? dq / qn : 0.0;
 }
 
@@ -116,8 +125,12 @@ void plan_bench(benchmark::State& state, double block_beyond_m) {
 void BM_PlanAllTerms(benchmark::State& state) { plan_bench(state, 0.0); }
 // The same with the 2 x 2 block level of detail beyond 5 m.
 void BM_PlanAllTerms_BlockRays5m(benchmark::State& state) { plan_bench(state, 5.0); }
+// The same with the column-top bound (tried, off by default): rays above every
+// column top skip Embree, the others start where the bound stopped being sure.
+void BM_PlanAllTerms_ColumnBound(benchmark::State& state) { plan_bench(state, 0.0, true); }
 
-void view_term_bench(benchmark::State& state, bool a, bool q, bool o, bool packets = true, bool occlude = true) {
+void view_term_bench(benchmark::State& state, bool a, bool q, bool o, bool packets = true, bool occlude = true,
+                     bool column_bound = false) {
   Site& s = site();
   const std::vector<planning::SensorAt> sensors = candidate_sensors(s, nullptr);
   const planning::CellsView g = s.grid->view();
@@ -127,15 +140,20 @@ void view_term_bench(benchmark::State& state, bool a, bool q, bool o, bool packe
   planning::ViewParams p = view_params(s.config);
   p.want_A = a, p.want_Q = q, p.want_O = o;
   p.packets = packets;
+  p.column_bound = column_bound;
   std::vector<planning::ViewTerms> out(sensors.size());
   RTCScene scene = occlude ? s.grid->occluders() : nullptr;
   for (auto _ : state) {
     planning::view_terms(g, scene, ground, sensors, p, out);
     benchmark::DoNotOptimize(out.data());
   }
-  double rays = 0;
-  for (const auto& t : out) rays += t.rays;
+  double rays = 0, embree = 0;
+  double visible = 0, occluded = 0;
+  for (const auto& t : out) rays += t.rays, embree += t.rays_embree, visible += t.visible, occluded += t.occluded;
+  state.counters["explored_seen"] = visible;
+  state.counters["n_il"] = occluded;
   state.counters["rays"] = rays;
+  state.counters["rays_embree"] = embree;
   state.counters["candidates"] = static_cast<double>(sensors.size());
 }
 
@@ -143,6 +161,10 @@ void BM_TermA(benchmark::State& st) { view_term_bench(st, true, false, false); }
 void BM_TermQ(benchmark::State& st) { view_term_bench(st, false, true, false); }
 void BM_TermO(benchmark::State& st) { view_term_bench(st, false, false, true); }
 void BM_TermsAQO(benchmark::State& st) { view_term_bench(st, true, true, true); }
+void BM_TermA_ColumnBound(benchmark::State& st) { view_term_bench(st, true, false, false, true, true, true); }
+void BM_TermQ_ColumnBound(benchmark::State& st) { view_term_bench(st, false, true, false, true, true, true); }
+void BM_TermO_ColumnBound(benchmark::State& st) { view_term_bench(st, false, false, true, true, true, true); }
+void BM_TermsAQO_ColumnBound(benchmark::State& st) { view_term_bench(st, true, true, true, true, true, true); }
 void BM_TermsAQO_SingleRays(benchmark::State& st) { view_term_bench(st, true, true, true, false); }
 // The same sums with nothing occluding: the share of the time spent in Embree.
 void BM_TermsAQO_NoRays(benchmark::State& st) { view_term_bench(st, true, true, true, true, false); }
@@ -189,6 +211,11 @@ void BM_ReprojectScan(benchmark::State& state) {
 
 BENCHMARK(BM_PlanAllTerms)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_PlanAllTerms_BlockRays5m)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_PlanAllTerms_ColumnBound)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_TermsAQO_ColumnBound)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_TermA_ColumnBound)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_TermQ_ColumnBound)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_TermO_ColumnBound)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermsAQO)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermsAQO_SingleRays)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermsAQO_NoRays)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();

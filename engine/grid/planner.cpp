@@ -119,6 +119,7 @@ Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const 
   for (std::size_t k = 0; k < which.size(); ++k) {
     out.raw[which[k]] = terms[k];
     out.rays_cast += terms[k].rays;
+    out.rays_embree += terms[k].rays_embree;
   }
 
   // Utility (1) over normalised terms.

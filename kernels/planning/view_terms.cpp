@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "kernels/core/parallel.hpp"
+#include "kernels/planning/column_tops.hpp"
 
 namespace vantage::planning {
 namespace {
@@ -18,6 +19,7 @@ struct RayJob {
   float tx, ty, tz;       // target point
   float start_m, end_m;   // the ray runs from start_m past the sensor to end_m short of the target (x/y)
   std::uint8_t occluded;
+  float dx = 0, dy = 0, dz = 0, t_lo = 0, t_hi = 0;  // the ray as cast (sensor + t * d)
 };
 
 }  // namespace
@@ -147,44 +149,61 @@ struct Item {
   double gain;
 };
 
-// Casts every job (rtcOccluded16 packets, or single rays) and marks the occluded ones.
-void cast(RTCScene scene, const SensorAt& s, const ViewParams& p, std::vector<RayJob>& jobs, ViewTerms& v) {
-  for (std::size_t k0 = 0; k0 < jobs.size(); k0 += 16) {
+// Marks the occluded jobs: rtcOccluded16 packets (or single rays) in bearing
+// order. With the column-top bound (`tops`, off by default) a job whose
+// segment stays above every column top under it is seen without a query
+// (column_tops.hpp: certain, so the answer is the one Embree would give).
+void cast(RTCScene scene, const ColumnTops* tops, const SensorAt& s, const ViewParams& p, std::vector<RayJob>& jobs,
+          std::vector<std::uint32_t>& pending, ViewTerms& v) {
+  pending.clear();
+  if (scene == nullptr) return;  // nothing occludes
+  // The ray exactly as Embree gets it, in float.
+  const float ox = static_cast<float>(s.x), oy = static_cast<float>(s.y), oz = static_cast<float>(s.z);
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    RayJob& j = jobs[k];
+    const double dx = j.tx - s.x, dy = j.ty - s.y, dz = j.tz - s.z;
+    const double dxy = std::sqrt(dx * dx + dy * dy);
+    const double t_hi = dxy > 0 ? 1.0 - j.end_m / dxy : 0.0;
+    const double t_lo = dxy > 0 ? std::min(j.start_m / dxy, 1.0) : 1.0;
+    if (!(t_hi > t_lo)) continue;  // next to the sensor: seen
+    j.dx = static_cast<float>(dx), j.dy = static_cast<float>(dy), j.dz = static_cast<float>(dz);
+    j.t_lo = static_cast<float>(t_lo), j.t_hi = static_cast<float>(t_hi);
+    if (tops != nullptr) {
+      const double o[3] = {ox, oy, oz}, d[3] = {j.dx, j.dy, j.dz};
+      const double until = segment_clear_until(*tops, o, d, j.t_lo, j.t_hi);
+      if (until >= j.t_hi) {
+        ++v.rays;
+        continue;
+      }
+      // Nothing lies within a millimetre of [t_lo, until]: Embree need only
+      // look at the rest (a hit there is the same hit).
+      if (p.column_trim) j.t_lo = std::max(j.t_lo, static_cast<float>(until));
+    }
+    pending.push_back(static_cast<std::uint32_t>(k));
+  }
+  v.rays += static_cast<std::uint32_t>(pending.size());
+  v.rays_embree += static_cast<std::uint32_t>(pending.size());
+  for (std::size_t k0 = 0; k0 < pending.size(); k0 += 16) {
     alignas(64) RTCRay16 ray;
     alignas(64) int valid[16];
-    bool any = false;
     for (int l = 0; l < 16; ++l) {
-      valid[l] = 0;
-      ray.org_x[l] = ray.org_y[l] = ray.org_z[l] = 0.0f;
-      ray.dir_x[l] = ray.dir_y[l] = 0.0f;
-      ray.dir_z[l] = 1.0f;
-      ray.tnear[l] = 0.0f;
-      ray.tfar[l] = 0.0f;
+      const std::size_t k = k0 + static_cast<std::size_t>(l);
+      const bool live = k < pending.size();
+      const RayJob* j = live ? &jobs[pending[k]] : nullptr;
+      valid[l] = live ? -1 : 0;
+      ray.org_x[l] = live ? ox : 0.0f;
+      ray.org_y[l] = live ? oy : 0.0f;
+      ray.org_z[l] = live ? oz : 0.0f;
+      ray.dir_x[l] = live ? j->dx : 0.0f;
+      ray.dir_y[l] = live ? j->dy : 0.0f;
+      ray.dir_z[l] = live ? j->dz : 1.0f;
+      ray.tnear[l] = live ? j->t_lo : 0.0f;
+      ray.tfar[l] = live ? j->t_hi : 0.0f;
       ray.time[l] = 0.0f;
       ray.mask[l] = 0xFFFFFFFFu;
       ray.id[l] = static_cast<unsigned>(l);
       ray.flags[l] = 0;
-      const std::size_t k = k0 + static_cast<std::size_t>(l);
-      if (k >= jobs.size()) continue;
-      const RayJob& j = jobs[k];
-      const double dx = j.tx - s.x, dy = j.ty - s.y, dz = j.tz - s.z;
-      const double dxy = std::sqrt(dx * dx + dy * dy);
-      const double t_hi = dxy > 0 ? 1.0 - j.end_m / dxy : 0.0;
-      const double t_lo = dxy > 0 ? std::min(j.start_m / dxy, 1.0) : 1.0;
-      if (!(t_hi > t_lo) || scene == nullptr) continue;  // next to the sensor: seen
-      ray.org_x[l] = static_cast<float>(s.x);
-      ray.org_y[l] = static_cast<float>(s.y);
-      ray.org_z[l] = static_cast<float>(s.z);
-      ray.dir_x[l] = static_cast<float>(dx);
-      ray.dir_y[l] = static_cast<float>(dy);
-      ray.dir_z[l] = static_cast<float>(dz);
-      ray.tnear[l] = static_cast<float>(t_lo);
-      ray.tfar[l] = static_cast<float>(t_hi);
-      valid[l] = -1;
-      any = true;
-      ++v.rays;
     }
-    if (!any) continue;
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     if (p.packets) {
@@ -202,7 +221,7 @@ void cast(RTCScene scene, const SensorAt& s, const ViewParams& p, std::vector<Ra
     }
     for (int l = 0; l < 16; ++l)
       if (valid[l] && ray.tfar[l] == -std::numeric_limits<float>::infinity())
-        jobs[k0 + static_cast<std::size_t>(l)].occluded = 1;
+        jobs[pending[k0 + static_cast<std::size_t>(l)]].occluded = 1;
   }
 }
 
@@ -265,8 +284,15 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
     return info[static_cast<std::size_t>(r - wr0) * static_cast<std::size_t>(ww) + static_cast<std::size_t>(c - wc0)];
   };
 
+  ColumnTops tops;
+  if (p.column_bound && occluders != nullptr && ww > 0 && wr1 > wr0)
+    column_tops(g, static_cast<std::uint32_t>(wc0), static_cast<std::uint32_t>(wr0), static_cast<std::uint32_t>(wc1),
+                static_cast<std::uint32_t>(wr1), tops);
+  const ColumnTops* tops_used = tops.top.empty() ? nullptr : &tops;
+
   par::for_blocks(sensors.size(), 1, [&](std::size_t begin, std::size_t end) {
     std::vector<RayJob> jobs;
+    std::vector<std::uint32_t> pending;
     std::vector<Item> items;
     std::vector<std::int32_t> block_job(static_cast<std::size_t>(2 * hb + 1) * (2 * hb + 1));
     for (std::size_t t = begin; t < end; ++t) {
@@ -351,7 +377,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
         }
       }
 
-      cast(occluders, s, p, jobs, v);
+      cast(occluders, tops_used, s, p, jobs, pending, v);
 
       // Sums in the fixed bearing order.
       for (const Item& it : items) {

@@ -34,6 +34,13 @@ struct ViewParams {
   // Which terms to evaluate (all by default); a term left out casts no rays.
   bool want_A = true, want_Q = true, want_O = true;
   bool packets = true;  // rtcOccluded16; false: one rtcOccluded1 per ray (for comparison)
+  // Tried, off by default: rays that stay above every column top under them
+  // are answered "seen" without an Embree query (column_tops.hpp; the same
+  // answers, tested), the others go to Embree starting where the bound
+  // stopped being sure (column_trim). On `simple` the per-ray walk costs more
+  // than the queries it saves (docs/planner.md).
+  bool column_bound = false;
+  bool column_trim = true;
 };
 
 struct SensorAt {
@@ -47,7 +54,9 @@ struct ViewTerms {
   std::uint32_t unexplored = 0;  // C_se of (16)
   std::uint32_t occluded = 0;    // n_il of (17)
   std::uint32_t visible = 0;     // explored cells found visible (the set delta of (11))
-  std::uint32_t rays = 0;        // occlusion rays cast
+  std::uint32_t rays = 0;         // occlusion rays the terms need (3.3.3)
+  std::uint32_t rays_embree = 0;  // of those, the ones cast with Embree; the others were
+                                  // answered "seen" by the column-top bound (column_tops.hpp)
 };
 
 // (19) PA_c: expected area per point at distance r_e.
