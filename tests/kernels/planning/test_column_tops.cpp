@@ -2,6 +2,7 @@
 // every column, and with it the view terms are exactly those of casting every
 // ray through Embree.
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cstdint>
 #include <vector>
@@ -89,8 +90,15 @@ TEST(ColumnTops, ViewTermsIdenticalToEveryRayThroughEmbree) {
   no_trim.column_bound = true;
   no_trim.column_trim = false;
   without.column_bound = false;
-  std::vector<ViewTerms> a(s.size()), b(s.size());
-  view_terms(g, scene.scene, ground, s, with, a);
+  std::vector<ViewTerms> a(s.size()), b(s.size()), one(s.size());
+  {
+    tbb::global_control two_threads(tbb::global_control::max_allowed_parallelism, 2);
+    view_terms(g, scene.scene, ground, s, with, a);
+  }
+  {
+    tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+    view_terms(g, scene.scene, ground, s, with, one);
+  }
   view_terms(g, scene.scene, ground, s, without, b);
   std::vector<ViewTerms> c(s.size());
   view_terms(g, scene.scene, ground, s, no_trim, c);
@@ -101,6 +109,10 @@ TEST(ColumnTops, ViewTermsIdenticalToEveryRayThroughEmbree) {
     EXPECT_EQ(a[k].O, b[k].O) << k;
     EXPECT_EQ(a[k].occluded, b[k].occluded) << k;
     EXPECT_EQ(a[k].visible, b[k].visible) << k;
+    EXPECT_EQ(one[k].A, a[k].A) << k;  // 1 and 2 threads
+    EXPECT_EQ(one[k].Q, a[k].Q) << k;
+    EXPECT_EQ(one[k].O, a[k].O) << k;
+    EXPECT_EQ(one[k].rays_embree, a[k].rays_embree) << k;
     EXPECT_EQ(c[k].A, b[k].A) << k;
     EXPECT_EQ(c[k].Q, b[k].Q) << k;
     EXPECT_EQ(c[k].O, b[k].O) << k;
