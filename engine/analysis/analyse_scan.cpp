@@ -54,6 +54,12 @@ GroundFrame ground_frame(const Scan& scan, const AnalysisConfig& config) {
   if (robot_len > 0.0 && std::isfinite(robot_len)) {
     for (int k = 0; k < 3; ++k) f.robot_up[k] = static_cast<float>(robot_up[k] / robot_len);
   }
+  if (config.estimate_ground_plane) {
+    if (const auto plane = estimate_ground_plane(scan.points.view(), scan.points.normals(), config.ground_plane)) {
+      for (int k = 0; k < 3; ++k) f.robot_up[k] = plane->up[k];
+      f.sensor_height_m = plane->sensor_height_m;
+    }
+  }
   return f;
 }
 

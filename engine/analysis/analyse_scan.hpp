@@ -7,6 +7,7 @@
 #include "engine/aligned.hpp"
 #include "engine/scan.hpp"
 #include "kernels/analysis/ground.hpp"
+#include "kernels/analysis/ground_plane.hpp"
 #include "kernels/analysis/obstacle.hpp"
 #include "kernels/analysis/quality.hpp"
 #include "kernels/analysis/triangulate.hpp"
@@ -22,6 +23,13 @@ struct AnalysisConfig {
   // The base's up axis in the sensor frame (mount calibration): the ground
   // under the robot is the plane across it, sensor_height_m below the sensor.
   double robot_up[3] = {0.0, 0.0, 1.0};
+  // Without a mount calibration or an IMU, take robot_up and sensor_height_m
+  // from the plane through the lowest near-field returns (ground_plane.hpp);
+  // when no plane is found the two values above are used. Off by default: the
+  // simulated and the engine's robot carry a known, upright mount (on a hill
+  // the near field is not one plane); `vantage analyse --scan` turns it on.
+  bool estimate_ground_plane = false;
+  GroundPlaneParams ground_plane;
   // dtheta of the shape test is max(|fan.beam_step_rad|, profile_step_rad); when
   // the scan has no fan geometry (beam step 0) mesh.angular_step_rad is used.
   double profile_step_rad = 0.5 * 3.14159265358979323846 / 180.0;

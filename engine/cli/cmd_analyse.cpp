@@ -26,6 +26,7 @@ struct AnalyseOptions {
   std::string world = "simple";
   std::uint64_t seed = 1;
   std::string pose, scan, out, robot_up;
+  std::string ground_plane = "auto";
   std::string step = "0.5";
   bool full_turn = false;
   bool ascii = false;
@@ -98,6 +99,10 @@ static const RegisterCommand register_analyse{"analyse", [](CLI::App& app) {
   cmd->add_option("--sensor-height", o->sensor_height_m, "sensor height above the ground under the robot, m")
       ->capture_default_str();
   cmd->add_option("--robot-up", o->robot_up, "the base's up axis in the sensor frame X,Y,Z (mount calibration)");
+  cmd->add_option("--ground-plane", o->ground_plane,
+                  "ground under the robot: mount (--robot-up, --sensor-height), estimate (plane through the "
+                  "lowest near-field returns), auto (estimate for --scan, mount when simulated)")
+      ->capture_default_str();
   cmd->add_option("--gamma-min", o->gamma_min, "shape test: keep triangles with gamma >= this")->capture_default_str();
   cmd->add_option("--gamma-max", o->gamma_max, "shape test: keep triangles with gamma <= this")->capture_default_str();
   cmd->add_option("--out", o->out, "output PLY mesh")->required();
@@ -122,6 +127,10 @@ static const RegisterCommand register_analyse{"analyse", [](CLI::App& app) {
           throw std::invalid_argument("--robot-up '" + o->robot_up + "': expected a non-zero X,Y,Z");
         for (int k = 0; k < 3; ++k) cfg.robot_up[k] = up[static_cast<std::size_t>(k)];
       }
+      if (o->ground_plane != "auto" && o->ground_plane != "mount" && o->ground_plane != "estimate")
+        throw std::invalid_argument("--ground-plane '" + o->ground_plane + "': expected auto, mount or estimate");
+      cfg.estimate_ground_plane =
+          o->ground_plane == "estimate" || (o->ground_plane == "auto" && !o->scan.empty() && o->robot_up.empty());
       if (!o->scan.empty()) {
         scan = std::move(io::read_uos_scan(o->scan).scan);
         source = o->scan;

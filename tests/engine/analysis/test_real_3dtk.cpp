@@ -60,20 +60,31 @@ Plane ground_plane_fit(const PointBuffer& p) {
   return Plane{n / len, -abc.z() / len};
 }
 
-// calibrated: also take the base's up axis from the plane (the data set has no
-// mount calibration; the sensor's z is a few degrees off the ground's normal).
-void check_scan(unsigned index, double min_agreement, bool calibrated = false) {
+enum class Mount {
+  level,      // sensor z = the base's up, sensor height from the test's plane (former setting)
+  from_test,  // robot_up and sensor height from the test's own plane
+  estimated,  // AnalysisConfig::estimate_ground_plane: the engine's own plane, no input from the test
+};
+
+void check_scan(unsigned index, double min_agreement, Mount mount) {
   VANTAGE_REQUIRE_DATA(path, "scans/3dtk_ordered/scan00" + std::to_string(index) + ".3d");
   io::UosScan uos = io::read_uos_scan(path);
   Scan& scan = uos.scan;
   ASSERT_EQ(scan.points.rows * scan.points.cols, 81360u);
   const Plane plane = ground_plane_fit(scan.points);
   AnalysisConfig cfg;
-  cfg.sensor_height_m = plane.offset;  // the plane passes this far below the sensor
-  if (calibrated) {
-    for (int k = 0; k < 3; ++k) cfg.robot_up[k] = plane.normal[k];
+  if (mount == Mount::estimated) {
+    cfg.estimate_ground_plane = true;
+  } else {
+    cfg.sensor_height_m = plane.offset;  // the plane passes this far below the sensor
+    if (mount == Mount::from_test)
+      for (int k = 0; k < 3; ++k) cfg.robot_up[k] = plane.normal[k];
   }
   analyse_scan(scan, cfg);
+  const GroundFrame frame = ground_frame(scan, cfg);
+  const double angle = std::acos(std::min(1.0, std::fabs(double(frame.robot_up[0]) * plane.normal.x() +
+                                                         double(frame.robot_up[1]) * plane.normal.y() +
+                                                         double(frame.robot_up[2]) * plane.normal.z())));
 
   std::size_t kept = 0;
   for (auto k : scan.triangles.kept) kept += k;
@@ -100,12 +111,14 @@ void check_scan(unsigned index, double min_agreement, bool calibrated = false) {
   const double found = double(plane_found) / double(std::max<std::size_t>(plane_points, 1));
   std::printf("scan%03u%s: %zu triangles (%zu kept), %zu zones; plane n=(%.3f %.3f %.3f), sensor %.3f m above it;"
               " F>=eps_f within 6 m: %zu, on the plane %.4f (%.4f within 0.1 m); plane points found by F %.4f\n",
-              index, calibrated ? " (robot up from the plane)" : "", scan.triangles.size(), kept, scan.interest_zones.size(), plane.normal.x(), plane.normal.y(),
+              index, mount == Mount::level ? "" : mount == Mount::from_test ? " (robot up from the test's plane)" : " (plane estimated)", scan.triangles.size(), kept, scan.interest_zones.size(), plane.normal.x(), plane.normal.y(),
               plane.normal.z(), plane.offset, extracted, agreement,
               double(on_tight) / double(std::max<std::size_t>(extracted, 1)), found);
   EXPECT_GT(kept, 50000u);                     // a real mesh, not a few scraps
   EXPECT_GT(scan.interest_zones.size(), 100u);  // depth jumps exist in a real scene
   EXPECT_GT(plane.normal.z(), 0.95);            // the robot stands on near-level ground
+  std::printf("  robot up %.3f %.3f %.3f, %.2f deg from the test's plane; sensor %.3f m above the ground\n",
+              frame.robot_up[0], frame.robot_up[1], frame.robot_up[2], angle * 180.0 / 3.14159265358979, frame.sensor_height_m);
   EXPECT_GT(extracted, 1000u);
   EXPECT_GE(agreement, min_agreement);
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -115,17 +128,25 @@ void check_scan(unsigned index, double min_agreement, bool calibrated = false) {
   }
 }
 
-TEST(Real3dtk, Scan000GroundAgreesWithPlane) { check_scan(0, 0.90); }
-TEST(Real3dtk, Scan001GroundAgreesWithPlane) { check_scan(1, 0.90); }
+TEST(Real3dtk, Scan000GroundAgreesWithPlane) { check_scan(0, 0.90, Mount::level); }
+TEST(Real3dtk, Scan001GroundAgreesWithPlane) { check_scan(1, 0.90, Mount::level); }
 // Not the 90 % with defaults: the ground within 6 m of scan 2 is
 // inclined 6.7 deg to the sensor's z axis, and (2) measures h from the plane
 // across that axis, so F_pl ~ 1 - tan(6.7)/sin(20) = 0.65 sits at eps_f: only
 // 9 % of the plane is extracted, 86 % of it on the plane. With the base's up
 // axis calibrated (robot_up from the plane) it is 91 % (docs/analysis.md).
-TEST(Real3dtk, Scan002GroundAgreesWithPlane) { check_scan(2, 0.80); }
-TEST(Real3dtk, Scan000WithMountCalibration) { check_scan(0, 0.90, true); }
-TEST(Real3dtk, Scan001WithMountCalibration) { check_scan(1, 0.90, true); }
-TEST(Real3dtk, Scan002WithMountCalibration) { check_scan(2, 0.90, true); }
+TEST(Real3dtk, Scan002GroundAgreesWithPlane) { check_scan(2, 0.80, Mount::level); }
+TEST(Real3dtk, Scan000WithMountCalibration) { check_scan(0, 0.90, Mount::from_test); }
+TEST(Real3dtk, Scan001WithMountCalibration) { check_scan(1, 0.90, Mount::from_test); }
+TEST(Real3dtk, Scan002WithMountCalibration) { check_scan(2, 0.90, Mount::from_test); }
+// The engine's own plane (ground_plane.hpp): nothing from the test's criterion.
+TEST(Real3dtk, Scan000WithEstimatedPlane) { check_scan(0, 0.90, Mount::estimated); }
+TEST(Real3dtk, Scan001WithEstimatedPlane) { check_scan(1, 0.90, Mount::estimated); }
+// Not 90 %: scan 2's near field is no plane (the lowest returns drop from
+// -0.45 m at 1-2 m to -0.6 m at 3-4 m ahead and rise to -0.1 m on the left),
+// and the two planes differ by 4 deg and 0.11 m. Measured 0.855, with 10x the
+// ground of the level mount (docs/analysis.md).
+TEST(Real3dtk, Scan002WithEstimatedPlane) { check_scan(2, 0.84, Mount::estimated); }
 
 }  // namespace
 }  // namespace vantage

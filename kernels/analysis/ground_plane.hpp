@@ -1,0 +1,48 @@
+// The plane the robot stands on, estimated from the scan itself, for a scanner
+// whose mount on the base is not calibrated and a robot without an IMU (the
+// real 3DTK scans: their sensor z is 3-7 degrees off the ground's normal while
+// .pose and .frames keep it level). It gives robot_up and sensor_height_m of
+// the ground frame of (2) (ground_frame.hpp).
+//
+// 1. Coarse: around the sensor, a polar grid across the sensor's z axis
+//    (sectors x rings between min_range_m and max_range_m); in each cell the
+//    lowest valid return. Walls and bushes leave cells whose lowest point is
+//    above the ground, so the plane z = a x + b y + c through these minima is
+//    fitted by iteratively reweighted least squares with Tukey's biweight,
+//    starting from the lower half of them.
+// 2. Fine: the minima sit in the range noise's low tail, so the plane is
+//    refitted the same way on every near-field point whose mesh normal is
+//    within flat_angle_rad of the sensor's z axis (when normals are given).
+#pragma once
+
+#include <optional>
+
+#include "kernels/core/scan_view.hpp"
+
+namespace vantage {
+
+struct GroundPlaneParams {
+  double min_range_m = 1.0;   // closer returns are the robot itself
+  double max_range_m = 8.0;   // the near field, where the plane holds
+  int sectors = 36;           // 10 degree sectors
+  int rings = 7;              // 1 m rings
+  double tukey_m = 0.15;      // biweight scale: samples farther off get no weight
+  int iterations = 8;
+  int min_inliers = 24;       // samples within tukey_m of the final plane
+  double max_tilt_rad = 15.0 * 3.14159265358979323846 / 180.0;  // else: not the ground
+  double flat_angle_rad = 25.0 * 3.14159265358979323846 / 180.0;  // fine-fit points
+};
+
+struct GroundPlane {
+  float up[3];            // unit normal of the plane, in the sensor frame, pointing to the sensor
+  float sensor_height_m;  // the sensor's distance above the plane
+  int inliers;            // samples within tukey_m
+};
+
+// The plane, or nothing when too few cells see it or it tilts more than
+// max_tilt_rad from the sensor's z axis. normals may be empty (coarse fit
+// only). Serial and deterministic.
+std::optional<GroundPlane> estimate_ground_plane(const PointsView& points, const NormalsView& normals,
+                                                 const GroundPlaneParams& params = {});
+
+}  // namespace vantage
