@@ -125,6 +125,16 @@ void BM_InterestZones(benchmark::State& state) {
   state.counters["zones"] = static_cast<double>(z.size());
 }
 
+// The ground plane from the scan itself (AnalysisConfig::estimate_ground_plane,
+// off by default; serial).
+void BM_GroundPlane(benchmark::State& state) {
+  auto& f = fixture();
+  two_threads(state, [&] {
+    auto plane = estimate_ground_plane(f.scan.points.view(), f.scan.points.normals());
+    benchmark::DoNotOptimize(plane);
+  });
+}
+
 // Steps 1-6 as the engine runs them, buffers reused (a session's steady state).
 void BM_AnalyseScan(benchmark::State& state) {
   auto& f = fixture();
@@ -165,6 +175,7 @@ BENCHMARK(BM_Ground)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->Us
 BENCHMARK(BM_Obstacle)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_Quality)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_InterestZones)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_GroundPlane)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_AnalyseScan)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_AnalyseSimulatedScan)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 

@@ -62,11 +62,14 @@ std::optional<GroundPlane> estimate_ground_plane(const PointsView& points, const
   std::vector<Sample> lowest(cells, Sample{0.0, 0.0, std::numeric_limits<double>::infinity()});
   const double ring_m = (params.max_range_m - params.min_range_m) / params.rings;
   const double sector_rad = 2.0 * std::numbers::pi / params.sectors;
-  for (std::size_t i = 0; i < points.size(); ++i) {
+  const double lo2 = params.min_range_m * params.min_range_m, hi2 = params.max_range_m * params.max_range_m;
+  const std::size_t stride = static_cast<std::size_t>(std::max(params.sample_stride, 1));
+  for (std::size_t i = 0; i < points.size(); i += stride) {
     if (!is_valid(points.flags[i])) continue;
     const double x = points.x[i], y = points.y[i], z = points.z[i];
-    const double d = std::hypot(x, y);
-    if (!(d >= params.min_range_m && d < params.max_range_m) || !std::isfinite(z)) continue;
+    const double d2 = x * x + y * y;
+    if (!(d2 >= lo2 && d2 < hi2) || !std::isfinite(z)) continue;
+    const double d = std::sqrt(d2);
     const auto ring = std::min(static_cast<int>((d - params.min_range_m) / ring_m), params.rings - 1);
     const auto sector = std::min(static_cast<int>((std::atan2(y, x) + std::numbers::pi) / sector_rad),
                                  params.sectors - 1);
@@ -97,11 +100,19 @@ std::optional<GroundPlane> estimate_ground_plane(const PointsView& points, const
   if (normals.nz.size() == points.size() && points.size() > 0) {
     const double cos_flat = std::cos(params.flat_angle_rad);
     std::vector<Sample> flat;
-    for (std::size_t i = 0; i < points.size(); ++i) {
+    for (std::size_t i = 0; i < points.size(); i += stride) {
       if (!is_valid(points.flags[i]) || !(std::fabs(normals.nz[i]) >= cos_flat)) continue;
       const double x = points.x[i], y = points.y[i], z = points.z[i];
-      const double d = std::hypot(x, y);
-      if (d >= params.min_range_m && d < params.max_range_m && std::isfinite(z)) flat.push_back(Sample{x, y, z});
+      const double d2 = x * x + y * y;
+      if (d2 >= lo2 && d2 < hi2 && std::isfinite(z)) flat.push_back(Sample{x, y, z});
+    }
+    // An even subsample bounds the cost of the refits.
+    const std::size_t cap = static_cast<std::size_t>(std::max(params.max_fine_points, 3));
+    if (flat.size() > cap) {
+      const std::size_t every = (flat.size() + cap - 1) / cap;
+      std::size_t kept = 0;
+      for (std::size_t k = 0; k < flat.size(); k += every) flat[kept++] = flat[k];
+      flat.resize(kept);
     }
     std::vector<double> fw(flat.size(), 1.0);
     double fine[3] = {abc[0], abc[1], abc[2]};

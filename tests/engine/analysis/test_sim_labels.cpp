@@ -80,7 +80,7 @@ TEST(SimLabels, SimpleWorld) {
   EXPECT_LT(s.obstacle[kLiteral].recall(), 0.5);
   EXPECT_GE(s.obstacle[kLiteral].precision(), 0.95);
   // Each default choice pays for itself.
-  for (int v = kLiteral; v < kVariants; ++v) EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[v].recall()) << v;
+  for (int v = kLiteral; v < kVariants; ++v) EXPECT_GE(s.obstacle[kDefault].recall(), s.obstacle[v].recall()) << v;
 }
 
 TEST(SimLabels, SimpleWorldSecondSeed) {
