@@ -77,19 +77,24 @@ double chi2_of(const std::vector<Eigen::Isometry3d>& T, const std::vector<PoseEd
       [](double a, double b) { return a + b; });
 }
 
-// Fixed block-sparse layout of the upper triangle of H over the free nodes,
-// in a fill-reducing order: AMD on the graph of 6x6 blocks (one vertex per
-// node), so CHOLMOD factors in natural order and never permutes H again.
+// Fixed block-sparse layout of one triangle of H over the free nodes, in a
+// fill-reducing order: AMD on the graph of 6x6 blocks (one vertex per node),
+// so CHOLMOD factors in natural order and never permutes H again. CHOLMOD
+// takes, without a transpose (a fresh copy of H per factorisation), the upper
+// triangle for its simplicial and the lower triangle for its supernodal
+// factorisation, so the layout is built for the triangle the factor needs.
+// Entry (6c+ii, 6c+jj) of a diagonal block sits at diag_pos[6c+jj] + ii - jj.
 struct Layout {
+  bool upper = true;
   std::vector<int> var;                  // node -> free block index (AMD order), -1 if fixed
-  std::vector<std::size_t> col_start;    // scalar column -> value index of its first entry
-  std::vector<std::size_t> diag_row0;    // free block c -> offset of row 6c in its columns
+  std::vector<std::size_t> diag_pos;     // scalar column -> value index of its diagonal entry
+  std::vector<std::size_t> off_start;    // scalar column -> value index of its first off-diagonal entry
   std::vector<std::ptrdiff_t> edge_off;  // edge -> offset of its off-diagonal block in the column, -1 none
   Eigen::SparseMatrix<double> H;
 };
 
-Layout make_layout(const PoseGraph& g) {
-  Layout L;
+// Free nodes in AMD order on the block graph: node -> block index, -1 if fixed.
+std::vector<int> block_order(const PoseGraph& g) {
   const std::size_t n = g.T_world_node.size();
   std::vector<int> node_of_free;
   std::vector<int> free_of_node(n, -1);
@@ -120,48 +125,61 @@ Layout make_layout(const PoseGraph& g) {
   std::vector<std::int32_t> order(static_cast<std::size_t>(free));
   if (free > 0 && amd_order(free, Ap.data(), Ai.data(), order.data(), nullptr, nullptr) < AMD_OK)
     throw std::runtime_error("pose graph: AMD ordering failed");
-  L.var.assign(n, -1);
+  std::vector<int> var(n, -1);
   for (int k = 0; k < free; ++k)
-    L.var[static_cast<std::size_t>(node_of_free[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])])] = k;
+    var[static_cast<std::size_t>(node_of_free[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])])] = k;
+  return var;
+}
 
-  std::vector<std::vector<int>> rows(static_cast<std::size_t>(free));  // block column -> block rows < c
+Layout make_layout(const PoseGraph& g, std::vector<int> var, bool upper) {
+  Layout L;
+  L.upper = upper;
+  L.var = std::move(var);
+  int free = 0;
+  for (int v : L.var) free = std::max(free, v + 1);
+  // Block column c -> the other block rows of that triangle (< c upper, > c lower).
+  std::vector<std::vector<int>> rows(static_cast<std::size_t>(free));
   for (const auto& e : g.edges) {
     const int a = L.var[e.from], b = L.var[e.to];
     if (a < 0 || b < 0 || a == b) continue;
-    rows[static_cast<std::size_t>(std::max(a, b))].push_back(std::min(a, b));
+    const auto [col, row] = upper ? std::pair{std::max(a, b), std::min(a, b)} : std::pair{std::min(a, b), std::max(a, b)};
+    rows[static_cast<std::size_t>(col)].push_back(row);
   }
   for (auto& r : rows) {
     std::sort(r.begin(), r.end());
     r.erase(std::unique(r.begin(), r.end()), r.end());
   }
   const Eigen::Index dim = 6 * free;
-  L.col_start.assign(static_cast<std::size_t>(dim) + 1, 0);
-  L.diag_row0.assign(static_cast<std::size_t>(free), 0);
+  L.diag_pos.assign(static_cast<std::size_t>(dim), 0);
+  L.off_start.assign(static_cast<std::size_t>(dim), 0);
   std::size_t nnz = 0;
   for (int c = 0; c < free; ++c) {
-    const auto& rc = rows[static_cast<std::size_t>(c)];
-    L.diag_row0[static_cast<std::size_t>(c)] = 6 * rc.size();
+    const std::size_t off = 6 * rows[static_cast<std::size_t>(c)].size();
     for (int jj = 0; jj < 6; ++jj) {
-      L.col_start[static_cast<std::size_t>(6 * c + jj)] = nnz;
-      nnz += 6 * rc.size() + static_cast<std::size_t>(jj + 1);
+      const auto col = static_cast<std::size_t>(6 * c + jj);
+      const auto diag_len = static_cast<std::size_t>(upper ? jj + 1 : 6 - jj);
+      // Rows ascending: upper = off-diagonal blocks, then 6c .. 6c+jj;
+      // lower = 6c+jj .. 6c+5, then the off-diagonal blocks.
+      L.off_start[col] = upper ? nnz : nnz + diag_len;
+      L.diag_pos[col] = upper ? nnz + off + diag_len - 1 : nnz;
+      nnz += off + diag_len;
     }
   }
-  L.col_start[static_cast<std::size_t>(dim)] = nnz;
-  // Compressed column storage written directly: per column the off-diagonal
-  // blocks' rows (ascending), then the diagonal block's rows 6c .. 6c+jj.
   L.H.resize(dim, dim);
   L.H.resizeNonZeros(static_cast<Eigen::Index>(nnz));
   int* outer = L.H.outerIndexPtr();
   int* inner = L.H.innerIndexPtr();
+  std::size_t k = 0;
   for (int c = 0; c < free; ++c) {
     const auto& rc = rows[static_cast<std::size_t>(c)];
     for (int jj = 0; jj < 6; ++jj) {
-      const int col = 6 * c + jj;
-      std::size_t k = L.col_start[static_cast<std::size_t>(col)];
-      outer[col] = static_cast<int>(k);
+      outer[6 * c + jj] = static_cast<int>(k);
+      if (!upper)
+        for (int ii = jj; ii < 6; ++ii) inner[k++] = 6 * c + ii;
       for (int r : rc)
         for (int ii = 0; ii < 6; ++ii) inner[k++] = 6 * r + ii;
-      for (int ii = 0; ii <= jj; ++ii) inner[k++] = 6 * c + ii;
+      if (upper)
+        for (int ii = 0; ii <= jj; ++ii) inner[k++] = 6 * c + ii;
     }
   }
   outer[dim] = static_cast<int>(nnz);
@@ -170,9 +188,10 @@ Layout make_layout(const PoseGraph& g) {
   for (std::size_t i = 0; i < g.edges.size(); ++i) {
     const int a = L.var[g.edges[i].from], b = L.var[g.edges[i].to];
     if (a < 0 || b < 0 || a == b) continue;
-    const auto& rc = rows[static_cast<std::size_t>(std::max(a, b))];
-    const auto m = std::lower_bound(rc.begin(), rc.end(), std::min(a, b)) - rc.begin();
-    L.edge_off[i] = 6 * m;
+    const int col = upper ? std::max(a, b) : std::min(a, b);
+    const int row = upper ? std::min(a, b) : std::max(a, b);
+    const auto& rc = rows[static_cast<std::size_t>(col)];
+    L.edge_off[i] = 6 * (std::lower_bound(rc.begin(), rc.end(), row) - rc.begin());
   }
   return L;
 }
@@ -195,7 +214,8 @@ PoseGraphResult optimise(PoseGraph& g, const PoseGraphParams& p) {
   const std::size_t grain = std::max<std::size_t>(p.grain, 1);
   res.chi2_initial = chi2_of(g.T_world_node, g.edges, grain);
   res.chi2_final = res.chi2_initial;
-  Layout L = make_layout(g);
+  const bool supernodal = p.factorisation == CholmodFactorisation::supernodal;
+  Layout L = make_layout(g, block_order(g), !supernodal);
   const Eigen::Index dim = L.H.rows();
   if (dim == 0 || g.edges.empty()) {
     res.converged = true;
@@ -207,10 +227,7 @@ PoseGraphResult optimise(PoseGraph& g, const PoseGraphParams& p) {
   std::vector<double> h(nnz);
   Eigen::VectorXd grad(dim), diag(dim);
   std::vector<EdgeBlocks> blocks(g.edges.size());
-  auto diag_index = [&](Eigen::Index c, int jj) {
-    return L.col_start[static_cast<std::size_t>(6 * c + jj)] + L.diag_row0[static_cast<std::size_t>(c)] +
-           static_cast<std::size_t>(jj);
-  };
+  auto diag_index = [&](Eigen::Index c, int jj) { return L.diag_pos[static_cast<std::size_t>(6 * c + jj)]; };
 
   // H = sum J^T W J and g = J^T W r over edges: blocks in parallel, summed in edge order.
   auto linearise = [&]() {
@@ -231,8 +248,8 @@ PoseGraphResult optimise(PoseGraph& g, const PoseGraphParams& p) {
     grad.setZero();
     auto add_diag = [&](int c, const Matrix6d& M) {
       for (int jj = 0; jj < 6; ++jj) {
-        const std::size_t base = L.col_start[static_cast<std::size_t>(6 * c + jj)] + L.diag_row0[static_cast<std::size_t>(c)];
-        for (int ii = 0; ii <= jj; ++ii) h[base + static_cast<std::size_t>(ii)] += M(ii, jj);
+        double* col = h.data() + L.diag_pos[static_cast<std::size_t>(6 * c + jj)] - jj;
+        for (int ii = L.upper ? 0 : jj; ii <= (L.upper ? jj : 5); ++ii) col[ii] += M(ii, jj);
       }
     };
     for (std::size_t i = 0; i < g.edges.size(); ++i) {
@@ -247,12 +264,12 @@ PoseGraphResult optimise(PoseGraph& g, const PoseGraphParams& p) {
         grad.segment<6>(6 * b) += B.gb;
       }
       if (L.edge_off[i] < 0) continue;
-      // Upper block (row node < column node): H_{a b} = Hab if a < b, else H_{b a} = Hab^T.
-      const int c = std::max(a, b);
-      const Matrix6d M = a < b ? B.Hab : Matrix6d(B.Hab.transpose());
+      // The block of the stored triangle: H_{a b} = Hab if a is its row, else H_{b a} = Hab^T.
+      const int c = L.upper ? std::max(a, b) : std::min(a, b);
+      const Matrix6d M = c == b ? B.Hab : Matrix6d(B.Hab.transpose());
       for (int jj = 0; jj < 6; ++jj) {
-        const std::size_t base = L.col_start[static_cast<std::size_t>(6 * c + jj)] + static_cast<std::size_t>(L.edge_off[i]);
-        for (int ii = 0; ii < 6; ++ii) h[base + static_cast<std::size_t>(ii)] += M(ii, jj);
+        double* col = h.data() + L.off_start[static_cast<std::size_t>(6 * c + jj)] + L.edge_off[i];
+        for (int ii = 0; ii < 6; ++ii) col[ii] += M(ii, jj);
       }
     }
     for (Eigen::Index c = 0; c < dim / 6; ++c)
@@ -260,77 +277,86 @@ PoseGraphResult optimise(PoseGraph& g, const PoseGraphParams& p) {
         diag(6 * c + jj) = std::clamp(h[diag_index(c, jj)], 1e-6, 1e32);
   };
 
-  // Supernodal LL^T of the upper triangle, in the order the layout already has.
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Upper> solver;
-  solver.cholmod().nmethods = 1;
-  solver.cholmod().method[0].ordering = CHOLMOD_NATURAL;
-  solver.cholmod().postorder = 0;
-  solver.analyzePattern(L.H);
-  if (solver.info() != Eigen::Success) {
-    res.termination = "CHOLMOD symbolic analysis failed";
-    return res;
-  }
-
-  double cost = res.chi2_initial;
-  res.chi2_history.push_back(cost);
-  double lambda = p.initial_lambda, nu = 2.0;
-  linearise();
-  std::vector<Eigen::Isometry3d> trial(g.T_world_node.size());
-  for (int it = 0; it < p.max_iterations; ++it) {
-    if (grad.lpNorm<Eigen::Infinity>() < p.gradient_tolerance) {
-      res.converged = true;
-      res.termination = "gradient tolerance";
-      break;
-    }
-    std::copy(h.begin(), h.end(), values);
-    for (Eigen::Index c = 0; c < dim / 6; ++c)
-      for (int jj = 0; jj < 6; ++jj)
-        values[diag_index(c, jj)] += lambda * diag(6 * c + jj);
-    solver.factorize(L.H);
-    ++res.iterations;
+  // One symbolic analysis (the pattern never changes), then one numeric
+  // factorisation per LM step, in the order the layout already has.
+  auto run = [&](auto& solver) {
+    solver.cholmod().nmethods = 1;
+    solver.cholmod().method[0].ordering = CHOLMOD_NATURAL;
+    solver.cholmod().postorder = 0;
+    solver.analyzePattern(L.H);
     if (solver.info() != Eigen::Success) {
-      lambda *= nu;
-      nu *= 2.0;
-      continue;
+      res.termination = "CHOLMOD symbolic analysis failed";
+      return;
     }
-    // chi2 = 2 F with F = 1/2 sum r^T W r; solve (H + lambda D) dx = -g for F.
-    const Eigen::VectorXd dx = solver.solve(-grad);
-    double x_norm = 0.0;
-    for (const auto& T : g.T_world_node) x_norm += T.translation().squaredNorm();
-    if (dx.norm() <= p.parameter_tolerance * (std::sqrt(x_norm) + p.parameter_tolerance)) {
-      res.converged = true;
-      res.termination = "parameter tolerance";
-      break;
-    }
-    for (std::size_t i = 0; i < trial.size(); ++i) {
-      const int v = L.var[i];
-      trial[i] = v < 0 ? g.T_world_node[i] : apply_increment(g.T_world_node[i], dx.segment<6>(6 * v));
-    }
-    const double trial_cost = chi2_of(trial, g.edges, grain);
-    // Predicted decrease of F: -g.dx - dx^T H dx / 2 = (lambda dx^T D dx - g.dx) / 2.
-    const double predicted = 0.5 * (lambda * dx.dot(diag.cwiseProduct(dx)) - grad.dot(dx));
-    const double rho = predicted > 0.0 ? 0.5 * (cost - trial_cost) / predicted : -1.0;
-    if (std::isfinite(trial_cost) && rho > 0.0) {
-      const double decrease = cost - trial_cost;
-      g.T_world_node.swap(trial);
-      cost = trial_cost;
-      res.chi2_history.push_back(cost);
-      ++res.accepted;
-      lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
-      nu = 2.0;
-      if (decrease <= p.function_tolerance * (cost + decrease)) {
+    double cost = res.chi2_initial;
+    res.chi2_history.push_back(cost);
+    double lambda = p.initial_lambda, nu = 2.0;
+    linearise();
+    std::vector<Eigen::Isometry3d> trial(g.T_world_node.size());
+    for (int it = 0; it < p.max_iterations; ++it) {
+      if (grad.lpNorm<Eigen::Infinity>() < p.gradient_tolerance) {
         res.converged = true;
-        res.termination = "function tolerance";
+        res.termination = "gradient tolerance";
         break;
       }
-      linearise();
-    } else {
-      lambda *= nu;
-      nu *= 2.0;
+      std::copy(h.begin(), h.end(), values);
+      for (Eigen::Index c = 0; c < dim / 6; ++c)
+        for (int jj = 0; jj < 6; ++jj)
+          values[diag_index(c, jj)] += lambda * diag(6 * c + jj);
+      solver.factorize(L.H);
+      ++res.iterations;
+      if (solver.info() != Eigen::Success) {
+        lambda *= nu;
+        nu *= 2.0;
+        continue;
+      }
+      // chi2 = 2 F with F = 1/2 sum r^T W r; solve (H + lambda D) dx = -g for F.
+      const Eigen::VectorXd dx = solver.solve(-grad);
+      double x_norm = 0.0;
+      for (const auto& T : g.T_world_node) x_norm += T.translation().squaredNorm();
+      if (dx.norm() <= p.parameter_tolerance * (std::sqrt(x_norm) + p.parameter_tolerance)) {
+        res.converged = true;
+        res.termination = "parameter tolerance";
+        break;
+      }
+      for (std::size_t i = 0; i < trial.size(); ++i) {
+        const int v = L.var[i];
+        trial[i] = v < 0 ? g.T_world_node[i] : apply_increment(g.T_world_node[i], dx.segment<6>(6 * v));
+      }
+      const double trial_cost = chi2_of(trial, g.edges, grain);
+      // Predicted decrease of F: -g.dx - dx^T H dx / 2 = (lambda dx^T D dx - g.dx) / 2.
+      const double predicted = 0.5 * (lambda * dx.dot(diag.cwiseProduct(dx)) - grad.dot(dx));
+      const double rho = predicted > 0.0 ? 0.5 * (cost - trial_cost) / predicted : -1.0;
+      if (std::isfinite(trial_cost) && rho > 0.0) {
+        const double decrease = cost - trial_cost;
+        g.T_world_node.swap(trial);
+        cost = trial_cost;
+        res.chi2_history.push_back(cost);
+        ++res.accepted;
+        lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+        nu = 2.0;
+        if (decrease <= p.function_tolerance * (cost + decrease)) {
+          res.converged = true;
+          res.termination = "function tolerance";
+          break;
+        }
+        linearise();
+      } else {
+        lambda *= nu;
+        nu *= 2.0;
+      }
     }
+    res.chi2_final = cost;
+  };
+  if (supernodal) {
+    Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver;
+    run(solver);
+  } else {
+    Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Upper> solver;
+    solver.setMode(Eigen::CholmodLDLt);  // CHOLMOD's simplicial LDL^T, kept as LDL^T
+    run(solver);
   }
   if (res.termination.empty()) res.termination = "iteration limit";
-  res.chi2_final = cost;
   return res;
 }
 

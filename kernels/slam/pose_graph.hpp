@@ -2,7 +2,7 @@
 // registered scans", after Nüchter et al. 2007): nodes are scan poses
 // T_world_node, edges relative measurements T_from_to with a 6x6 information.
 // Relaxed by Levenberg-Marquardt; the sparse normal equations are factored by
-// CHOLMOD's supernodal Cholesky, symbolic analysis done once.
+// CHOLMOD (simplicial LDL^T or supernodal LL^T), symbolic analysis done once.
 #pragma once
 
 #include <cstdint>
@@ -45,6 +45,12 @@ Eigen::Isometry3d apply_increment(const Eigen::Isometry3d& T, const Vector6d& d)
 
 double chi2(const PoseGraph& g);  // sum over edges of r^T information r
 
+// How CHOLMOD factors the normal equations. A pose graph's L is sparse and
+// thin (parking garage: 415k non-zeros, 21.5 Mflop, flop/nnz 52), where the
+// simplicial LDL^T (no BLAS, no OpenMP) beat the supernodal LL^T on this
+// reference-BLAS build (docs/slam.md); supernodal pays off for denser graphs.
+enum class CholmodFactorisation { simplicial, supernodal };
+
 struct PoseGraphParams {
   int max_iterations = 100;
   double initial_lambda = 1e-8;       // relative to diag(H) (Marquardt scaling): near Gauss-Newton
@@ -52,6 +58,7 @@ struct PoseGraphParams {
   double gradient_tolerance = 1e-10;  // stop: max |g| below this
   double parameter_tolerance = 1e-8;  // stop: |dx| <= tol (|x| + tol)
   std::size_t grain = 256;            // edges per parallel block
+  CholmodFactorisation factorisation = CholmodFactorisation::simplicial;
 };
 
 struct PoseGraphResult {
