@@ -86,6 +86,39 @@ TEST(PoseGraphOptimise, RecoversANoiseFreeLoopFromDriftedStart) {
   EXPECT_LT(worst, 1e-6);
 }
 
+// The two CHOLMOD factorisations store opposite triangles of H; with a gauge
+// node in the middle of the ordering both must reach the same poses.
+TEST(PoseGraphOptimise, SimplicialAndSupernodalAgree) {
+  PoseGraph g;
+  std::vector<Eigen::Isometry3d> truth;
+  for (std::uint32_t i = 0; i < 30; ++i) truth.push_back(random_pose(7, i, 5.0, 3.0));
+  for (std::uint32_t i = 0; i < 30; ++i) {
+    for (std::uint32_t step : {1u, 7u}) {
+      const std::uint32_t j = (i + step) % 30;
+      Matrix6d info = Matrix6d::Identity() * (1.0 + i % 3);
+      info(0, 4) = info(4, 0) = 0.3;  // couple translation and rotation
+      g.edges.push_back(PoseEdge{i, j, truth[i].inverse() * truth[j] * random_pose(11, 30 * step + i, 0.05, 0.02), info});
+    }
+  }
+  for (std::uint32_t i = 0; i < 30; ++i) g.T_world_node.push_back(truth[i] * random_pose(13, i, 0.3, 0.1));
+  g.fixed.assign(30, 0);
+  g.fixed[17] = 1;
+  PoseGraph h = g;
+  const Eigen::Matrix4d gauge = g.T_world_node[17].matrix();
+  PoseGraphParams simplicial, supernodal;
+  supernodal.factorisation = CholmodFactorisation::supernodal;
+  const PoseGraphResult a = optimise(g, simplicial);
+  const PoseGraphResult b = optimise(h, supernodal);
+  EXPECT_TRUE(a.converged) << a.termination;
+  EXPECT_TRUE(b.converged) << b.termination;
+  EXPECT_LT(a.chi2_final, 0.5 * a.chi2_initial);
+  EXPECT_NEAR(a.chi2_final, b.chi2_final, 1e-9 * a.chi2_final);
+  EXPECT_EQ(g.T_world_node[17].matrix(), gauge);
+  EXPECT_EQ(h.T_world_node[17].matrix(), gauge);
+  for (std::size_t i = 0; i < 30; ++i)
+    EXPECT_LT((g.T_world_node[i].matrix() - h.T_world_node[i].matrix()).cwiseAbs().maxCoeff(), 1e-7) << "node " << i;
+}
+
 TEST(PoseGraphOptimise, RejectsEdgesToMissingNodes) {
   PoseGraph g;
   g.T_world_node.assign(2, Eigen::Isometry3d::Identity());
@@ -124,6 +157,16 @@ TEST(PoseGraphOptimise, ParkingGarageReachesCeresMinimumDeterministically) {
   EXPECT_EQ(a.result.chi2_final, b.result.chi2_final);
   ASSERT_EQ(a.poses.size(), b.poses.size());
   EXPECT_EQ(0, std::memcmp(a.poses.data(), b.poses.data(), a.poses.size() * sizeof(Eigen::Isometry3d)));
+}
+
+TEST(PoseGraphOptimise, ParkingGarageSupernodalReachesTheSameMinimum) {
+  VANTAGE_REQUIRE_DATA(file, "posegraph/parking_garage/parking-garage.g2o");
+  io::G2oGraph g = io::read_g2o(file);
+  PoseGraphParams p;
+  p.factorisation = CholmodFactorisation::supernodal;
+  const PoseGraphResult r = optimise(g.graph, p);
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_NEAR(r.chi2_final / 2, 0.6342, 0.6342e-3);
 }
 
 }  // namespace
