@@ -5,7 +5,10 @@
 // from `timing`; every output reads back; bad configuration exits with 2.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -66,16 +69,36 @@ std::string read(const fs::path& p) {
 
 nlohmann::json report(const fs::path& dir) { return nlohmann::json::parse(read(dir / "report.json")); }
 
-// The three runs the acceptance needs, made once for the whole suite.
+// The three runs the acceptance needs. ctest runs every test in its own
+// process, so they are made once per build of `vantage` and shared through a
+// folder in the build tree, guarded by a lock (ctest may run tests at once);
+// a stamp of the binary's size and time says whether they are still current.
+fs::path runs() { return fs::path(VANTAGE_BINARY_DIR) / "tests" / "integration" / "explore_runs"; }
+
 class Explore : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     ASSERT_TRUE(fs::exists(kVantage)) << kVantage;
-    const std::string common = " --world simple --seed " + kSeed + " --quiet";
-    nbv_ = run("explore" + common + " --weights 0.65,0.25,0.10,0.09 --threads 2 --out " + scratch("nbv").string());
-    nbv1_ = run("explore" + common + " --weights 0.65,0.25,0.10,0.09 --threads 1 --no-model --out " +
-                scratch("nbv_1thread").string());
-    greedy_ = run("explore" + common + " --planner greedy --threads 2 --no-model --out " + scratch("greedy").string());
+    fs::create_directories(runs());
+    const int lock = ::open((runs() / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+    ASSERT_GE(lock, 0);
+    ::flock(lock, LOCK_EX);
+    const std::string stamp = std::to_string(fs::file_size(kVantage)) + " " +
+                              std::to_string(fs::last_write_time(kVantage).time_since_epoch().count()) + "\n";
+    if (read(runs() / "stamp") != stamp) {
+      fs::remove(runs() / "stamp");
+      const std::string common = " --world simple --seed " + kSeed + " --quiet";
+      const std::string nbv = "explore" + common + " --weights 0.65,0.25,0.10,0.09";
+      std::ofstream(runs() / "codes") << run(nbv + " --threads 2 --out " + (runs() / "nbv").string()).code << " "
+                                      << run(nbv + " --threads 1 --no-model --out " + (runs() / "nbv_1thread").string()).code << " "
+                                      << run("explore" + common + " --planner greedy --threads 2 --no-model --out " +
+                                             (runs() / "greedy").string()).code;
+      std::ofstream(runs() / "stamp") << stamp;
+    }
+    std::istringstream codes(read(runs() / "codes"));
+    codes >> nbv_.code >> nbv1_.code >> greedy_.code;
+    ::flock(lock, LOCK_UN);
+    ::close(lock);
   }
   static void TearDownTestSuite() { fs::remove_all(scratch("")); }
   static Result nbv_, nbv1_, greedy_;
@@ -89,7 +112,7 @@ Result Explore::nbv_, Explore::nbv1_, Explore::greedy_;
 // docs/session.md.
 TEST_F(Explore, DISABLED_ExpIIWeightsCoverTheAreaWithFewScans) {
   ASSERT_EQ(nbv_.code, 0) << nbv_.err;
-  const auto j = report(scratch("nbv"));
+  const auto j = report((runs() / "nbv"));
   const auto& s = j["summary"];
   EXPECT_GE(s["coverage"].get<double>(), 0.90) << s.dump();
   EXPECT_LE(s["scans"].get<int>(), 15) << s.dump();
@@ -100,14 +123,14 @@ TEST_F(Explore, DISABLED_ExpIIWeightsCoverTheAreaWithFewScans) {
 TEST_F(Explore, DISABLED_QualityBeatsTheGreedyBaseline) {
   ASSERT_EQ(nbv_.code, 0) << nbv_.err;
   ASSERT_EQ(greedy_.code, 0) << greedy_.err;
-  const double q_nbv = report(scratch("nbv"))["summary"]["quality_score"].get<double>();
-  const double q_greedy = report(scratch("greedy"))["summary"]["quality_score"].get<double>();
+  const double q_nbv = report((runs() / "nbv"))["summary"]["quality_score"].get<double>();
+  const double q_greedy = report((runs() / "greedy"))["summary"]["quality_score"].get<double>();
   EXPECT_GE(q_nbv, 1.2 * q_greedy) << "nbv " << q_nbv << " vs greedy " << q_greedy << " (paper: 0.69 vs 0.50)";
 }
 
 TEST_F(Explore, ExpIIWeightsReachTheCoverageStop) {
   ASSERT_EQ(nbv_.code, 0) << nbv_.err;
-  const auto j = report(scratch("nbv"));
+  const auto j = report((runs() / "nbv"));
   const auto& s = j["summary"];
   EXPECT_GE(s["coverage"].get<double>(), 0.90) << s.dump();
   EXPECT_EQ(s["stop_reason"], "coverage") << s.dump();
@@ -117,13 +140,13 @@ TEST_F(Explore, ExpIIWeightsReachTheCoverageStop) {
 TEST_F(Explore, ReportIsBitIdenticalAtOneAndTwoThreadsApartFromTiming) {
   ASSERT_EQ(nbv_.code, 0) << nbv_.err;
   ASSERT_EQ(nbv1_.code, 0) << nbv1_.err;
-  auto a = report(scratch("nbv"));
-  auto b = report(scratch("nbv_1thread"));
+  auto a = report((runs() / "nbv"));
+  auto b = report((runs() / "nbv_1thread"));
   ASSERT_TRUE(a.contains("timing") && b.contains("timing"));
   a.erase("timing");
   b.erase("timing");
   EXPECT_EQ(a.dump(), b.dump());
-  EXPECT_EQ(read(scratch("nbv") / "trajectory.csv"), read(scratch("nbv_1thread") / "trajectory.csv"));
+  EXPECT_EQ(read((runs() / "nbv") / "trajectory.csv"), read((runs() / "nbv_1thread") / "trajectory.csv"));
 }
 
 TEST_F(Explore, ProgressLinePerScan) {
@@ -139,8 +162,8 @@ TEST_F(Explore, ProgressLinePerScan) {
 
 TEST_F(Explore, ModelPlyReadsBackWithQualityAndScanId) {
   ASSERT_EQ(nbv_.code, 0) << nbv_.err;
-  const auto j = report(scratch("nbv"));
-  const vantage::io::PlyMesh m = vantage::io::read_ply(scratch("nbv") / "model.ply");
+  const auto j = report((runs() / "nbv"));
+  const vantage::io::PlyMesh m = vantage::io::read_ply((runs() / "nbv") / "model.ply");
   ASSERT_GT(m.vertex_count(), 100000u);
   EXPECT_GT(m.faces.size(), m.vertex_count() / 2);
   const auto& quality = m.column<float>("quality");
@@ -160,8 +183,8 @@ TEST_F(Explore, ModelPlyReadsBackWithQualityAndScanId) {
 
 TEST_F(Explore, TrajectoryCsvMatchesTheReport) {
   ASSERT_EQ(nbv_.code, 0) << nbv_.err;
-  const auto j = report(scratch("nbv"));
-  std::istringstream csv(read(scratch("nbv") / "trajectory.csv"));
+  const auto j = report((runs() / "nbv"));
+  std::istringstream csv(read((runs() / "nbv") / "trajectory.csv"));
   std::string line;
   std::getline(csv, line);
   EXPECT_EQ(line, "kind,scan,x,y,z,yaw_deg,distance_m");
@@ -192,7 +215,7 @@ TEST_F(Explore, TrajectoryCsvMatchesTheReport) {
 
 TEST_F(Explore, MapsReadBackAsRosMapAndPngs) {
   ASSERT_EQ(nbv_.code, 0) << nbv_.err;
-  const fs::path dir = scratch("nbv");
+  const fs::path dir = (runs() / "nbv");
   const vantage::io::RosMapInfo info = vantage::io::read_ros_map_yaml(dir / "navmap.yaml");
   EXPECT_EQ(info.image, "navmap.pgm");
   EXPECT_DOUBLE_EQ(info.resolution, 0.5);
