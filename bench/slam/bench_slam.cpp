@@ -151,18 +151,22 @@ void BM_ParkingGarage(benchmark::State& state) {
     return;
   }
   const io::G2oGraph g = io::read_g2o(file);
+  slam::PoseGraphParams params;
+  params.factorisation = state.range(0) == 0 ? slam::CholmodFactorisation::simplicial
+                                             : slam::CholmodFactorisation::supernodal;
+  state.SetLabel(state.range(0) == 0 ? "simplicial LDL^T" : "supernodal LL^T");
   slam::PoseGraphResult r;
   for (auto _ : state) {
     state.PauseTiming();
     slam::PoseGraph graph = g.graph;
     state.ResumeTiming();
-    r = slam::optimise(graph);
+    r = slam::optimise(graph, params);
     benchmark::DoNotOptimize(graph.T_world_node.data());
   }
   state.counters["half_chi2_final"] = r.chi2_final / 2;
   state.counters["iterations"] = r.iterations;
 }
-BENCHMARK(BM_ParkingGarage)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_ParkingGarage)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 }  // namespace
 

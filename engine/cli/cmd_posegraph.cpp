@@ -17,6 +17,7 @@ namespace {
 struct PoseGraphOptions {
   std::string file, out;
   int max_iterations = slam::PoseGraphParams{}.max_iterations;
+  std::string factorisation = "simplicial";
 };
 
 static const RegisterCommand register_posegraph{"posegraph", [](CLI::App& app) {
@@ -27,6 +28,9 @@ static const RegisterCommand register_posegraph{"posegraph", [](CLI::App& app) {
   cmd->add_option("--max-iterations", o->max_iterations, "Levenberg-Marquardt iteration limit")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--factorisation", o->factorisation, "CHOLMOD factorisation of the normal equations")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"simplicial", "supernodal"}));
   return [o]() -> int {
     io::G2oGraph g;
     try {
@@ -37,14 +41,16 @@ static const RegisterCommand register_posegraph{"posegraph", [](CLI::App& app) {
     }
     slam::PoseGraphParams p;
     p.max_iterations = o->max_iterations;
+    p.factorisation = o->factorisation == "supernodal" ? slam::CholmodFactorisation::supernodal
+                                                       : slam::CholmodFactorisation::simplicial;
     const auto t0 = std::chrono::steady_clock::now();
     const slam::PoseGraphResult r = slam::optimise(g.graph, p);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     std::printf("nodes: %zu, edges: %zu\n", g.graph.T_world_node.size(), g.graph.edges.size());
     std::printf("chi2 before: %.6f (cost 1/2 chi2: %.6f)\n", r.chi2_initial, 0.5 * r.chi2_initial);
     std::printf("chi2 after:  %.6f (cost 1/2 chi2: %.6f)\n", r.chi2_final, 0.5 * r.chi2_final);
-    std::printf("iterations: %d (%d accepted), stop: %s, time: %.1f ms\n", r.iterations, r.accepted,
-                r.termination.c_str(), ms);
+    std::printf("iterations: %d (%d accepted), stop: %s, CHOLMOD %s, time: %.1f ms\n", r.iterations, r.accepted,
+                r.termination.c_str(), o->factorisation.c_str(), ms);
     if (!o->out.empty()) {
       try {
         io::write_g2o(o->out, g);

@@ -61,6 +61,15 @@ void check(const PoseGraph& g) {
   }
 }
 
+// The residual alone (what chi2 needs), without the Jacobians.
+Vector6d edge_error(const Eigen::Isometry3d& T_world_from, const Eigen::Isometry3d& T_world_to, const PoseEdge& e) {
+  const Eigen::Matrix3d Rt = T_world_from.linear().transpose();
+  Vector6d r;
+  r.head<3>() = Rt * (T_world_to.translation() - T_world_from.translation()) - e.T_from_to.translation();
+  r.tail<3>() = so3_log(Rt * T_world_to.linear() * e.T_from_to.linear().transpose());
+  return r;
+}
+
 double chi2_of(const std::vector<Eigen::Isometry3d>& T, const std::vector<PoseEdge>& edges,
                std::size_t grain) {
   return par::reduce(
@@ -69,7 +78,7 @@ double chi2_of(const std::vector<Eigen::Isometry3d>& T, const std::vector<PoseEd
         double s = 0.0;
         for (std::size_t i = begin; i < end; ++i) {
           const auto& e = edges[i];
-          const Vector6d r = edge_residual(T[e.from], T[e.to], e).r;
+          const Vector6d r = edge_error(T[e.from], T[e.to], e);
           s += r.dot(e.information * r);
         }
         return s;
