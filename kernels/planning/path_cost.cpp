@@ -95,12 +95,17 @@ void trajectory_costs(const CellsView& g, const RobotOnGrid& robot, const PathCo
       const std::size_t w = static_cast<std::size_t>(wr) * out.cols + wc;
       nav[w] = g.nav[cell];
       hmin[w] = g.h_min[cell];
-      if (g.count[cell] == 0) {
-        const double dx = geo.centre_x(cell) - robot.x, dy = geo.centre_y(cell) - robot.y;
-        if (cell == start || std::hypot(dx, dy) <= p.footprint_m) {
-          nav[w] = 1.0f;
-          hmin[w] = static_cast<float>(robot.ground_z);
-        }
+      const double dx = geo.centre_x(cell) - robot.x, dy = geo.centre_y(cell) - robot.y;
+      // The robot stands on its own cell: whatever the few points the blind
+      // cone lets through say (a stray low return, a drop's edge after the base
+      // stopped a little off its target), it is driven ground at the robot's
+      // height, or a robot parked on a poorly scanned cell could never leave.
+      // The pose and the newest scan's points share one frame, so the robot's
+      // height agrees with the cells it has just scanned around it. Unknown
+      // cells of the footprint are driven ground too (the blind cone).
+      if (cell == start || (g.count[cell] == 0 && std::hypot(dx, dy) <= p.footprint_m)) {
+        nav[w] = 1.0f;
+        hmin[w] = static_cast<float>(robot.ground_z);
       }
     }
   std::vector<std::uint8_t> goal(wcells, 0);

@@ -94,5 +94,24 @@ TEST(TrajectoryCost, DetoursAroundObstaclesAndUnknownFootprintIsDriven) {
   for (const std::uint32_t c : path) EXPECT_TRUE(g.nav[c] > 0.6f || c == path.front()) << c;
 }
 
+// Issue 6: the base stops a little off its target, on a cell whose few points
+// (the blind cone under the sensor) read as an obstacle with a stray low
+// return. The robot stands there, so it must still be able to drive off.
+TEST(TrajectoryCost, RobotCanLeaveAPoorlyScannedCellItStandsOn) {
+  test::HandGrid h(0.0, 0.0, 7, 7);
+  for (std::uint32_t c = 0; c < 49; ++c) h.ground(c);
+  const std::uint32_t start = h.at(1.75, 1.75);
+  h.set(start, -0.5f, 0.4f, 3, 0.0f, 1.0f, 0.2f, false);  // C_nc 0, h_min 0.5 m below its neighbours
+  ASSERT_LE(h.nav[start], 0.6f);
+  const CellsView g = h.view();
+  const std::uint32_t target = h.at(3.25, 1.75);  // 1.5 m east on flat ground
+  CostField f;
+  std::vector<std::uint32_t> goals{target};
+  trajectory_costs(g, RobotOnGrid{1.75, 1.75, 0.0, 0.0}, PathCostParams{}, goals, f);
+  ASSERT_TRUE(std::isfinite(f.cell_cost(target)));
+  EXPECT_NEAR(f.cell_cost(target), 1.5, 1e-9);  // three flat straight steps of 0.5 m, C_nc 1
+  EXPECT_EQ(f.path_to(target).front(), start);
+}
+
 }  // namespace
 }  // namespace vantage::planning
