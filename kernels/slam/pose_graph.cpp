@@ -231,10 +231,11 @@ PoseGraphResult optimise(PoseGraph& g, const PoseGraphParams& p) {
     res.termination = "nothing to optimise";
     return res;
   }
-  double* values = L.H.valuePtr();
+  // H is summed straight into the matrix CHOLMOD reads; damping touches only
+  // the diagonal, so the undamped diagonal is kept aside (h_diag), not a copy of H.
+  double* h = L.H.valuePtr();
   const std::size_t nnz = static_cast<std::size_t>(L.H.nonZeros());
-  std::vector<double> h(nnz);
-  Eigen::VectorXd grad(dim), diag(dim);
+  Eigen::VectorXd grad(dim), diag(dim), h_diag(dim);
   std::vector<EdgeBlocks> blocks(g.edges.size());
   auto diag_index = [&](Eigen::Index c, int jj) { return L.diag_pos[static_cast<std::size_t>(6 * c + jj)]; };
 
@@ -253,11 +254,11 @@ PoseGraphResult optimise(PoseGraph& g, const PoseGraphParams& p) {
       B.ga.noalias() = lin.J_from.transpose() * Wr;
       B.gb.noalias() = lin.J_to.transpose() * Wr;
     });
-    std::fill(h.begin(), h.end(), 0.0);
+    std::fill(h, h + nnz, 0.0);
     grad.setZero();
     auto add_diag = [&](int c, const Matrix6d& M) {
       for (int jj = 0; jj < 6; ++jj) {
-        double* col = h.data() + L.diag_pos[static_cast<std::size_t>(6 * c + jj)] - jj;
+        double* col = h + L.diag_pos[static_cast<std::size_t>(6 * c + jj)] - jj;
         for (int ii = L.upper ? 0 : jj; ii <= (L.upper ? jj : 5); ++ii) col[ii] += M(ii, jj);
       }
     };
@@ -277,13 +278,15 @@ PoseGraphResult optimise(PoseGraph& g, const PoseGraphParams& p) {
       const int c = L.upper ? std::max(a, b) : std::min(a, b);
       const Matrix6d M = c == b ? B.Hab : Matrix6d(B.Hab.transpose());
       for (int jj = 0; jj < 6; ++jj) {
-        double* col = h.data() + L.off_start[static_cast<std::size_t>(6 * c + jj)] + L.edge_off[i];
+        double* col = h + L.off_start[static_cast<std::size_t>(6 * c + jj)] + L.edge_off[i];
         for (int ii = 0; ii < 6; ++ii) col[ii] += M(ii, jj);
       }
     }
     for (Eigen::Index c = 0; c < dim / 6; ++c)
-      for (int jj = 0; jj < 6; ++jj)
-        diag(6 * c + jj) = std::clamp(h[diag_index(c, jj)], 1e-6, 1e32);
+      for (int jj = 0; jj < 6; ++jj) {
+        h_diag(6 * c + jj) = h[diag_index(c, jj)];
+        diag(6 * c + jj) = std::clamp(h_diag(6 * c + jj), 1e-6, 1e32);
+      }
   };
 
   // One symbolic analysis (the pattern never changes), then one numeric
@@ -308,10 +311,9 @@ PoseGraphResult optimise(PoseGraph& g, const PoseGraphParams& p) {
         res.termination = "gradient tolerance";
         break;
       }
-      std::copy(h.begin(), h.end(), values);
       for (Eigen::Index c = 0; c < dim / 6; ++c)
         for (int jj = 0; jj < 6; ++jj)
-          values[diag_index(c, jj)] += lambda * diag(6 * c + jj);
+          h[diag_index(c, jj)] = h_diag(6 * c + jj) + lambda * diag(6 * c + jj);
       solver.factorize(L.H);
       ++res.iterations;
       if (solver.info() != Eigen::Success) {
