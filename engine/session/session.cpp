@@ -6,7 +6,6 @@
 #include <stdexcept>
 
 #include "engine/session/settings_bridge.hpp"
-#include "kernels/slam/icp.hpp"
 
 namespace vantage {
 namespace {
@@ -28,17 +27,6 @@ planning::GridGeometry grid_for(const ExplorationArea& area, const Config& c) {
                        c.grid.cell_size_m);
 }
 
-slam::IcpParams icp_params(const Config& c) {
-  slam::IcpParams p;
-  p.source_voxel = {c.slam.voxel_m, c.sensor.min_range_m, c.sensor.max_range_m};
-  p.target_voxel = p.source_voxel;
-  p.initial_max_distance_m = 2.0 * c.slam.max_correspondence_m;
-  p.final_max_distance_m = 0.5 * c.slam.max_correspondence_m;
-  p.max_iterations = static_cast<int>(c.slam.max_iterations);
-  p.min_fitness = c.slam.min_inlier_ratio;
-  return p;
-}
-
 const Config& validated(const Config& c) {
   validate(c, "session configuration");
   return c;
@@ -52,73 +40,77 @@ Session::Session(const Config& config, ExplorationArea area, Clock clock)
       clock_(std::move(clock)),
       analysis_(analysis_config(config)),
       planner_(planner_config(config)),
-      grid_(grid_for(area_, config), projection_params(config)) {}
+      grid_(grid_for(area_, config), projection_params(config)),
+      registrar_(registration_params(config)) {}
+
+void Session::require_usable(const char* what) const {
+  if (!failure_.empty())
+    throw std::logic_error(std::string("Session::") + what + ": the session is unusable after a failed ingest (" +
+                           failure_ + ")");
+}
 
 IngestReport Session::ingest(const RawScan& raw, const PosePrior& prior) {
+  require_usable("ingest");
   IngestReport report;
   StageTimer timer(clock_);
   const auto id = static_cast<std::uint32_t>(scans_.size());
-  Scan scan = scan_from_raw(raw, id, prior);  // step 1
+  scans_.push_back(scan_from_raw(raw, id, prior));  // step 1; a bad raw scan throws here, leaving no trace
   report.time.mesh_s = timer.stop();
   try {
-    report.registration = register_scan(scan);  // step 3
+    report.registration = register_latest(report);  // step 3
     report.time.register_s = timer.stop();
+    Scan& scan = scans_.back();
     analyse_scan(scan, analysis_, workspace_);  // steps 2 and 4
     report.time.analyse_s = timer.stop();
     grid_.project(scan);  // steps 5 and 6 (C_nc of the touched cells)
+    // A loop closure moved earlier scans: their cells follow the new poses.
+    for (const std::uint32_t j : report.reprojected) grid_.reproject(scans_[j], scans_[j].T_world_scan);
     report.time.project_s = timer.stop();
-  } catch (...) {
-    icp_points_.resize(scans_.size());  // a rejected scan leaves no trace
+  } catch (const std::exception& e) {
+    // The registrar (and perhaps the grid) already hold this scan: no way back.
+    failure_ = "scan " + std::to_string(id) + ": " + e.what();
     throw;
   }
   report.scan_id = id;
   std::uint32_t valid = 0;
-  for (const auto f : scan.points.flags) valid += is_valid(f) ? 1u : 0u;
+  for (const auto f : scans_.back().points.flags) valid += is_valid(f) ? 1u : 0u;
   report.valid_points = valid;
-  scans_.push_back(std::move(scan));
   return report;
 }
 
-// Step 3 (paper 3.1.1, after Nuechter et al. 2007): align the new scan by
-// point-to-plane ICP against its closest previous scans, started from the
-// localization prior. An alignment that fails, or moves the pose further than
-// the prior's own uncertainty allows, is not used: the prior stays.
-RegistrationRecord Session::register_scan(Scan& scan) {
+// Step 3 (paper 3.1.1, after Nuechter et al. 2007): ScanRegistrar aligns the
+// new scan by point-to-plane ICP against its closest previous scans, adds the
+// edges to the pose graph and, on a loop closure, relaxes the graph and
+// writes the corrected pose into every scan. Scans whose pose changed are
+// listed for re-projection. With [slam] disabled the prior is the pose.
+RegistrationRecord Session::register_latest(IngestReport& report) {
   RegistrationRecord r;
+  Scan& scan = scans_.back();
   scan.T_world_scan = scan.prior.T_world_sensor;
-  const slam::IcpParams icp = icp_params(config_);
-  icp_points_.push_back(slam::voxel_downsample(
-      slam::CloudView{scan.points.x, scan.points.y, scan.points.z}, icp.source_voxel));
-  if (!config_.slam.enabled || scans_.empty()) return r;
+  if (!config_.slam.enabled) return r;
 
-  const Eigen::Vector3d at = scan.prior.T_world_sensor.translation();
-  std::vector<std::pair<double, std::size_t>> near;
-  for (std::size_t i = 0; i < scans_.size(); ++i)
-    near.emplace_back((scans_[i].T_world_scan.translation() - at).norm(), i);
-  std::sort(near.begin(), near.end());
-  near.resize(std::min<std::size_t>(near.size(), static_cast<std::size_t>(config_.slam.neighbours)));
-  std::vector<Eigen::Vector3d> target;
-  for (const auto& [d, i] : near)
-    for (const auto& p : icp_points_[i]) target.push_back(scans_[i].T_world_scan * p);
-  const slam::IcpTarget prepared = slam::prepare_target(std::move(target), icp);
-  const slam::IcpResult res = slam::align(icp_points_.back(), prepared, scan.prior.T_world_sensor, icp);
+  std::vector<Eigen::Isometry3d> before;
+  before.reserve(scans_.size() - 1);
+  for (std::size_t j = 0; j + 1 < scans_.size(); ++j) before.push_back(scans_[j].T_world_scan);
+  report.slam = registrar_.add(scans_);
+  for (std::uint32_t j = 0; j < before.size(); ++j)
+    if (!(before[j].matrix() == scans_[j].T_world_scan.matrix())) report.reprojected.push_back(j);
 
-  r.attempted = true;
-  r.converged = res.success;
-  r.fitness = res.fitness;
-  r.inlier_ratio = static_cast<double>(res.correspondences) / std::max<std::size_t>(1, res.source_points);
-  const double moved = (res.T_target_source.translation() - at).norm();
-  const double allowed = 4.0 * std::hypot(scan.prior.sigma_xy_m, scan.prior.sigma_z_m) + 0.25;
-  if (res.success && res.fitness >= config_.slam.min_inlier_ratio && moved <= allowed) {
-    scan.T_world_scan = res.T_target_source;
-    r.correction_m = moved;
-  } else {
-    r.converged = false;
+  const RegistrationReport& rep = report.slam;
+  r.attempted = rep.attempts > 0;
+  r.converged = rep.registered;
+  if (!rep.edges.empty()) {  // the first kept edge placed the scan
+    const slam::IcpResult& placed = rep.edges.front().icp;
+    r.fitness = placed.fitness;
+    r.inlier_ratio = static_cast<double>(placed.correspondences) / std::max<std::size_t>(1, placed.source_points);
   }
+  for (const auto& e : rep.edges) r.loop_closures += e.loop ? 1u : 0u;
+  r.correction_m = (scan.T_world_scan.translation() - scan.prior.T_world_sensor.translation()).norm();
   return r;
 }
 
 Plan Session::plan() {
+  require_usable("plan");
   if (scans_.empty()) throw std::logic_error("Session::plan: no scan ingested yet");
   Plan p = vantage::plan(grid_, scans_.back().T_world_scan, planner_, config_.seed, plans_);
   ++plans_;

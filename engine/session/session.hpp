@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -17,6 +18,7 @@
 #include "engine/grid/information_grid.hpp"
 #include "engine/grid/planner.hpp"
 #include "engine/raw_scan.hpp"
+#include "engine/registration/scan_registration.hpp"
 #include "engine/scan.hpp"
 #include "engine/session/clock.hpp"
 
@@ -25,8 +27,10 @@ namespace vantage {
 struct IngestReport {
   std::uint32_t scan_id = 0;
   std::uint32_t valid_points = 0;
-  RegistrationRecord registration;
-  StageTimes time;  // mesh, register, analyse, project, navmap
+  RegistrationRecord registration;  // summary, as report.json records it
+  RegistrationReport slam;          // every kept ICP edge and the relaxation, if any
+  std::vector<std::uint32_t> reprojected;  // earlier scans a loop closure moved, re-projected
+  StageTimes time;  // mesh, register, analyse, project (with re-projection), navmap
 };
 
 struct SessionState {
@@ -45,8 +49,11 @@ class Session {
   // scanner's range on every side. Throws ConfigError on a bad configuration.
   Session(const Config& config, ExplorationArea area, Clock clock = {});
 
-  // Steps 1-6: points, registration against the previous scans, analysis,
-  // projection onto the grid, navigation map.
+  // Steps 1-6: points, registration against the previous scans (with loop
+  // closure: earlier scans may move and are re-projected), analysis,
+  // projection onto the grid, navigation map. A raw scan that is rejected
+  // (std::invalid_argument) leaves no trace. A failure after registration
+  // has begun leaves the Session unusable: later calls throw std::logic_error.
   IngestReport ingest(const RawScan& raw, const PosePrior& prior);
 
   // Steps 7-9 from the latest scan's pose. Throws std::logic_error before the first scan.
@@ -58,9 +65,11 @@ class Session {
   const std::vector<Scan>& scans() const { return scans_; }
   const InformationGrid& grid() const { return grid_; }
   const NbvPlannerConfig& planner() const { return planner_; }
+  const ScanRegistrar& registrar() const { return registrar_; }
 
  private:
-  RegistrationRecord register_scan(Scan& scan);
+  RegistrationRecord register_latest(IngestReport& report);
+  void require_usable(const char* what) const;
 
   Config config_;
   ExplorationArea area_;
@@ -69,8 +78,9 @@ class Session {
   NbvPlannerConfig planner_;
   AnalysisWorkspace workspace_;
   InformationGrid grid_;
+  ScanRegistrar registrar_;
   std::vector<Scan> scans_;
-  std::vector<std::vector<Eigen::Vector3d>> icp_points_;  // per scan, downsampled, sensor frame
+  std::string failure_;  // set when an ingest failed half-way
   std::size_t plans_ = 0;
 };
 

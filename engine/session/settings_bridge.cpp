@@ -1,5 +1,7 @@
 #include "engine/session/settings_bridge.hpp"
 
+#include <algorithm>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -66,6 +68,26 @@ NbvPlannerConfig planner_config(const Config& c) {
   p.fan_min_elevation_deg = 90.0 - 0.5 * c.sensor.fan_deg;  // 270 deg fan: blind below -45 deg
   p.stop_coverage = c.stop.coverage;
   p.stop_min_utility = c.stop.min_utility;
+  return p;
+}
+
+// Step 3 (paper 3.1.1): ICP gates and voxels from [slam], ranges from [sensor];
+// the registrar's own overlap gates stay unless min_inlier_ratio is stricter.
+RegistrationParams registration_params(const Config& c) {
+  RegistrationParams p;
+  p.icp.source_voxel = {c.slam.voxel_m, c.sensor.min_range_m, c.sensor.max_range_m};
+  p.icp.target_voxel = p.icp.source_voxel;
+  p.icp.initial_max_distance_m = 2.0 * c.slam.max_correspondence_m;
+  p.icp.final_max_distance_m = 0.5 * c.slam.max_correspondence_m;
+  p.icp.max_iterations = static_cast<int>(c.slam.max_iterations);
+  p.icp.min_fitness = c.slam.min_inlier_ratio;
+  p.max_neighbours = static_cast<std::size_t>(c.slam.neighbours);
+  p.neighbour_radius_m = c.slam.loop_radius_m;
+  p.min_fitness = std::max(p.min_fitness, c.slam.min_inlier_ratio);
+  p.loop_min_fitness = std::max(p.loop_min_fitness, c.slam.min_inlier_ratio);
+  // Without loop closure an edge to an old scan is an ordinary edge and the
+  // graph is never relaxed.
+  if (!c.slam.loop_closure) p.loop_min_gap = std::numeric_limits<std::uint32_t>::max();
   return p;
 }
 

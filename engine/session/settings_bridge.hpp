@@ -5,6 +5,7 @@
 #include "engine/analysis/analyse_scan.hpp"
 #include "engine/config/config.hpp"
 #include "engine/grid/planner_config.hpp"
+#include "engine/registration/scan_registration.hpp"
 #include "kernels/planning/projection.hpp"
 
 namespace vantage {
@@ -12,5 +13,6 @@ namespace vantage {
 AnalysisConfig analysis_config(const Config& c);
 planning::ProjectionParams projection_params(const Config& c);
 NbvPlannerConfig planner_config(const Config& c);
+RegistrationParams registration_params(const Config& c);
 
 }  // namespace vantage

@@ -131,5 +131,21 @@ TEST(Files, AtomicWriteReplacesAndFailsCleanly) {
   fs::remove_all(dir);
 }
 
+TEST(Report, RecordsRegistrationAndLoopClosuresPerScan) {
+  RunRecord run = sample_run(1.0);
+  run.scans[2].registration.attempted = true;
+  run.scans[2].registration.converged = true;
+  run.scans[2].registration.fitness = 0.75;
+  run.scans[2].registration.loop_closures = 2;
+  run.scans[2].registration.correction_m = 0.31;
+  const nlohmann::json j = report_json(run);
+  const nlohmann::json& r = j.at("scans").at(2).at("registration");
+  EXPECT_TRUE(r.at("converged").get<bool>());
+  EXPECT_EQ(r.at("loop_closures").get<int>(), 2);
+  EXPECT_DOUBLE_EQ(r.at("fitness").get<double>(), 0.75);
+  EXPECT_DOUBLE_EQ(r.at("correction_m").get<double>(), 0.31);
+  EXPECT_EQ(j.at("scans").at(0).at("registration").at("loop_closures").get<int>(), 0);
+}
+
 }  // namespace
 }  // namespace vantage::io
