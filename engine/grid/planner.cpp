@@ -68,6 +68,13 @@ Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const 
     const Window w = window_around(geo, robot.x, robot.y, cfg.search_window_m);
     planning::FrontierParams fp;
     fp.min_navigability = static_cast<float>(cfg.min_navigability);
+    // The blind disk under the sensor: the fan's lowest ray meets the ground
+    // sensor_height / tan(-fan_min_elevation) away; half a cell diagonal more
+    // so a cell only partly inside it counts as inside.
+    const double fan_down = std::tan(-cfg.fan_min_elevation_deg * std::numbers::pi / 180.0);
+    const double blind = fan_down > 0.0 ? cfg.sensor_height_m / fan_down : cfg.footprint_m;
+    fp.robot_x = robot.x, fp.robot_y = robot.y;
+    fp.blind_radius_m = std::max(cfg.footprint_m, blind) + 0.5 * std::numbers::sqrt2 * geo.cell_m;
     planning::frontier_cells(g, w.c0, w.r0, w.c1, w.r1, fp, frontier);
     goals.insert(goals.end(), frontier.begin(), frontier.end());
   }

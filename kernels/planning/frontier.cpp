@@ -10,11 +10,17 @@ void frontier_cells(const CellsView& g, std::uint32_t col0, std::uint32_t row0, 
   auto cell_of = [&](std::size_t w) {
     return (row0 + static_cast<std::uint32_t>(w / wc)) * g.geometry.cols + col0 + static_cast<std::uint32_t>(w % wc);
   };
+  const double blind2 = p.blind_radius_m * p.blind_radius_m;
+  auto unknown = [&](std::uint32_t cell) {
+    if (g.count[cell] > 0) return false;
+    const double dx = g.geometry.centre_x(cell) - p.robot_x, dy = g.geometry.centre_y(cell) - p.robot_y;
+    return !(dx * dx + dy * dy <= blind2);  // the robot's own blind disk is no frontier
+  };
   // Size of each unknown cell's 4-connected region (flood fill, window only).
   std::vector<std::uint32_t> region(n, 0), stack, members;
   std::vector<std::uint8_t> large(1, 0);  // per region id (1-based)
   for (std::size_t s = 0; s < n; ++s) {
-    if (region[s] != 0 || g.count[cell_of(s)] > 0) continue;
+    if (region[s] != 0 || !unknown(cell_of(s))) continue;
     const auto id = static_cast<std::uint32_t>(large.size());
     large.push_back(0);
     bool edge = false;
@@ -30,7 +36,7 @@ void frontier_cells(const CellsView& g, std::uint32_t col0, std::uint32_t row0, 
       const std::uint32_t nb[4] = {c > 0 ? w - 1 : w, c + 1 < wc ? w + 1 : w, r > 0 ? w - wc : w,
                                    r + 1 < wr ? w + wc : w};
       for (const std::uint32_t v : nb)
-        if (v != w && region[v] == 0 && g.count[cell_of(v)] == 0) {
+        if (v != w && region[v] == 0 && unknown(cell_of(v))) {
           region[v] = id;
           stack.push_back(v);
         }

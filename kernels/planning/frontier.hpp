@@ -14,6 +14,12 @@ namespace vantage::planning {
 struct FrontierParams {
   float min_navigability = 0.6f;
   std::uint32_t min_unknown_cells = 32;  // 8 m^2 at 0.5 m cells
+  // The sensor's blind disk around the robot (the fan does not reach the
+  // ground within sensor height / tan(fan's lowest elevation), and the mount
+  // hides the footprint). Unknown cells whose centre lies within blind_radius_m
+  // of (robot_x, robot_y) are unknown only because the robot stands there; the
+  // next scan from anywhere else sees them, so they make no frontier. 0: off.
+  double robot_x = 0.0, robot_y = 0.0, blind_radius_m = 0.0;
 };
 
 // Frontier cells inside [col0,col1) x [row0,row1), ascending. Unknown regions

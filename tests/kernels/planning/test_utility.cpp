@@ -106,5 +106,36 @@ TEST(Frontier, IgnoresSmallHolesFindsTheEdgeOfUnknownSpace) {
   for (const std::uint32_t c : f) EXPECT_NEAR(g.geometry.centre_x(c), 14.75, 1e-9);
 }
 
+TEST(Frontier, TheRobotsOwnBlindDiskIsNoFrontier) {
+  // Issue 6: a robot parked on the frontier leaves the disk under its sensor
+  // unknown (the fan is blind within ~1 m), joined to the unknown space it
+  // faces. Without the blind disk, the cells around the robot are the nearest
+  // frontier, so it creeps 1 m per scan along its own shadow.
+  test::HandGrid h(0.0, 0.0, 40, 20);
+  for (std::uint32_t c = 0; c < h.geo.size(); ++c)
+    if (h.geo.centre_x(c) < 15.0) h.ground(c);  // known west of x = 15, unknown east
+  const double rx = 14.25, ry = 5.25;            // the robot, 0.75 m from the edge
+  for (std::uint32_t c = 0; c < h.geo.size(); ++c)
+    if (std::hypot(h.geo.centre_x(c) - rx, h.geo.centre_y(c) - ry) <= 1.3) {
+      h.count[c] = 0;
+      h.nav[c] = 0.0f;
+    }
+  const CellsView g = h.view();
+  auto west_of_edge = [&](const std::vector<std::uint32_t>& f) {
+    std::size_t n = 0;
+    for (const std::uint32_t c : f) n += g.geometry.centre_x(c) < 14.0 ? 1 : 0;
+    return n;
+  };
+  std::vector<std::uint32_t> f;
+  frontier_cells(g, 0, 0, 40, 20, FrontierParams{}, f);
+  EXPECT_GT(west_of_edge(f), 0u);  // without the disk: the ring around the robot
+  FrontierParams p;
+  p.robot_x = rx, p.robot_y = ry, p.blind_radius_m = 1.35;
+  frontier_cells(g, 0, 0, 40, 20, p, f);
+  EXPECT_EQ(west_of_edge(f), 0u);
+  for (const std::uint32_t c : f) EXPECT_NEAR(g.geometry.centre_x(c), 14.75, 1e-9) << c;
+  EXPECT_GE(f.size(), 14u);  // the edge column, minus the cells inside the disk
+}
+
 }  // namespace
 }  // namespace vantage::planning
