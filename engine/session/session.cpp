@@ -98,7 +98,7 @@ RegistrationRecord Session::register_latest(IngestReport& report) {
 
   const RegistrationReport& rep = report.slam;
   r.attempted = rep.attempts > 0;
-  r.converged = rep.registered;
+  r.converged = r.attempted && rep.registered;  // the first scan is placed, not registered
   if (!rep.edges.empty()) {  // the first kept edge placed the scan
     const slam::IcpResult& placed = rep.edges.front().icp;
     r.fitness = placed.fitness;
