@@ -6,7 +6,7 @@
 #include <cstring>
 
 #include "io/maps/read_bytes.hpp"
-#include "io/ply/atomic_file.hpp"
+#include "io/core/atomic_file.hpp"
 
 namespace vantage::io {
 namespace {

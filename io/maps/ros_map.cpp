@@ -7,7 +7,7 @@
 
 #include "io/maps/pgm.hpp"
 #include "io/maps/read_bytes.hpp"
-#include "io/ply/atomic_file.hpp"
+#include "io/core/atomic_file.hpp"
 
 namespace vantage::io {
 namespace {

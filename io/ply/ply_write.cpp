@@ -8,7 +8,7 @@
 #include <limits>
 #include <string>
 
-#include "io/ply/atomic_file.hpp"
+#include "io/core/atomic_file.hpp"
 #include "io/ply/ply.hpp"
 
 namespace vantage::io {

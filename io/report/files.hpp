@@ -18,8 +18,9 @@ class FileError : public std::runtime_error {
 // Throws FileError naming the file when it is missing or unreadable.
 std::string read_text_file(const std::filesystem::path& path);
 
-// Writes `bytes` to path.tmp-<pid>, fsyncs it, renames it to `path` and fsyncs
-// the folder. Throws FileError naming the file on any failure (the temporary is removed).
+// Writes `bytes` through AtomicFile (io/core): a hidden temporary beside `path`,
+// fsynced, renamed onto it, folder synced. Throws FileError naming the file on
+// any failure (the temporary is removed).
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
 
 }  // namespace vantage::io

@@ -1,7 +1,7 @@
 // Write-then-rename output files: the bytes go to a hidden temporary file
 // beside the target, which is flushed to disk and renamed over the target only
 // when complete. A crash or an exception never leaves a half-written file under
-// the target's name. Shared by every writer in io/ (PLY, PGM/YAML, PNG).
+// the target's name. Shared by every writer in io/ (PLY, PGM/YAML, PNG, reports).
 #pragma once
 
 #include <fcntl.h>
