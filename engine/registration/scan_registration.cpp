@@ -1,6 +1,7 @@
 #include "engine/registration/scan_registration.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace vantage {
@@ -19,6 +20,19 @@ slam::Matrix6d prior_information(const PosePrior& a, const PosePrior& b) {
       2 * a.sigma_roll_pitch_rad * a.sigma_roll_pitch_rad + 2 * b.sigma_roll_pitch_rad * b.sigma_roll_pitch_rad,
       a.sigma_yaw_rad * a.sigma_yaw_rad + b.sigma_yaw_rad * b.sigma_yaw_rad;
   return var.cwiseMax(1e-12).cwiseInverse().asDiagonal();
+}
+
+// Whether T_world_candidate stays within n sigma of the prior-based start, in
+// x/y and yaw, with the relative prior's sigma of the two stops a and b.
+bool consistent_with_prior(const Eigen::Isometry3d& T_world_candidate, const Eigen::Isometry3d& T_world_init,
+                           const PosePrior& a, const PosePrior& b, double n) {
+  if (n <= 0.0) return true;
+  const Eigen::Isometry3d delta = T_world_init.inverse() * T_world_candidate;
+  const double sigma_xy = std::hypot(a.sigma_xy_m, b.sigma_xy_m);
+  const double sigma_yaw = std::hypot(a.sigma_yaw_rad, b.sigma_yaw_rad);
+  const Eigen::Vector3d x_axis = delta.linear().col(0);
+  const double yaw = std::atan2(x_axis.y(), x_axis.x());
+  return delta.translation().head<2>().norm() <= n * sigma_xy && std::abs(yaw) <= n * sigma_yaw;
 }
 
 }  // namespace
@@ -81,6 +95,9 @@ RegistrationReport ScanRegistrar::add(std::vector<Scan>& scans) {
     ++rep.attempts;
     const bool loop = k - j >= params_.loop_min_gap;
     if (!r.success || r.fitness < (loop ? params_.loop_min_fitness : params_.min_fitness)) continue;
+    if (!consistent_with_prior(graph_.T_world_node[j] * r.T_target_source, T_world_init, prev.prior, s.prior,
+                               params_.max_prior_sigmas))
+      continue;
     if (!placed) {
       T_world_k = graph_.T_world_node[j] * r.T_target_source;
       placed = true;

@@ -30,6 +30,11 @@ struct RegistrationParams {
   std::uint32_t loop_min_gap = 3;    // an edge to a scan this many or more steps back closes a loop
   double min_fitness = 0.4;          // overlap needed to keep an edge
   double loop_min_fitness = 0.5;     // stricter for loop closures
+  // An edge that would move the new scan further from its prior-based start
+  // than this many 1-sigma of the relative prior (x/y and yaw of both stops) is
+  // a false match (repetitive streets, a facade seen twice) and is dropped.
+  // 0 switches the gate off.
+  double max_prior_sigmas = 5.0;
   slam::PoseGraphParams graph{};
 };
 
