@@ -12,27 +12,11 @@
 
 #include "engine/cli/command.hpp"
 #include "engine/config/config.hpp"
+#include "engine/cli/explore_run.hpp"
 #include "engine/explore/run_record.hpp"
 #include "io/report/files.hpp"
 
 namespace vantage::cli {
-
-// From cmd_explore.cpp: the options of one run, the configuration they make,
-// and one simulated exploration with its outputs.
-struct ExploreOptions {
-  std::string world = "simple";
-  std::string planner;   // empty: from the configuration
-  std::string weights;   // "wA,wQ,wO,wC"; empty: from the configuration
-  std::string config_file;
-  std::optional<std::uint64_t> seed;
-  std::optional<std::int64_t> max_scans;
-  std::filesystem::path out;
-  int threads = 0;       // 0: all cores
-  bool progress = true;
-  bool write_model = true;
-};
-Config build_config(const ExploreOptions& o);
-RunRecord run_simulated(const Config& config, const ExploreOptions& o);
 
 namespace {
 

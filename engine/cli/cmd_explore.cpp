@@ -17,6 +17,7 @@
 #include "drivers/sim/sim_base.hpp"
 #include "drivers/sim/sim_laser.hpp"
 #include "engine/cli/command.hpp"
+#include "engine/cli/explore_run.hpp"
 #include "engine/config/config.hpp"
 #include "engine/explore/explore.hpp"
 #include "io/maps/map_figure.hpp"
@@ -32,20 +33,6 @@ namespace vantage::cli {
 
 namespace fs = std::filesystem;
 
-struct ExploreOptions {
-  std::string world = "simple";
-  std::string planner;   // empty: from the configuration
-  std::string weights;   // "wA,wQ,wO,wC"; empty: from the configuration
-  std::string config_file;
-  std::optional<std::uint64_t> seed;
-  std::optional<std::int64_t> max_scans;
-  std::filesystem::path out;
-  int threads = 0;       // 0: all cores
-  bool progress = true;
-  bool write_model = true;
-};
-
-// Defaults, then the file, then the flags; throws ConfigError / io::FileError.
 Config build_config(const ExploreOptions& o) {
   Config c;
   if (!o.config_file.empty()) c = parse_config(io::read_text_file(o.config_file), o.config_file);

@@ -1,0 +1,34 @@
+// One simulated exploration as the CLI runs it: shared by `vantage explore`
+// (which defines these, in cmd_explore.cpp) and `vantage experiments`.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "engine/config/config.hpp"
+#include "engine/explore/run_record.hpp"
+
+namespace vantage::cli {
+
+struct ExploreOptions {
+  std::string world = "simple";
+  std::string planner;   // empty: from the configuration
+  std::string weights;   // "wA,wQ,wO,wC"; empty: from the configuration
+  std::string config_file;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::int64_t> max_scans;
+  std::filesystem::path out;
+  int threads = 0;       // 0: all cores
+  bool progress = true;
+  bool write_model = true;
+};
+
+// Defaults, then the file, then the flags; throws ConfigError / io::FileError.
+Config build_config(const ExploreOptions& o);
+
+// One simulated exploration with its outputs in o.out.
+RunRecord run_simulated(const Config& config, const ExploreOptions& o);
+
+}  // namespace vantage::cli
