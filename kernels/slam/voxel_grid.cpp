@@ -1,31 +1,13 @@
 #include "kernels/slam/voxel_grid.hpp"
 
+#include "kernels/slam/voxel_key.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
 
 namespace vantage::slam {
-namespace {
-
-// 21 bits per axis (voxel indices within +-2^20), packed into one key.
-std::uint64_t voxel_key(std::int64_t i, std::int64_t j, std::int64_t k) {
-  constexpr std::int64_t bias = std::int64_t{1} << 20;
-  constexpr std::uint64_t mask = (std::uint64_t{1} << 21) - 1;
-  return (static_cast<std::uint64_t>(i + bias) & mask) |
-         ((static_cast<std::uint64_t>(j + bias) & mask) << 21) |
-         ((static_cast<std::uint64_t>(k + bias) & mask) << 42);
-}
-
-std::uint64_t hash(std::uint64_t k) {
-  k ^= k >> 33;
-  k *= 0xff51afd7ed558ccdull;
-  k ^= k >> 33;
-  return k;
-}
-
-}  // namespace
-
 std::vector<Eigen::Vector3d> voxel_downsample(const CloudView& cloud, const VoxelParams& p) {
   if (!(p.voxel_m > 0.0)) {
     throw std::invalid_argument("voxel_downsample: voxel_m must be > 0, got " +
@@ -54,7 +36,7 @@ std::vector<Eigen::Vector3d> voxel_downsample(const CloudView& cloud, const Voxe
     const std::uint64_t key = voxel_key(static_cast<std::int64_t>(fi),
                                         static_cast<std::int64_t>(fj),
                                         static_cast<std::int64_t>(fk));
-    std::size_t slot = hash(key) & (capacity - 1);
+    std::size_t slot = mix_voxel_key(key) & (capacity - 1);
     while (used[slot] && keys[slot] != key) slot = (slot + 1) & (capacity - 1);
     if (used[slot]) continue;
     used[slot] = 1;

@@ -1,27 +1,12 @@
 #include "kernels/slam/voxel_hash_map.hpp"
 
+#include "kernels/slam/voxel_key.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 namespace vantage::slam {
-namespace {
-
-std::uint64_t pack(std::int64_t i, std::int64_t j, std::int64_t k) {
-  constexpr std::int64_t bias = std::int64_t{1} << 20;
-  constexpr std::uint64_t m = (std::uint64_t{1} << 21) - 1;
-  return (static_cast<std::uint64_t>(i + bias) & m) | ((static_cast<std::uint64_t>(j + bias) & m) << 21) |
-         ((static_cast<std::uint64_t>(k + bias) & m) << 42);
-}
-
-std::uint64_t mix(std::uint64_t k) {
-  k ^= k >> 33;
-  k *= 0xff51afd7ed558ccdull;
-  k ^= k >> 33;
-  return k;
-}
-
-}  // namespace
 
 VoxelHashMap::VoxelHashMap(const std::vector<Eigen::Vector3d>& points, double voxel_m)
     : points_(points.data()), voxel_m_(voxel_m), inv_(1.0 / voxel_m) {
@@ -36,10 +21,10 @@ VoxelHashMap::VoxelHashMap(const std::vector<Eigen::Vector3d>& points, double vo
   // Pass 1: count per voxel; pass 2: prefix sums; pass 3: fill in input order.
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3d& p = points[i];
-    const std::uint64_t key = pack(static_cast<std::int64_t>(std::floor(p.x() * inv_)),
+    const std::uint64_t key = voxel_key(static_cast<std::int64_t>(std::floor(p.x() * inv_)),
                                    static_cast<std::int64_t>(std::floor(p.y() * inv_)),
                                    static_cast<std::int64_t>(std::floor(p.z() * inv_)));
-    std::size_t s = mix(key) & mask_;
+    std::size_t s = mix_voxel_key(key) & mask_;
     while (count_[s] != 0 && keys_[s] != key) s = (s + 1) & mask_;
     keys_[s] = key;
     ++count_[s];
@@ -56,7 +41,7 @@ VoxelHashMap::VoxelHashMap(const std::vector<Eigen::Vector3d>& points, double vo
 }
 
 std::size_t VoxelHashMap::find(std::uint64_t key) const {
-  std::size_t s = mix(key) & mask_;
+  std::size_t s = mix_voxel_key(key) & mask_;
   while (count_[s] != 0) {
     if (keys_[s] == key) return s;
     s = (s + 1) & mask_;
@@ -74,7 +59,7 @@ bool VoxelHashMap::nearest(const Eigen::Vector3d& q, double max_distance2, std::
   for (std::int64_t di = -1; di <= 1; ++di)
     for (std::int64_t dj = -1; dj <= 1; ++dj)
       for (std::int64_t dk = -1; dk <= 1; ++dk) {
-        const std::size_t s = find(pack(i0 + di, j0 + dj, k0 + dk));
+        const std::size_t s = find(voxel_key(i0 + di, j0 + dj, k0 + dk));
         if (s == npos) continue;
         for (std::uint32_t e = start_[s]; e < start_[s] + count_[s]; ++e) {
           const double d2 = (points_[order_[e]] - q).squaredNorm();
