@@ -13,28 +13,16 @@
 #include "io/maps/png.hpp"
 #include "io/maps/ros_map.hpp"
 #include "kernels/core/random.hpp"
+#include "tests/support/files.hpp"
 
 namespace vantage::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::path(VANTAGE_BINARY_DIR) / "test_scratch" / "io_maps" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void spit(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
+fs::path scratch(const std::string& name) { return test::scratch_dir("io_maps", name); }
+using test::read_bytes;
+using test::write_bytes;
 
 std::size_t files_in(const fs::path& dir) {
   return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
@@ -67,7 +55,7 @@ TEST(Pgm, RoundTripAndStandardHeader) {
   const GrayImage g = random_gray(37, 11, 5);
   write_pgm(dir / "a.pgm", g, "made by vantage");
   EXPECT_EQ(1u, files_in(dir));
-  const std::string bytes = slurp(dir / "a.pgm");
+  const std::string bytes = read_bytes(dir / "a.pgm");
   const std::string header = "P5\n# made by vantage\n37 11\n255\n";
   ASSERT_EQ(header, bytes.substr(0, header.size()));
   EXPECT_EQ(header.size() + 37 * 11, bytes.size());
@@ -200,17 +188,17 @@ TEST(RosMap, BadInputNamesFieldAndLine) {
 
   const std::string good =
       "image: m.pgm\nresolution: 0.5\norigin: [1, 2, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
-  spit(dir / "ok.yaml", "# comment\n" + good + "mode: trinary  # trailing comment\n");
+  write_bytes(dir / "ok.yaml", "# comment\n" + good + "mode: trinary  # trailing comment\n");
   EXPECT_EQ(2.0, read_ros_map_yaml(dir / "ok.yaml").origin[1]);
-  spit(dir / "a.yaml", good + "colour: blue\n");
+  write_bytes(dir / "a.yaml", good + "colour: blue\n");
   expect_parts(error_of([&] { read_ros_map_yaml(dir / "a.yaml"); }), {"a.yaml: line 7", "unknown key 'colour'"});
-  spit(dir / "b.yaml", "image: m.pgm\nresolution: 0.5x\n");
+  write_bytes(dir / "b.yaml", "image: m.pgm\nresolution: 0.5x\n");
   expect_parts(error_of([&] { read_ros_map_yaml(dir / "b.yaml"); }), {"b.yaml: line 2", "'resolution'", "'0.5x'"});
-  spit(dir / "c.yaml", "image: m.pgm\nresolution: 0.5\norigin: [1, 2]\n");
+  write_bytes(dir / "c.yaml", "image: m.pgm\nresolution: 0.5\norigin: [1, 2]\n");
   expect_parts(error_of([&] { read_ros_map_yaml(dir / "c.yaml"); }), {"c.yaml: line 3", "'origin'", "3 numbers"});
-  spit(dir / "d.yaml", "image: m.pgm\nresolution: 0.5\n");
+  write_bytes(dir / "d.yaml", "image: m.pgm\nresolution: 0.5\n");
   expect_parts(error_of([&] { read_ros_map_yaml(dir / "d.yaml"); }), {"d.yaml", "missing key 'origin'"});
-  spit(dir / "e.yaml", good + "mode: fancy\n");
+  write_bytes(dir / "e.yaml", good + "mode: fancy\n");
   expect_parts(error_of([&] { read_ros_map_yaml(dir / "e.yaml"); }), {"e.yaml: line 7", "'mode'", "fancy"});
 }
 
@@ -256,7 +244,7 @@ TEST(Png, CorruptFilesAreErrors) {
   std::string crc = good;
   crc[17] ^= 1;  // width changes, CRC no longer matches
   expect_parts(error_of([&] { parse_png_info(crc, "x.png"); }), {"x.png: byte 29", "CRC"});
-  spit(dir / "t.png", good.substr(0, good.size() - 20));
+  write_bytes(dir / "t.png", good.substr(0, good.size() - 20));
   expect_parts(error_of([&] { read_png(dir / "t.png"); }), {"t.png"});
   GrayImage empty;
   expect_parts(error_of([&] { write_png(dir / "e.png", empty); }), {"e.png", "0 x 0"});

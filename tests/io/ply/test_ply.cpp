@@ -11,29 +11,16 @@
 #include "io/core/atomic_file.hpp"
 #include "io/ply/ply.hpp"
 #include "kernels/core/random.hpp"
+#include "tests/support/files.hpp"
 
 namespace vantage::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh, empty folder per test under the build tree.
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::path(VANTAGE_BINARY_DIR) / "test_scratch" / "io_ply" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void spit(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
+fs::path scratch(const std::string& name) { return test::scratch_dir("io_ply", name); }
+using test::read_bytes;
+using test::write_bytes;
 
 // Every column type, awkward float values, and faces.
 PlyMesh sample_mesh() {
@@ -88,7 +75,7 @@ TEST(PlyRoundTrip, AsciiIsExact) {
   write_ply(dir / "m.ply", m, PlyFormat::ascii);
   expect_identical(m, read_ply(dir / "m.ply"));
   // Re-encoding what was read gives the same bytes.
-  EXPECT_EQ(slurp(dir / "m.ply"), encode_ply(read_ply(dir / "m.ply"), PlyFormat::ascii));
+  EXPECT_EQ(read_bytes(dir / "m.ply"), encode_ply(read_ply(dir / "m.ply"), PlyFormat::ascii));
 }
 
 TEST(PlyRoundTrip, EmptyAndPointCloud) {
@@ -320,7 +307,7 @@ TEST(PlyErrors, FileLevel) {
   } catch (const PlyError& e) {
     EXPECT_NE(std::string::npos, std::string(e.what()).find("missing.ply")) << e.what();
   }
-  spit(dir / "bad.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\nq\n");
+  write_bytes(dir / "bad.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\nq\n");
   try {
     (void)read_ply(dir / "bad.ply");
     FAIL() << "no error for a bad value";
@@ -361,7 +348,7 @@ TEST(PlyWrite, InvalidMeshesLeaveNoFile) {
 
 TEST(PlyWrite, ReplacesAnExistingFileWhole) {
   const fs::path dir = scratch("replace");
-  spit(dir / "m.ply", "old contents");
+  write_bytes(dir / "m.ply", "old contents");
   const PlyMesh m = sample_mesh();
   write_ply(dir / "m.ply", m, PlyFormat::ascii);
   expect_identical(m, read_ply(dir / "m.ply"));
@@ -377,7 +364,7 @@ TEST(AtomicFileTest, UncommittedWritesLeaveNoTrace) {
     f.write("half a file");
   }
   EXPECT_EQ(0, std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
-  spit(dir / "old.ply", "old contents");
+  write_bytes(dir / "old.ply", "old contents");
   try {
     AtomicFile<PlyError> f(dir / "old.ply");
     f.write(std::string(3u << 20, 'x'));  // past the buffer: bytes reach the temporary on disk
@@ -385,14 +372,14 @@ TEST(AtomicFileTest, UncommittedWritesLeaveNoTrace) {
     throw std::runtime_error("writer failed");
   } catch (const std::runtime_error&) {
   }
-  EXPECT_EQ("old contents", slurp(dir / "old.ply"));
+  EXPECT_EQ("old contents", read_bytes(dir / "old.ply"));
   EXPECT_EQ(1, std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
   {
     AtomicFile<PlyError> f(dir / "old.ply");
     f.write("new");
     f.commit();
   }
-  EXPECT_EQ("new", slurp(dir / "old.ply"));
+  EXPECT_EQ("new", read_bytes(dir / "old.ply"));
 }
 
 // Random truncations and byte flips of valid files either parse or throw
