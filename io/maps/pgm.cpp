@@ -3,7 +3,7 @@
 #include <cctype>
 #include <charconv>
 
-#include "io/maps/read_bytes.hpp"
+#include "io/core/read_file.hpp"
 #include "io/core/atomic_file.hpp"
 
 namespace vantage::io {
@@ -114,7 +114,7 @@ GrayImage parse_pgm(std::string_view bytes, std::string_view name) {
 }
 
 GrayImage read_pgm(const std::filesystem::path& path) {
-  const std::string bytes = maps_detail::read_bytes(path);
+  const std::string bytes = read_whole_file<MapError>(path);
   return parse_pgm(bytes, path.string());
 }
 

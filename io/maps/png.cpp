@@ -5,7 +5,7 @@
 #include <array>
 #include <cstring>
 
-#include "io/maps/read_bytes.hpp"
+#include "io/core/read_file.hpp"
 #include "io/core/atomic_file.hpp"
 
 namespace vantage::io {
@@ -118,12 +118,12 @@ PngInfo parse_png_info(std::string_view b, std::string_view name) {
 }
 
 PngInfo read_png_info(const std::filesystem::path& path) {
-  const std::string bytes = maps_detail::read_bytes(path);
+  const std::string bytes = read_whole_file<MapError>(path);
   return parse_png_info(bytes, path.string());
 }
 
 RgbImage read_png(const std::filesystem::path& path) {
-  const std::string bytes = maps_detail::read_bytes(path);
+  const std::string bytes = read_whole_file<MapError>(path);
   png_image image;
   std::memset(&image, 0, sizeof(image));
   image.version = PNG_IMAGE_VERSION;

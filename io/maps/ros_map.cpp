@@ -6,7 +6,7 @@
 #include <set>
 
 #include "io/maps/pgm.hpp"
-#include "io/maps/read_bytes.hpp"
+#include "io/core/read_file.hpp"
 #include "io/core/atomic_file.hpp"
 
 namespace vantage::io {
@@ -139,7 +139,7 @@ void write_ros_map(const std::filesystem::path& base, const OccupancyGrid& grid,
 
 RosMapInfo read_ros_map_yaml(const std::filesystem::path& path) {
   const std::string file = path.string();
-  const std::string bytes = maps_detail::read_bytes(path);
+  const std::string bytes = read_whole_file<MapError>(path);
   RosMapInfo info;
   std::set<std::string> seen;
   std::size_t pos = 0;

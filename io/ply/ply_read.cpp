@@ -3,8 +3,7 @@
 // any other element is parsed and skipped. Bounds are checked before every
 // read and before every allocation, so a corrupt file throws PlyError (with
 // the byte offset or line) and never crashes or allocates by a bogus count.
-#include <fstream>
-
+#include "io/core/read_file.hpp"
 #include "io/ply/ply_body.hpp"
 
 namespace vantage::io {
@@ -60,16 +59,7 @@ PlyMesh parse_ply(std::string_view bytes, std::string_view name, const PlyOption
 }
 
 PlyMesh read_ply(const std::filesystem::path& path, const PlyOptions& options) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw PlyError(path.string() + ": is a directory");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw PlyError(path.string() + ": cannot open for reading");
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw PlyError(path.string() + ": cannot determine the file size");
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  in.seekg(0);
-  if (!in.read(bytes.data(), size)) throw PlyError(path.string() + ": read error");
-  return parse_ply(bytes, path.string(), options);
+  return parse_ply(read_whole_file<PlyError>(path), path.string(), options);
 }
 
 PlyMesh read_ply(const std::filesystem::path& path) { return read_ply(path, PlyOptions{}); }
