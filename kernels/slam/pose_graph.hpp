@@ -53,7 +53,7 @@ enum class CholmodFactorisation { simplicial, supernodal };
 
 struct PoseGraphParams {
   int max_iterations = 100;
-  double initial_lambda = 1e-8;       // relative to diag(H) (Marquardt scaling): near Gauss-Newton
+  double initial_lambda = 1e-12;      // relative to diag(H) (Marquardt scaling): Gauss-Newton until a step fails
   double function_tolerance = 1e-6;   // stop: |d chi2| / chi2 below this
   double gradient_tolerance = 1e-10;  // stop: max |g| below this
   double parameter_tolerance = 1e-8;  // stop: |dx| <= tol (|x| + tol)
