@@ -98,7 +98,7 @@ void BM_Obstacle(benchmark::State& state) {
   const GroundFrame frame = ground_frame(f.scan, f.config);
   two_threads(state, [&] {
     const std::size_t side = local_ground_side(p.view(), frame, f.config.obstacle);
-    obstacle_probability(p.view(), p.normals(), f.scan.triangles.view(), f.grid(), frame, f.config.obstacle, side,
+    obstacle_probability(p.view(), p.normals(), p.area, f.scan.triangles.view(), f.grid(), frame, f.config.obstacle, side,
                          f.ws.ground_cells, f.ws.local, p.obstacle);
     benchmark::ClobberMemory();
   });

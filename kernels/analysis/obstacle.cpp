@@ -56,6 +56,35 @@ CellIndex make_index(const GroundFrame& frame, const ObstacleParams& params, std
   return ix;
 }
 
+// too_steep: B_l = (|N_xy| - sin theta) * gain, gain = 1 / (sin steep - sin theta),
+// where the mesh spacing (sqrt of P_Ar) is at least min_area's square root.
+struct SteepRamp {
+  float start, gain, min_area;
+};
+
+SteepRamp steep_ramp(const ObstacleParams& params) {
+  const double start = std::sin(params.flat_angle_rad);
+  const double span = std::sin(params.steep_angle_rad) - start;
+  // A ramp of zero width is a step at theta.
+  return {static_cast<float>(start), span > 1e-6 ? static_cast<float>(1.0 / span) : 1e6f,
+          static_cast<float>(params.steep_min_spacing_m * params.steep_min_spacing_m)};
+}
+
+// (5)'s local term under the chosen reading (obstacle.hpp).
+inline float local_term(ObstacleReading reading, float nxy, const PointsView& points,
+                        const NormalsView& normals, std::size_t i, float point_area, const SteepRamp& steep) {
+  switch (reading) {
+    case ObstacleReading::upright_facing:
+      return clamp01(nxy * incidence_cosine(points, normals, i));
+    case ObstacleReading::too_steep:
+      if (point_area >= steep.min_area) return clamp01((nxy - steep.start) * steep.gain);
+      break;  // finer than the range noise: the slope is noise, stand on |N_xy|
+    case ObstacleReading::upright:
+      break;
+  }
+  return clamp01(nxy);
+}
+
 }  // namespace
 
 std::size_t local_ground_side(const PointsView& points, const GroundFrame& frame,
@@ -79,14 +108,15 @@ std::size_t local_ground_side(const PointsView& points, const GroundFrame& frame
 }
 
 void obstacle_probability(const PointsView& points, const NormalsView& normals,
-                          const TrianglesView& triangles, const GridMeshView& mesh,
-                          const GroundFrame& frame, const ObstacleParams& params,
+                          std::span<const float> point_area, const TrianglesView& triangles,
+                          const GridMeshView& mesh, const GroundFrame& frame, const ObstacleParams& params,
                           std::size_t side, std::span<std::int32_t> cells,
                           std::span<float> local, std::span<float> obstacle) {
   const std::size_t n = points.size();
-  if (cells.size() < side * side || local.size() < n || obstacle.size() < n) {
-    throw std::invalid_argument("obstacle_probability: scratch too small (cells " +
-                                std::to_string(cells.size()) + " for side " + std::to_string(side) + ")");
+  if (cells.size() < side * side || local.size() < n || obstacle.size() < n || point_area.size() < n) {
+    throw std::invalid_argument("obstacle_probability: buffers too small (cells " + std::to_string(cells.size()) +
+                                " for side " + std::to_string(side) + ", point_area " +
+                                std::to_string(point_area.size()) + " for " + std::to_string(n) + " points)");
   }
   const CellIndex ix = make_index(frame, params, side);
   const float cos_flat = static_cast<float>(std::cos(params.flat_angle_rad));
@@ -108,6 +138,7 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
   // (5), local term, gated by the height band.
   const float top = static_cast<float>(params.robot_height_m + params.band_margin_m);
   const float bottom = -static_cast<float>(params.below_ground_m);
+  const SteepRamp steep = steep_ramp(params);
   par::for_each(n, 4096, [&](std::size_t i) {
     if (!is_valid(points.flags[i])) {
       local[i] = out_of_band;
@@ -136,8 +167,7 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
     const float nxy2 = normals.nx[i] * normals.nx[i] + normals.ny[i] * normals.ny[i] +
                        normals.nz[i] * normals.nz[i] - nv * nv;
     const float nxy = nxy2 > 0.0f ? std::sqrt(nxy2) : 0.0f;
-    // Issue reading B_l = |N_xy| (default) or DESIGN's literal |N_xy| |P^.N|.
-    local[i] = clamp01(params.incidence_weighting ? nxy * incidence_cosine(points, normals, i) : nxy);
+    local[i] = local_term(params.reading, nxy, points, normals, i, point_area[i], steep);
   });
   // (6) and (7). Out-of-band neighbours are left out of the mean (default) or
   // count with B_l = 0.

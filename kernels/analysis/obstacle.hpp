@@ -1,7 +1,9 @@
 // Step 4c (paper 3.2.1): probability B(p) that a point belongs to an obstacle.
-//   (5) B_l = |N_xy|: a surface standing up, however it is seen (the issue's
-//       reading, default); DESIGN's literal B_l = |N_xy| * |P/|P| . N| is
-//       ObstacleParams::incidence_weighting = true.
+//   (5) B_l from the normal's horizontal part |N_xy| under one of three
+//       readings (ObstacleReading): by default a surface steeper than the
+//       climbable angle theta is an obstacle for this robot (too_steep);
+//       |N_xy| alone (upright) and DESIGN's literal |N_xy| |P^.N|
+//       (upright_facing) stay selectable.
 //   (6) B_g = mean of B_l over the point's in-band mesh neighbours.
 //   (7) B = w_bl B_l + w_bg B_g.
 // Only points between the local ground and the robot's height (plus a margin
@@ -23,6 +25,22 @@
 
 namespace vantage {
 
+// Readings of (5)'s local term B_l, with N_xy the normal's horizontal part.
+enum class ObstacleReading {
+  // B_l = |N_xy|: how upright the surface stands, however it is seen (the
+  // paper: "valid for objects at different heights and with different sizes").
+  upright,
+  // B_l = |N_xy| |P^.N|: DESIGN's literal (5). A wall seen at incidence a
+  // scores cos(a): past ~34 degrees a building falls below eps_o.
+  upright_facing,
+  // B_l = (|N_xy| - sin theta) / (sin steep - sin theta) in [0, 1]: a surface
+  // steeper than the climbable angle theta cannot be driven, so for this robot
+  // it is an obstacle, fully so from steep_angle_rad on (a rock shoulder at
+  // 25-55 degrees stops the robot as surely as a wall). Where the mesh is finer
+  // than steep_min_spacing_m it falls back to upright.
+  too_steep,
+};
+
 struct ObstacleParams {
   double w_local = 0.55;                                          // w_bl (Table I)
   double w_global = 0.45;                                         // w_bg (Table I)
@@ -31,13 +49,14 @@ struct ObstacleParams {
   double flat_angle_rad = 20.0 * 3.14159265358979323846 / 180.0;  // "flat": theta (Table I)
   double ground_cell_m = 0.5;                                     // local-ground cell size
   double ground_extent_m = 100.0;                                 // cells beyond: no local ground
-  // (5) with the incidence factor, B_l = |N_xy| |P^.N| (DESIGN "Reading the
-  // equations"), makes a wall seen at incidence a score cos(a): from most stops
-  // a building drops below eps_o. The issue and the paper ("valid for objects
-  // at different heights and with different sizes") want it found however it
-  // is seen, so the default drops the factor, B_l = |N_xy|; true selects
-  // DESIGN's literal reading. docs/analysis.md has the numbers of both.
-  bool incidence_weighting = false;
+  // The local term B_l of (5); docs/analysis.md has the numbers of each.
+  ObstacleReading reading = ObstacleReading::too_steep;
+  // too_steep: B_l is 0 at flat_angle_rad (theta) and reaches 1 at this slope.
+  double steep_angle_rad = 30.0 * 3.14159265358979323846 / 180.0;
+  // too_steep: where the mesh is finer than this (sqrt P_Ar, within ~3.5 m of
+  // the sensor at 0.5 deg) the 12 mm range noise tilts the faces 30-60 degrees
+  // on flat ground, so the slope says nothing there and B_l = |N_xy|.
+  double steep_min_spacing_m = 0.03;
   // The local ground is the lowest flat point of a 0.5 m cell: on a slope it
   // lies up to ~0.1 m below the ground at the point, which pushes the top of a
   // wall out of the band. The band top is raised by this estimation margin.
@@ -52,10 +71,11 @@ struct ObstacleParams {
 std::size_t local_ground_side(const PointsView& points, const GroundFrame& frame,
                               const ObstacleParams& params);
 
+// point_area: P_Ar of (8) (normals_area.hpp), the mesh spacing too_steep needs;
 // cells: side*side scratch; local: points.size() scratch; obstacle receives B.
 void obstacle_probability(const PointsView& points, const NormalsView& normals,
-                          const TrianglesView& triangles, const GridMeshView& mesh,
-                          const GroundFrame& frame, const ObstacleParams& params,
+                          std::span<const float> point_area, const TrianglesView& triangles,
+                          const GridMeshView& mesh, const GroundFrame& frame, const ObstacleParams& params,
                           std::size_t side, std::span<std::int32_t> cells,
                           std::span<float> local, std::span<float> obstacle);
 

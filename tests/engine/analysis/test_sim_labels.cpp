@@ -19,18 +19,20 @@ struct Stop {
 };
 
 // Obstacle readings scored side by side (ObstacleParams, docs/analysis.md).
-enum Variant { kDefault, kLiteral, kNoMargin, kZeroNeighbours, kFormer, kVariants };
+enum Variant { kDefault, kUpright, kLiteral, kNoMargin, kZeroNeighbours, kFormer, kVariants };
 constexpr const char* kVariantNames[kVariants] = {
-    "default (|N_xy|, band margin, in-band mean)",
+    "default (too steep for theta, band margin, in-band mean)",
+    "upright (5) |N_xy|, otherwise default",
     "literal (5) |N_xy||P^.N| (DESIGN), otherwise default",
     "no band margin",
     "out-of-band neighbours as B_l = 0",
-    "former default (literal, no margin, zeros)"};
+    "first default (literal, no margin, zeros)"};
 
 AnalysisConfig variant(Variant v) {
   AnalysisConfig c;
   ObstacleParams& o = c.obstacle;
-  if (v == kLiteral || v == kFormer) o.incidence_weighting = true;
+  if (v == kUpright) o.reading = ObstacleReading::upright;
+  if (v == kLiteral || v == kFormer) o.reading = ObstacleReading::upright_facing;
   if (v == kNoMargin || v == kFormer) o.band_margin_m = 0.0;
   if (v == kZeroNeighbours || v == kFormer) o.in_band_neighbours_only = false;
   return c;
@@ -73,14 +75,15 @@ TEST(SimLabels, SimpleWorld) {
   EXPECT_GE(s.ground.precision(), 0.95);
   EXPECT_GE(s.ground.recall(), 0.90);
   // The issue: obstacles by B >= eps_o catch >= 0.90 of the building and trunk
-  // points in the height band (measured 0.91 with the defaults).
+  // points in the height band (measured 0.910 with the defaults).
   EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
   EXPECT_GE(s.obstacle[kDefault].precision(), 0.95);
+  EXPECT_GE(s.obstacle[kUpright].recall(), 0.90);
   // DESIGN's literal (5): walls seen obliquely score cos(incidence) < eps_o.
   EXPECT_LT(s.obstacle[kLiteral].recall(), 0.5);
   EXPECT_GE(s.obstacle[kLiteral].precision(), 0.95);
   // Each default choice pays for itself.
-  for (int v = kLiteral; v < kVariants; ++v) EXPECT_GE(s.obstacle[kDefault].recall(), s.obstacle[v].recall()) << v;
+  for (int v = kUpright; v < kVariants; ++v) EXPECT_GE(s.obstacle[kDefault].recall(), s.obstacle[v].recall()) << v;
 }
 
 TEST(SimLabels, SimpleWorldSecondSeed) {
@@ -89,6 +92,7 @@ TEST(SimLabels, SimpleWorldSecondSeed) {
   EXPECT_GE(s.ground.recall(), 0.90);
   EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
   EXPECT_GE(s.obstacle[kDefault].precision(), 0.95);
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall());  // 0.941 against 0.927
   EXPECT_LT(s.obstacle[kLiteral].recall(), s.obstacle[kDefault].recall());
 }
 
@@ -96,18 +100,21 @@ TEST(SimLabels, ClutteredWorld) {
   const auto s = run_world("cluttered", 1, {{0, 0, 0}, {-8, 0, 3.14}, {6, 0.5, 0.0}});
   EXPECT_GE(s.ground.precision(), 0.95);
   EXPECT_GE(s.ground.recall(), 0.90);
-  // Not the issue's 0.90: about a third of the in-band rock points lie on
-  // shoulders tilted 25-55 deg (|N_xy| 0.4-0.8), and (5) keeps B <= max |N_xy|
-  // < eps_o there whatever the weights (docs/analysis.md). Trunks are caught.
-  EXPECT_GE(s.obstacle[kDefault].recall(), 0.55);  // measured 0.58 (former default 0.22)
-  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kFormer].recall());
+  // Not the issue's 0.90: measured 0.838 (upright 0.580). Rock shoulders at
+  // 25-55 degrees are now obstacles, but at the foot of a rock the normal
+  // averages in the ground (estimated 15-30 degrees where the truth is 30-60),
+  // and thin trunks keep few kept triangles (docs/analysis.md).
+  EXPECT_GE(s.obstacle[kDefault].recall(), 0.80);
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall() + 0.15);
+  EXPECT_GT(s.obstacle[kUpright].recall(), s.obstacle[kFormer].recall());
 }
 
 TEST(SimLabels, ClutteredWorldSecondSeed) {
   const auto s = run_world("cluttered", 2, {{0, 0, 0}, {-6, 4, 2.0}, {5, -5, -0.5}});
   EXPECT_GE(s.ground.precision(), 0.95);
   EXPECT_GE(s.ground.recall(), 0.90);
-  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kFormer].recall());
+  EXPECT_GE(s.obstacle[kDefault].recall(), 0.80);  // measured 0.826 (upright 0.589)
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall() + 0.15);
 }
 
 template <class V>

@@ -71,17 +71,24 @@ TEST(Ground, WallFacingTheSensorIsObstacleNotGround) {
   EXPECT_GT(checked, 100);
 }
 
-// (5) both readings: a wall seen obliquely is an obstacle however it is seen
-// (default, B_l = |N_xy|); DESIGN's literal B_l = |N_xy| |P^.N| scores it about
-// cos(incidence), below eps_o = 0.83 past ~34 degrees.
+AnalysisConfig with_reading(ObstacleReading reading) {
+  AnalysisConfig c;
+  c.obstacle.reading = reading;
+  return c;
+}
+
+// (5) read as upright and as DESIGN's literal upright_facing: a wall seen
+// obliquely is an obstacle however it is seen under B_l = |N_xy|; the literal
+// B_l = |N_xy| |P^.N| scores it about cos(incidence), below eps_o = 0.83 past
+// ~34 degrees.
 TEST(Obstacle, ObliqueWallUnderBothReadingsOf5) {
   const double a = deg(65.0);  // wall normal 65 degrees off the x axis
   const Plane wall{{std::cos(a), std::sin(a), 0.0}, 4.0};
   Scan scan = front_scan({test::ground_plane(), wall});
-  analyse_scan(scan);
+  analyse_scan(scan, with_reading(ObstacleReading::upright));
   const std::vector<float> issue_reading(scan.points.obstacle.begin(), scan.points.obstacle.end());
   AnalysisConfig literal;
-  literal.obstacle.incidence_weighting = true;
+  literal.obstacle.reading = ObstacleReading::upright_facing;
   analyse_scan(scan, literal);
   const auto& p = scan.points;
   int checked = 0;
@@ -126,34 +133,133 @@ TEST(Ground, SlopeSteeperThanTheClimbableAngleIsNotGround) {
   EXPECT_GT(checked, 100);
 }
 
+// A plane rising along +x at `slope` from the flat ground 1 m below the sensor,
+// starting at x = x0 (the ground stops there).
+std::vector<Plane> ground_then_slope(double slope, double x0) {
+  Plane ramp{{-std::sin(slope), 0.0, std::cos(slope)}, -std::cos(slope) - x0 * std::sin(slope), {x0, -1e9, -1e9}};
+  Plane flat = test::ground_plane();
+  flat.hi[0] = x0;
+  return {flat, ramp};
+}
+
+// Interior points of the slope (all 6 triangles kept, neighbours on the slope
+// too) between 0.2 and 1.0 m above the ground, where sqrt(P_Ar) is at least
+// `min_spacing` (or below it when `finer`).
+template <class F>
+int for_slope_interior(const Scan& scan, double x0, double min_spacing, bool finer, F&& f) {
+  const auto& p = scan.points;
+  const auto kept = test::kept_triangle_counts(scan);
+  int n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (kept[i] != 6 || p.x[i] < x0 + 0.1f) continue;
+    const float h = p.z[i] + 1.0f;
+    if (h < 0.2f || h > 1.0f || std::fabs(p.y[i]) > 1.0f) continue;
+    // A 10 % margin keeps the point's neighbours on the same side of it.
+    const float spacing = std::sqrt(p.area[i]);
+    if (finer ? spacing >= 0.9 * min_spacing : spacing < 1.1 * min_spacing) continue;
+    ++n;
+    f(i);
+  }
+  return n;
+}
+
+// too_steep by hand: theta = 20 deg, steep = 30 deg, so a 40 degree face (a
+// rock shoulder) has B_l = clamp((sin 40 - sin 20) / (sin 30 - sin 20)) = 1 and
+// B = w_bl + w_bg = 1; upright gives it only |N_xy| = sin 40 = 0.643 < eps_o.
+TEST(Obstacle, FortyDegreeFaceAtRobotHeightIsAnObstacleWhenTooSteep) {
+  const double x0 = 5.0;  // spacing there ~0.5 deg * 5.5 m = 4.8 cm
+  Scan scan = front_scan(ground_then_slope(deg(40.0), x0));
+  analyse_scan(scan, with_reading(ObstacleReading::upright));
+  const std::vector<float> upright(scan.points.obstacle.begin(), scan.points.obstacle.end());
+  const AnalysisConfig cfg;  // the default reading
+  ASSERT_EQ(cfg.obstacle.reading, ObstacleReading::too_steep);
+  analyse_scan(scan, cfg);
+  const auto& p = scan.points;
+  const int checked = for_slope_interior(scan, x0, cfg.obstacle.steep_min_spacing_m, false, [&](std::size_t i) {
+    EXPECT_NEAR(std::hypot(p.nx[i], p.ny[i]), std::sin(deg(40.0)), 1e-3);
+    EXPECT_NEAR(p.obstacle[i], 1.0f, 1e-4) << "point " << i;
+    EXPECT_NEAR(upright[i], std::sin(deg(40.0)), 1e-3) << "point " << i;
+  });
+  EXPECT_GT(checked, 100);
+}
+
+// Every interior slope point (see for_slope_interior) has B = expected under
+// the default reading.
+void expect_slope_obstacle(double slope_deg, double x0, bool finer, double expected) {
+  Scan scan = front_scan(ground_then_slope(deg(slope_deg), x0));
+  const AnalysisConfig cfg;
+  analyse_scan(scan, cfg);
+  const auto& p = scan.points;
+  const int checked = for_slope_interior(scan, x0, cfg.obstacle.steep_min_spacing_m, finer, [&](std::size_t i) {
+    EXPECT_NEAR(p.obstacle[i], expected, 2e-3) << "point " << i;
+  });
+  EXPECT_GT(checked, 100);
+}
+
+// Between theta and steep the ramp is linear in |N_xy|: a 25 degree slope has
+// B_l = (sin 25 - sin 20) / (sin 30 - sin 20) = 0.510, and so B (every
+// neighbour scores the same).
+TEST(Obstacle, TooSteepRampBetweenTheClimbableAngleAndSteep) {
+  const double hand = (std::sin(deg(25.0)) - std::sin(deg(20.0))) / (std::sin(deg(30.0)) - std::sin(deg(20.0)));
+  ASSERT_NEAR(hand, 0.510, 1e-3);
+  expect_slope_obstacle(25.0, 6.0, false, hand);
+}
+
+// Where the mesh is finer than steep_min_spacing_m (close to the sensor) the
+// slope is not trusted and B_l = |N_xy|: the same 40 degree face 1.5 m ahead
+// scores sin 40 = 0.643, as under upright.
+TEST(Obstacle, TooSteepFallsBackToUprightWhereTheMeshIsFinerThanTheNoise) {
+  expect_slope_obstacle(40.0, 1.5, true, std::sin(deg(40.0)));
+}
+
+// Flat ground scores B = 0 under too_steep near and far: |N_xy| = 0 is below
+// sin theta, and the near-field fallback |N_xy| is 0 as well.
+TEST(Obstacle, FlatGroundIsNoObstacleUnderEveryReading) {
+  Scan scan = front_scan({test::ground_plane()});
+  for (const auto reading : {ObstacleReading::too_steep, ObstacleReading::upright, ObstacleReading::upright_facing}) {
+    analyse_scan(scan, with_reading(reading));
+    const auto& p = scan.points;
+    const auto kept = test::kept_triangle_counts(scan);
+    int far = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (kept[i] != 6) continue;
+      far += std::sqrt(p.area[i]) >= 0.03f ? 1 : 0;
+      EXPECT_LT(p.obstacle[i], 1e-3f) << "point " << i;
+    }
+    EXPECT_GT(far, 100);  // the ramp itself was exercised, not only the fallback
+  }
+}
+
 TEST(Obstacle, BridgeDeckOverheadIsNoObstacle) {
   // A deck 3 m above the ground (2 m above the sensor) from x = 3 to 8 m, and
   // a wall below it at the robot's height band only where it faces the sensor.
   Plane deck{{0, 0, 1}, 2.0, {3.0, -1e9, -1e9}, {8.0, 1e9, 1e9}};
   Plane pier{{1, 0, 0}, 6.0, {-1e9, -1e9, -1e9}, {1e9, 1e9, 2.0}};
   Scan scan = front_scan({test::ground_plane(), deck, pier});
-  analyse_scan(scan);
-  const auto& p = scan.points;
-  int deck_points = 0, pier_points = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (!is_valid(p.flags[i])) continue;
-    if (std::fabs(p.z[i] - 2.0f) < 1e-3f) {
-      ++deck_points;
-      EXPECT_EQ(p.obstacle[i], 0.0f) << "deck point " << i;
-      EXPECT_LT(p.ground[i], 0.01f);
-    } else if (std::fabs(p.x[i] - 6.0f) < 1e-3f) {
-      const float h = p.z[i] + 1.0f;
-      if (h > 2.0f) {
-        EXPECT_EQ(p.obstacle[i], 0.0f) << "pier point above the robot " << i;
-      }
-      if (h > 0.2f && h < 1.0f && std::fabs(p.y[i]) < 1.0f) {
-        ++pier_points;
-        EXPECT_GT(p.obstacle[i], 0.9f);
+  for (const auto reading : {ObstacleReading::too_steep, ObstacleReading::upright, ObstacleReading::upright_facing}) {
+    analyse_scan(scan, with_reading(reading));
+    const auto& p = scan.points;
+    int deck_points = 0, pier_points = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!is_valid(p.flags[i])) continue;
+      if (std::fabs(p.z[i] - 2.0f) < 1e-3f) {
+        ++deck_points;
+        EXPECT_EQ(p.obstacle[i], 0.0f) << "deck point " << i;
+        EXPECT_LT(p.ground[i], 0.01f);
+      } else if (std::fabs(p.x[i] - 6.0f) < 1e-3f) {
+        const float h = p.z[i] + 1.0f;
+        if (h > 2.0f) {
+          EXPECT_EQ(p.obstacle[i], 0.0f) << "pier point above the robot " << i;
+        }
+        if (h > 0.2f && h < 1.0f && std::fabs(p.y[i]) < 1.0f) {
+          ++pier_points;
+          EXPECT_GT(p.obstacle[i], 0.9f);
+        }
       }
     }
+    EXPECT_GT(deck_points, 100);
+    EXPECT_GT(pier_points, 20);
   }
-  EXPECT_GT(deck_points, 100);
-  EXPECT_GT(pier_points, 20);
 }
 
 TEST(Quality, AreaScoreFollowsEquations8And24) {
