@@ -295,6 +295,10 @@ PoseGraphResult optimise(PoseGraph& g, const PoseGraphParams& p) {
     solver.cholmod().nmethods = 1;
     solver.cholmod().method[0].ordering = CHOLMOD_NATURAL;
     solver.cholmod().postorder = 0;
+    for (int k = 0; k < 3; ++k) {  // one merge rule at every width (see PoseGraphParams)
+      solver.cholmod().nrelax[k] = static_cast<std::size_t>(std::max(p.supernode_always_merge_columns, 1));
+      solver.cholmod().zrelax[k] = p.supernode_max_zero_fraction;
+    }
     solver.analyzePattern(L.H);
     if (solver.info() != Eigen::Success) {
       res.termination = "CHOLMOD symbolic analysis failed";

@@ -2,7 +2,7 @@
 // registered scans", after Nüchter et al. 2007): nodes are scan poses
 // T_world_node, edges relative measurements T_from_to with a 6x6 information.
 // Relaxed by Levenberg-Marquardt; the sparse normal equations are factored by
-// CHOLMOD (simplicial LDL^T or supernodal LL^T), symbolic analysis done once.
+// CHOLMOD (supernodal LL^T or simplicial LDL^T), symbolic analysis done once.
 #pragma once
 
 #include <cstdint>
@@ -45,10 +45,12 @@ Eigen::Isometry3d apply_increment(const Eigen::Isometry3d& T, const Vector6d& d)
 
 double chi2(const PoseGraph& g);  // sum over edges of r^T information r
 
-// How CHOLMOD factors the normal equations. A pose graph's L is sparse and
-// thin (parking garage: 415k non-zeros, 21.5 Mflop, flop/nnz 52), where the
-// simplicial LDL^T (no BLAS, no OpenMP) beat the supernodal LL^T on this
-// reference-BLAS build (docs/slam.md); supernodal pays off for denser graphs.
+// How CHOLMOD factors the normal equations. Supernodal LL^T (BLAS-3 on
+// dense column blocks) with wide amalgamation is the faster on the parking
+// garage (docs/slam.md); simplicial LDL^T (no BLAS, no OpenMP) stays
+// selectable. The supernodal path opens OpenMP regions inside CHOLMOD: a
+// program running it beside TBB should make them serial
+// (omp_set_max_active_levels(0)), which halves its factorisation time.
 enum class CholmodFactorisation { simplicial, supernodal };
 
 struct PoseGraphParams {
@@ -58,7 +60,13 @@ struct PoseGraphParams {
   double gradient_tolerance = 1e-10;  // stop: max |g| below this
   double parameter_tolerance = 1e-8;  // stop: |dx| <= tol (|x| + tol)
   std::size_t grain = 256;            // edges per parallel block
-  CholmodFactorisation factorisation = CholmodFactorisation::simplicial;
+  CholmodFactorisation factorisation = CholmodFactorisation::supernodal;
+  // Supernode amalgamation: two adjacent supernodes are merged when together
+  // they have at most this many columns (64 = about 10 poses), or when at most
+  // supernode_max_zero_fraction of the merged block would be explicit zeros.
+  // CHOLMOD's default (4 columns; 0.8 / 0.1 / 0.05 by width) is slower here.
+  int supernode_always_merge_columns = 64;
+  double supernode_max_zero_fraction = 0.5;
 };
 
 struct PoseGraphResult {

@@ -159,11 +159,11 @@ TEST(PoseGraphOptimise, ParkingGarageReachesCeresMinimumDeterministically) {
   EXPECT_EQ(0, std::memcmp(a.poses.data(), b.poses.data(), a.poses.size() * sizeof(Eigen::Isometry3d)));
 }
 
-TEST(PoseGraphOptimise, ParkingGarageSupernodalReachesTheSameMinimum) {
+TEST(PoseGraphOptimise, ParkingGarageSimplicialReachesTheSameMinimum) {
   VANTAGE_REQUIRE_DATA(file, "posegraph/parking_garage/parking-garage.g2o");
   io::G2oGraph g = io::read_g2o(file);
   PoseGraphParams p;
-  p.factorisation = CholmodFactorisation::supernodal;
+  p.factorisation = CholmodFactorisation::simplicial;
   const PoseGraphResult r = optimise(g.graph, p);
   EXPECT_TRUE(r.converged) << r.termination;
   EXPECT_NEAR(r.chi2_final / 2, 0.6342, 0.6342e-3);
