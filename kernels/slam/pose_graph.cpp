@@ -36,6 +36,17 @@ EdgeLinearisation edge_residual(const Eigen::Isometry3d& T_world_from,
   return L;
 }
 
+PriorLinearisation prior_residual(const Eigen::Isometry3d& T_world_node, const NodePrior& prior) {
+  PriorLinearisation L;
+  L.r.head<3>() = T_world_node.translation() - prior.T_world_node.translation();
+  L.r.tail<3>() = so3_log(prior.T_world_node.linear().transpose() * T_world_node.linear());
+  // Log(Rm^T R Exp(dw)) = r_w + Jr^-1(r_w) dw to first order.
+  L.J.setZero();
+  L.J.block<3, 3>(0, 0).setIdentity();
+  L.J.block<3, 3>(3, 3) = so3_right_jacobian_inv(L.r.tail<3>());
+  return L;
+}
+
 Eigen::Isometry3d apply_increment(const Eigen::Isometry3d& T, const Vector6d& d) {
   Eigen::Isometry3d out = T;
   out.translation() += d.head<3>();
@@ -43,9 +54,7 @@ Eigen::Isometry3d apply_increment(const Eigen::Isometry3d& T, const Vector6d& d)
   return out;
 }
 
-namespace {
-
-void check(const PoseGraph& g) {
+void validate(const PoseGraph& g) {
   const std::size_t n = g.T_world_node.size();
   if (!g.fixed.empty() && g.fixed.size() != n)
     throw std::invalid_argument("pose graph: fixed has " + std::to_string(g.fixed.size()) +
@@ -59,7 +68,19 @@ void check(const PoseGraph& g) {
     if (!e.information.allFinite())
       throw std::invalid_argument("pose graph: edge " + std::to_string(i) + " has a non-finite information");
   }
+  for (std::size_t i = 0; i < g.priors.size(); ++i) {
+    const auto& q = g.priors[i];
+    const std::string what = "pose graph: prior " + std::to_string(i) + " (node " + std::to_string(q.node) + ")";
+    if (q.node >= n) throw std::invalid_argument(what + " names a node of " + std::to_string(n));
+    if (!q.T_world_node.matrix().allFinite()) throw std::invalid_argument(what + " has a non-finite pose");
+    if (!q.information.allFinite()) throw std::invalid_argument(what + " has a non-finite information");
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!g.T_world_node[i].matrix().allFinite())
+      throw std::invalid_argument("pose graph: node " + std::to_string(i) + " has a non-finite pose");
 }
+
+namespace {
 
 // The residual alone (what chi2 needs), without the Jacobians.
 Vector6d edge_error(const Eigen::Isometry3d& T_world_from, const Eigen::Isometry3d& T_world_to, const PoseEdge& e) {
@@ -71,8 +92,8 @@ Vector6d edge_error(const Eigen::Isometry3d& T_world_from, const Eigen::Isometry
 }
 
 double chi2_of(const std::vector<Eigen::Isometry3d>& T, const std::vector<PoseEdge>& edges,
-               std::size_t grain) {
-  return par::reduce(
+               const std::vector<NodePrior>& priors, std::size_t grain) {
+  double total = par::reduce(
       edges.size(), grain, 0.0,
       [&](std::size_t begin, std::size_t end) {
         double s = 0.0;
@@ -84,6 +105,11 @@ double chi2_of(const std::vector<Eigen::Isometry3d>& T, const std::vector<PoseEd
         return s;
       },
       [](double a, double b) { return a + b; });
+  for (const auto& q : priors) {  // in order, after the edges
+    const Vector6d r = prior_residual(T[q.node], q).r;
+    total += r.dot(q.information * r);
+  }
+  return total;
 }
 
 // Fixed block-sparse layout of one triangle of H over the free nodes, in a
@@ -213,20 +239,20 @@ struct EdgeBlocks {
 }  // namespace
 
 double chi2(const PoseGraph& g) {
-  check(g);
-  return chi2_of(g.T_world_node, g.edges, 256);
+  validate(g);
+  return chi2_of(g.T_world_node, g.edges, g.priors, 256);
 }
 
 PoseGraphResult optimise(PoseGraph& g, const PoseGraphParams& p) {
-  check(g);
+  validate(g);
   PoseGraphResult res;
   const std::size_t grain = std::max<std::size_t>(p.grain, 1);
-  res.chi2_initial = chi2_of(g.T_world_node, g.edges, grain);
+  res.chi2_initial = chi2_of(g.T_world_node, g.edges, g.priors, grain);
   res.chi2_final = res.chi2_initial;
   const bool supernodal = p.factorisation == CholmodFactorisation::supernodal;
   Layout L = make_layout(g, block_order(g), !supernodal);
   const Eigen::Index dim = L.H.rows();
-  if (dim == 0 || g.edges.empty()) {
+  if (dim == 0 || (g.edges.empty() && g.priors.empty())) {
     res.converged = true;
     res.termination = "nothing to optimise";
     return res;
@@ -281,6 +307,14 @@ PoseGraphResult optimise(PoseGraph& g, const PoseGraphParams& p) {
         double* col = h + L.off_start[static_cast<std::size_t>(6 * c + jj)] + L.edge_off[i];
         for (int ii = 0; ii < 6; ++ii) col[ii] += M(ii, jj);
       }
+    }
+    for (const auto& q : g.priors) {  // in order, after the edges: diagonal blocks only
+      const int a = L.var[q.node];
+      if (a < 0) continue;
+      const auto lin = prior_residual(g.T_world_node[q.node], q);
+      const Matrix6d WJ = q.information * lin.J;
+      add_diag(a, lin.J.transpose() * WJ);
+      grad.segment<6>(6 * a) += WJ.transpose() * lin.r;
     }
     for (Eigen::Index c = 0; c < dim / 6; ++c)
       for (int jj = 0; jj < 6; ++jj) {
@@ -338,7 +372,7 @@ PoseGraphResult optimise(PoseGraph& g, const PoseGraphParams& p) {
         const int v = L.var[i];
         trial[i] = v < 0 ? g.T_world_node[i] : apply_increment(g.T_world_node[i], dx.segment<6>(6 * v));
       }
-      const double trial_cost = chi2_of(trial, g.edges, grain);
+      const double trial_cost = chi2_of(trial, g.edges, g.priors, grain);
       // Predicted decrease of F: -g.dx - dx^T H dx / 2 = (lambda dx^T D dx - g.dx) / 2.
       const double predicted = 0.5 * (lambda * dx.dot(diag.cwiseProduct(dx)) - grad.dot(dx));
       const double rho = predicted > 0.0 ? 0.5 * (cost - trial_cost) / predicted : -1.0;

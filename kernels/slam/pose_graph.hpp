@@ -21,11 +21,22 @@ struct PoseEdge {
   Matrix6d information = Matrix6d::Identity();  // order [x y z rx ry rz], see edge_residual
 };
 
+// Absolute (unary) prior on one node, e.g. from DGPS position and heading.
+struct NodePrior {
+  std::uint32_t node = 0;
+  Eigen::Isometry3d T_world_node = Eigen::Isometry3d::Identity();  // measured
+  Matrix6d information = Matrix6d::Identity();  // order [x y z (world), rx ry rz (node frame)], see prior_residual
+};
+
 struct PoseGraph {
   std::vector<Eigen::Isometry3d> T_world_node;
   std::vector<std::uint8_t> fixed;  // 1 = held constant (the gauge); empty = node 0 fixed
   std::vector<PoseEdge> edges;
+  std::vector<NodePrior> priors;    // with priors the gauge may be left free (fixed all 0)
 };
+
+// Throws std::invalid_argument naming the edge or prior and the bad field.
+void validate(const PoseGraph& g);
 
 // Residual of one edge, whitened by nothing (chi2 term = r^T information r):
 //   r_t = R_from^T (p_to - p_from) - t_meas            (position of `to` seen from `from`)
@@ -40,10 +51,20 @@ struct EdgeLinearisation {
 EdgeLinearisation edge_residual(const Eigen::Isometry3d& T_world_from,
                                 const Eigen::Isometry3d& T_world_to, const PoseEdge& e);
 
+// Residual of an absolute prior (chi2 term = r^T information r):
+//   r_t = p - p_meas            (world frame)
+//   r_w = Log(R_meas^T R)       (rotation error in the node frame)
+// Jacobian for the same node increment as edge_residual, order [dp, dw].
+struct PriorLinearisation {
+  Vector6d r;
+  Matrix6d J;
+};
+PriorLinearisation prior_residual(const Eigen::Isometry3d& T_world_node, const NodePrior& prior);
+
 // The node increment the Jacobians are taken for.
 Eigen::Isometry3d apply_increment(const Eigen::Isometry3d& T, const Vector6d& d);
 
-double chi2(const PoseGraph& g);  // sum over edges of r^T information r
+double chi2(const PoseGraph& g);  // sum over edges and priors of r^T information r
 
 // How CHOLMOD factors the normal equations. Supernodal LL^T (BLAS-3 on
 // dense column blocks) with wide amalgamation is the faster on the parking

@@ -46,6 +46,22 @@ TEST(PoseGraphJacobian, MatchesCentralDifferences) {
   }
 }
 
+TEST(PoseGraphJacobian, PriorMatchesCentralDifferences) {
+  for (std::uint64_t trial = 0; trial < 50; ++trial) {
+    const Eigen::Isometry3d T = random_pose(17, 2 * trial, 5.0, 1.0);
+    NodePrior q;
+    q.T_world_node = T * random_pose(17, 2 * trial + 1, 0.5, 0.4);  // a non-zero residual
+    const auto lin = prior_residual(T, q);
+    const double h = 1e-6;
+    for (int k = 0; k < 6; ++k) {
+      Vector6d d = Vector6d::Zero();
+      d(k) = h;
+      const Vector6d num = (prior_residual(apply_increment(T, d), q).r - prior_residual(apply_increment(T, -d), q).r) / (2 * h);
+      EXPECT_LT((num - lin.J.col(k)).norm(), 1e-6) << "trial " << trial << " column " << k;
+    }
+  }
+}
+
 TEST(PoseGraphJacobian, ResidualVanishesAtTheMeasurement) {
   const Eigen::Isometry3d Ta = random_pose(9, 0, 3.0, 0.5), Tb = random_pose(9, 1, 3.0, 0.5);
   PoseEdge e;
@@ -117,6 +133,41 @@ TEST(PoseGraphOptimise, SimplicialAndSupernodalAgree) {
   EXPECT_EQ(h.T_world_node[17].matrix(), gauge);
   for (std::size_t i = 0; i < 30; ++i)
     EXPECT_LT((g.T_world_node[i].matrix() - h.T_world_node[i].matrix()).cwiseAbs().maxCoeff(), 1e-7) << "node " << i;
+}
+
+// A chain with absolute priors and no fixed node: the priors hold the gauge,
+// and the optimum balances them against the edges (one node, two priors:
+// the information-weighted mean).
+TEST(PoseGraphOptimise, AbsolutePriorsHoldTheGauge) {
+  PoseGraph g;
+  g.T_world_node = {pose_from_xyzrpy(0, 0, 0, 0, 0, 0), pose_from_xyzrpy(1.3, 0.2, 0, 0, 0, 0.1)};
+  g.fixed = {0, 0};
+  g.edges.push_back(PoseEdge{0, 1, pose_from_xyzrpy(1, 0, 0, 0, 0, 0), Matrix6d::Identity() * 1e4});
+  g.priors.push_back(NodePrior{0, pose_from_xyzrpy(0.2, 0, 0, 0, 0, 0), Matrix6d::Identity()});
+  g.priors.push_back(NodePrior{0, pose_from_xyzrpy(0.5, 0, 0, 0, 0, 0), Matrix6d::Identity() * 2.0});
+  g.priors.push_back(NodePrior{1, pose_from_xyzrpy(1.4, 0, 0, 0, 0, 0), Matrix6d::Identity()});
+  const PoseGraphResult r = optimise(g);
+  EXPECT_TRUE(r.converged) << r.termination;
+  // x0 and x1 = x0 + 1 (stiff edge): minimise (x0-0.2)^2 + 2 (x0-0.5)^2 + (x0+1-1.4)^2.
+  EXPECT_NEAR(g.T_world_node[0].translation().x(), (0.2 + 1.0 + 0.4) / 4.0, 1e-3);
+  EXPECT_NEAR(g.T_world_node[1].translation().x(), g.T_world_node[0].translation().x() + 1.0, 1e-3);
+  EXPECT_NEAR(g.T_world_node[1].translation().y(), 0.0, 1e-3);
+  EXPECT_NEAR(chi2(g), r.chi2_final, 1e-12);
+}
+
+TEST(PoseGraphOptimise, RejectsBadPriors) {
+  PoseGraph g;
+  g.T_world_node.assign(2, Eigen::Isometry3d::Identity());
+  g.priors.push_back(NodePrior{2, Eigen::Isometry3d::Identity(), Matrix6d::Identity()});
+  EXPECT_THROW(optimise(g), std::invalid_argument);
+  g.priors[0].node = 1;
+  g.priors[0].T_world_node.translation().x() = std::nan("");
+  try {
+    optimise(g);
+    ADD_FAILURE() << "a NaN prior was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("prior 0 (node 1) has a non-finite pose"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PoseGraphOptimise, RejectsEdgesToMissingNodes) {
