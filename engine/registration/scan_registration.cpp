@@ -35,6 +35,15 @@ bool consistent_with_prior(const Eigen::Isometry3d& T_world_candidate, const Eig
   return delta.translation().head<2>().norm() <= n * sigma_xy && std::abs(yaw) <= n * sigma_yaw;
 }
 
+// Absolute prior of scan k from its localization prior: x/y and yaw with the
+// prior's sigma, z with its sigma_z, roll and pitch no tighter than the floor.
+slam::NodePrior absolute_prior(std::uint32_t k, const PosePrior& p, double roll_pitch_floor_rad) {
+  const double rp = std::max(p.sigma_roll_pitch_rad, roll_pitch_floor_rad);
+  slam::Vector6d sigma;
+  sigma << p.sigma_xy_m, p.sigma_xy_m, p.sigma_z_m, rp, rp, p.sigma_yaw_rad;
+  return slam::NodePrior{k, p.T_world_sensor, sigma.cwiseAbs2().cwiseMax(1e-12).cwiseInverse().asDiagonal()};
+}
+
 }  // namespace
 
 slam::Matrix6d edge_information_from_icp(const Eigen::Isometry3d& T_target_source,
@@ -55,24 +64,77 @@ RegistrationReport ScanRegistrar::add(std::vector<Scan>& scans) {
   if (graph_.T_world_node.size() != k)
     throw std::invalid_argument("ScanRegistrar::add: scan " + std::to_string(k) + " arrives after " +
                                 std::to_string(graph_.T_world_node.size()) + " registered scans");
+  // All work goes into locals and a copy of the graph; the members and the
+  // scans change only at the end, by moves and assignments that cannot throw.
   RegistrationReport rep;
   rep.scan = k;
-  Scan& s = scans[k];
-  sources_.push_back(slam::voxel_downsample(cloud_of(s), params_.icp.source_voxel));
-  targets_.push_back(slam::prepare_target(cloud_of(s), params_.icp));
-  if (k == 0) {
-    s.T_world_scan = s.prior.T_world_sensor;
-    graph_.T_world_node.push_back(s.T_world_scan);
-    graph_.fixed.push_back(1);
-    rep.registered = true;
-    return rep;
-  }
-  // Start: the previous scan's corrected pose moved by the prior's relative motion.
-  const Scan& prev = scans[k - 1];
-  const Eigen::Isometry3d T_world_init =
-      graph_.T_world_node[k - 1] * (prev.prior.T_world_sensor.inverse() * s.prior.T_world_sensor);
+  const Scan& s = scans[k];
+  std::vector<Eigen::Vector3d> source = slam::voxel_downsample(cloud_of(s), params_.icp.source_voxel);
+  slam::IcpTarget target = slam::prepare_target(cloud_of(s), params_.icp);
+  sources_.reserve(k + 1);  // so the final push_backs do not reallocate
+  targets_.reserve(k + 1);
+  slam::PoseGraph next = graph_;
+  if (params_.absolute_priors) next.priors.push_back(absolute_prior(k, s.prior, params_.prior_roll_pitch_sigma_rad));
 
-  // Closest previous scans by pose distance (ties: the more recent first).
+  Eigen::Isometry3d T_world_k = s.prior.T_world_sensor;
+  if (k == 0) {
+    next.T_world_node.push_back(T_world_k);
+    next.fixed.push_back(params_.absolute_priors ? 0 : 1);
+    rep.registered = true;
+  } else {
+    // Start: the previous scan's corrected pose moved by the prior's relative motion.
+    const Scan& prev = scans[k - 1];
+    const Eigen::Isometry3d T_prev_k = prev.prior.T_world_sensor.inverse() * s.prior.T_world_sensor;
+    const Eigen::Isometry3d T_world_init = graph_.T_world_node[k - 1] * T_prev_k;
+    T_world_k = T_world_init;
+    bool placed = false;
+    for (const std::uint32_t j : candidates(T_world_init, k)) {
+      const Eigen::Isometry3d T_j_init = graph_.T_world_node[j].inverse() * T_world_k;
+      slam::IcpResult r = slam::align(source, targets_[j], T_j_init, params_.icp);
+      ++rep.attempts;
+      const bool loop = k - j >= params_.loop_min_gap;
+      if (!r.success || r.fitness < (loop ? params_.loop_min_fitness : params_.min_fitness)) continue;
+      if (!consistent_with_prior(graph_.T_world_node[j] * r.T_target_source, T_world_init, prev.prior, s.prior,
+                                 params_.max_prior_sigmas))
+        continue;
+      if (!placed) {  // the first kept edge places the scan
+        T_world_k = graph_.T_world_node[j] * r.T_target_source;
+        placed = true;
+      }
+      rep.edges.push_back(RegistrationEdge{j, k, loop, r});
+    }
+    next.T_world_node.push_back(T_world_k);
+    next.fixed.push_back(0);
+    for (const auto& e : rep.edges)
+      next.edges.push_back(slam::PoseEdge{e.from, e.to, e.icp.T_target_source,
+                                          edge_information_from_icp(e.icp.T_target_source, e.icp.information)});
+    if (rep.edges.empty())  // no overlap found: keep the graph connected by the prior
+      next.edges.push_back(slam::PoseEdge{k - 1, k, T_prev_k, prior_information(prev.prior, s.prior)});
+    rep.registered = !rep.edges.empty();
+    rep.loop_closed = std::any_of(rep.edges.begin(), rep.edges.end(), [](const auto& e) { return e.loop; });
+  }
+  // Relax on a loop closure, and (with absolute priors) when the prior alone
+  // placed the scan; otherwise only check the new graph.
+  const bool relax = rep.loop_closed || (params_.absolute_priors && !rep.registered);
+  if (relax)
+    rep.relaxation = slam::optimise(next, params_.graph);
+  else
+    slam::validate(next);
+
+  // Commit: nothing below throws.
+  sources_.push_back(std::move(source));
+  targets_.push_back(std::move(target));
+  graph_ = std::move(next);
+  if (relax)
+    for (std::uint32_t j = 0; j <= k; ++j) scans[j].T_world_scan = graph_.T_world_node[j];
+  else
+    scans[k].T_world_scan = T_world_k;
+  return rep;
+}
+
+// Closest previous scans by pose distance to T_world_init (ties: the more
+// recent first), at most max_neighbours, always including scan k-1.
+std::vector<std::uint32_t> ScanRegistrar::candidates(const Eigen::Isometry3d& T_world_init, std::uint32_t k) const {
   std::vector<std::pair<double, std::uint32_t>> near;
   for (std::uint32_t j = 0; j < k; ++j) {
     const double d = (graph_.T_world_node[j].translation() - T_world_init.translation()).norm();
@@ -82,46 +144,11 @@ RegistrationReport ScanRegistrar::add(std::vector<Scan>& scans) {
     return a.first != b.first ? a.first < b.first : a.second > b.second;
   });
   if (near.size() > params_.max_neighbours) near.resize(params_.max_neighbours);
-  // Always try the previous scan; then the closest one fixes the initial pose.
   if (std::none_of(near.begin(), near.end(), [&](const auto& n) { return n.second + 1 == k; }))
     near.back() = {0.0, k - 1};
-
-  Eigen::Isometry3d T_world_k = T_world_init;
-  bool placed = false;
-  for (const auto& [dist, j] : near) {
-    (void)dist;
-    const Eigen::Isometry3d T_j_init = graph_.T_world_node[j].inverse() * (placed ? T_world_k : T_world_init);
-    slam::IcpResult r = slam::align(sources_[k], targets_[j], T_j_init, params_.icp);
-    ++rep.attempts;
-    const bool loop = k - j >= params_.loop_min_gap;
-    if (!r.success || r.fitness < (loop ? params_.loop_min_fitness : params_.min_fitness)) continue;
-    if (!consistent_with_prior(graph_.T_world_node[j] * r.T_target_source, T_world_init, prev.prior, s.prior,
-                               params_.max_prior_sigmas))
-      continue;
-    if (!placed) {
-      T_world_k = graph_.T_world_node[j] * r.T_target_source;
-      placed = true;
-    }
-    rep.edges.push_back(RegistrationEdge{j, k, loop, r});
-  }
-  graph_.T_world_node.push_back(T_world_k);
-  graph_.fixed.push_back(0);
-  for (const auto& e : rep.edges)
-    graph_.edges.push_back(slam::PoseEdge{e.from, e.to, e.icp.T_target_source,
-                                          edge_information_from_icp(e.icp.T_target_source, e.icp.information)});
-  if (rep.edges.empty()) {  // no overlap found: keep the graph connected by the prior
-    graph_.edges.push_back(slam::PoseEdge{k - 1, k, prev.prior.T_world_sensor.inverse() * s.prior.T_world_sensor,
-                                          prior_information(prev.prior, s.prior)});
-  }
-  rep.registered = !rep.edges.empty();
-  rep.loop_closed = std::any_of(rep.edges.begin(), rep.edges.end(), [](const auto& e) { return e.loop; });
-  if (rep.loop_closed) {
-    rep.relaxation = slam::optimise(graph_, params_.graph);
-    for (std::uint32_t j = 0; j <= k; ++j) scans[j].T_world_scan = graph_.T_world_node[j];
-  } else {
-    s.T_world_scan = T_world_k;
-  }
-  return rep;
+  std::vector<std::uint32_t> out;
+  for (const auto& n : near) out.push_back(n.second);
+  return out;
 }
 
 }  // namespace vantage

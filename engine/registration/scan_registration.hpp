@@ -35,6 +35,13 @@ struct RegistrationParams {
   // a false match (repetitive streets, a facade seen twice) and is dropped.
   // 0 switches the gate off.
   double max_prior_sigmas = 5.0;
+  // Absolute prior factor per scan from its localization prior (DGPS position
+  // and heading with the prior's sigma; roll and pitch loosely, at least
+  // prior_roll_pitch_sigma_rad). The priors hold the gauge (no scan fixed);
+  // the graph is also relaxed when a scan could not be registered, so a run
+  // of failed ICPs stays near the DGPS fixes instead of drifting.
+  bool absolute_priors = true;
+  double prior_roll_pitch_sigma_rad = 0.05;
   slam::PoseGraphParams graph{};
 };
 
@@ -60,12 +67,16 @@ class ScanRegistrar {
 
   // Registers scans.back() (id = its index) against scans[0 .. n-2], which
   // must all have been added before. Its prior (Scan::prior) gives the start.
+  // Strong guarantee: if anything throws (bad prior, ICP, the graph solve),
+  // the registrar and every scan's T_world_scan are as before the call.
   RegistrationReport add(std::vector<Scan>& scans);
 
   const slam::PoseGraph& graph() const { return graph_; }
   const RegistrationParams& params() const { return params_; }
 
  private:
+  std::vector<std::uint32_t> candidates(const Eigen::Isometry3d& T_world_init, std::uint32_t k) const;
+
   RegistrationParams params_;
   slam::PoseGraph graph_;
   std::vector<slam::IcpTarget> targets_;               // per scan, its own frame
