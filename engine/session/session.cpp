@@ -27,6 +27,36 @@ planning::GridGeometry grid_for(const ExplorationArea& area, const Config& c) {
                        c.grid.cell_size_m);
 }
 
+// The robot's pose with its height moved onto the map's ground around it
+// (the median h_min of the explored cells within `radius_m`, plus the sensor
+// height). The planner takes the robot's ground from the pose; a DGPS height
+// error (sigma 0.1 m) or registration drift in z leaves that 0.3-0.4 m above
+// the cells around the robot, every first step then reads as steeper than
+// theta_max (23) and no candidate is reachable (docs/session.md). Fewer than
+// three explored cells: the pose as it is.
+Eigen::Isometry3d on_map_ground(const Eigen::Isometry3d& T_world_sensor, const planning::CellsView& g,
+                                double sensor_height_m, double radius_m) {
+  const planning::GridGeometry& geo = g.geometry;
+  const Eigen::Vector3d p = T_world_sensor.translation();
+  const int reach = static_cast<int>(std::ceil(radius_m / geo.cell_m));
+  const int c0 = static_cast<int>(std::floor((p.x() - geo.origin_x) / geo.cell_m));
+  const int r0 = static_cast<int>(std::floor((p.y() - geo.origin_y) / geo.cell_m));
+  std::vector<float> h;
+  for (int r = r0 - reach; r <= r0 + reach; ++r)
+    for (int c = c0 - reach; c <= c0 + reach; ++c) {
+      if (r < 0 || c < 0 || r >= static_cast<int>(geo.rows) || c >= static_cast<int>(geo.cols)) continue;
+      const auto k = static_cast<std::uint32_t>(r) * geo.cols + static_cast<std::uint32_t>(c);
+      if (g.count[k] == 0 || std::hypot(geo.centre_x(k) - p.x(), geo.centre_y(k) - p.y()) > radius_m) continue;
+      h.push_back(g.h_min[k]);
+    }
+  if (h.size() < 3) return T_world_sensor;
+  const auto mid = h.begin() + static_cast<std::ptrdiff_t>(h.size() / 2);
+  std::nth_element(h.begin(), mid, h.end());
+  Eigen::Isometry3d T = T_world_sensor;
+  T.translation().z() = static_cast<double>(*mid) + sensor_height_m;
+  return T;
+}
+
 const Config& validated(const Config& c) {
   validate(c, "session configuration");
   return c;
@@ -34,8 +64,9 @@ const Config& validated(const Config& c) {
 
 }  // namespace
 
-Session::Session(const Config& config, ExplorationArea area, Clock clock)
+Session::Session(const Config& config, ExplorationArea area, Clock clock, SessionParams params)
     : config_(validated(config)),
+      params_(params),
       area_(std::move(area)),
       clock_(std::move(clock)),
       analysis_(analysis_config(config)),
@@ -112,7 +143,9 @@ RegistrationRecord Session::register_latest(IngestReport& report) {
 Plan Session::plan() {
   require_usable("plan");
   if (scans_.empty()) throw std::logic_error("Session::plan: no scan ingested yet");
-  Plan p = vantage::plan(grid_, scans_.back().T_world_scan, planner_, config_.seed, plans_);
+  const Eigen::Isometry3d T_world_sensor =
+      on_map_ground(scans_.back().T_world_scan, grid_.view(), planner_.sensor_height_m, params_.ground_radius_m);
+  Plan p = vantage::plan(grid_, T_world_sensor, planner_, config_.seed, plans_);
   ++plans_;
   return p;
 }

@@ -43,11 +43,18 @@ struct SessionState {
   planning::CellsView grid;              // valid until the next ingest()
 };
 
+// Session-side choices that have no configuration key yet.
+struct SessionParams {
+  // The robot's ground for planning is the median h_min of the explored cells
+  // within this distance of it, not the pose's height (see plan()).
+  double ground_radius_m = 1.25;
+};
+
 class Session {
  public:
   // `area` is the part of the world to cover; the grid spans it plus the
   // scanner's range on every side. Throws ConfigError on a bad configuration.
-  Session(const Config& config, ExplorationArea area, Clock clock = {});
+  Session(const Config& config, ExplorationArea area, Clock clock = {}, SessionParams params = {});
 
   // Steps 1-6: points, registration against the previous scans (with loop
   // closure: earlier scans may move and are re-projected), analysis,
@@ -56,7 +63,8 @@ class Session {
   // has begun leaves the Session unusable: later calls throw std::logic_error.
   IngestReport ingest(const RawScan& raw, const PosePrior& prior);
 
-  // Steps 7-9 from the latest scan's pose. Throws std::logic_error before the first scan.
+  // Steps 7-9 from the latest scan's pose, its height moved onto the map's
+  // ground around it. Throws std::logic_error before the first scan.
   Plan plan();
 
   SessionState state() const;
@@ -72,6 +80,7 @@ class Session {
   void require_usable(const char* what) const;
 
   Config config_;
+  SessionParams params_;
   ExplorationArea area_;
   Clock clock_;
   AnalysisConfig analysis_;
