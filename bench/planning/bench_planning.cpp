@@ -80,11 +80,10 @@ std::vector<planning::SensorAt> candidate_sensors(const Site& s, std::vector<std
   return out;
 }
 
-void plan_bench(benchmark::State& state, double block_beyond_m, bool column_bound = false) {
+void plan_bench(benchmark::State& state, bool column_shortcut) {
   Site& s = site();
   NbvPlannerConfig cfg = s.config;
-  cfg.visibility_block_beyond_m = block_beyond_m;
-  cfg.visibility_column_bound = column_bound;
+  cfg.visibility_column_shortcut = column_shortcut;
   Plan p;
   for (auto _ : state) {
     p = plan(*s.grid, s.robot, cfg, seed, 0);
@@ -103,34 +102,28 @@ void plan_bench(benchmark::State& state, double block_beyond_m, bool column_boun
   for (const auto c : s.grid->view().count) explored += c > 0 ? 1 : 0;
   state.counters["explored_cells"] = static_cast<double>(explored);
   state.counters["winner"] = p.winner;
-  const Plan per_cell = [&] {
+  const Plan reference = [&] {
     NbvPlannerConfig c = cfg;
-    c.visibility_block_beyond_m = 0.0;
-    c.visibility_column_bound = false;  // every ray through Embree: the reference
+    c.visibility_column_shortcut = false;  // every ray through Embree
     return plan(*s.grid, s.robot, c, seed, 0);
   }();
-  double dq = 0, qn = 0;
-  for (std::size_t i = 0; i < p.raw.size(); ++i) dq += std::abs(p.raw[i].Q - per_cell.raw[i].Q), qn += per_cell.raw[i].Q;
-  state.counters["winner_per_cell_rays"] = per_cell.winner;
+  state.counters["winner_reference"] = reference.winner;
   // 1 when every raw term and utility is bit-identical to the all-Embree reference.
-  bool same = p.u == per_cell.u;
+  bool same = p.u == reference.u;
   for (std::size_t i = 0; same && i < p.raw.size(); ++i)
-    same = p.raw[i].A == per_cell.raw[i].A && p.raw[i].Q == per_cell.raw[i].Q && p.raw[i].O == per_cell.raw[i].O &&
-           p.raw[i].occluded == per_cell.raw[i].occluded && p.raw[i].visible == per_cell.raw[i].visible;
+    same = p.raw[i].A == reference.raw[i].A && p.raw[i].Q == reference.raw[i].Q &&
+           p.raw[i].O == reference.raw[i].O && p.raw[i].occluded == reference.raw[i].occluded &&
+           p.raw[i].visible == reference.raw[i].visible;
   state.counters["same_as_reference"] = same ? 1.0 : 0.0;
-  state.counters["Q_rel_diff_vs_per_cell"] = qn > 0 ? dq / qn : 0.0;
 }
 
-// All terms and the cost search, as the session calls it (one ray per cell).
-void BM_PlanAllTerms(benchmark::State& state) { plan_bench(state, 0.0); }
-// The same with the 2 x 2 block level of detail beyond 5 m.
-void BM_PlanAllTerms_BlockRays5m(benchmark::State& state) { plan_bench(state, 5.0); }
-// The same with the column-top bound (tried, off by default): rays above every
-// column top skip Embree, the others start where the bound stopped being sure.
-void BM_PlanAllTerms_ColumnBound(benchmark::State& state) { plan_bench(state, 0.0, true); }
+// All terms and the cost search, as the session calls it.
+void BM_PlanAllTerms(benchmark::State& state) { plan_bench(state, true); }
+// The same with every ray through Embree (no column walk): the reference.
+void BM_PlanAllTerms_EveryRayEmbree(benchmark::State& state) { plan_bench(state, false); }
 
-void view_term_bench(benchmark::State& state, bool a, bool q, bool o, bool packets = true, bool occlude = true,
-                     bool column_bound = false) {
+void view_term_bench(benchmark::State& state, bool a, bool q, bool o, bool column_shortcut = true,
+                     bool occlude = true) {
   Site& s = site();
   const std::vector<planning::SensorAt> sensors = candidate_sensors(s, nullptr);
   const planning::CellsView g = s.grid->view();
@@ -139,8 +132,7 @@ void view_term_bench(benchmark::State& state, bool a, bool q, bool o, bool packe
                                 s.robot.translation().z() - 1.0, 0, 0, g.geometry.cols, g.geometry.rows, ground);
   planning::ViewParams p = view_params(s.config);
   p.want_A = a, p.want_Q = q, p.want_O = o;
-  p.packets = packets;
-  p.column_bound = column_bound;
+  p.column_shortcut = column_shortcut;
   std::vector<planning::ViewTerms> out(sensors.size());
   RTCScene scene = occlude ? s.grid->occluders() : nullptr;
   for (auto _ : state) {
@@ -161,12 +153,8 @@ void BM_TermA(benchmark::State& st) { view_term_bench(st, true, false, false); }
 void BM_TermQ(benchmark::State& st) { view_term_bench(st, false, true, false); }
 void BM_TermO(benchmark::State& st) { view_term_bench(st, false, false, true); }
 void BM_TermsAQO(benchmark::State& st) { view_term_bench(st, true, true, true); }
-void BM_TermA_ColumnBound(benchmark::State& st) { view_term_bench(st, true, false, false, true, true, true); }
-void BM_TermQ_ColumnBound(benchmark::State& st) { view_term_bench(st, false, true, false, true, true, true); }
-void BM_TermO_ColumnBound(benchmark::State& st) { view_term_bench(st, false, false, true, true, true, true); }
-void BM_TermsAQO_ColumnBound(benchmark::State& st) { view_term_bench(st, true, true, true, true, true, true); }
-void BM_TermsAQO_SingleRays(benchmark::State& st) { view_term_bench(st, true, true, true, false); }
-// The same sums with nothing occluding: the share of the time spent in Embree.
+void BM_TermsAQO_EveryRayEmbree(benchmark::State& st) { view_term_bench(st, true, true, true, false); }
+// The same sums with nothing occluding: the share of the time spent on visibility.
 void BM_TermsAQO_NoRays(benchmark::State& st) { view_term_bench(st, true, true, true, true, false); }
 
 void BM_CostSearch(benchmark::State& state) {
@@ -210,14 +198,9 @@ void BM_ReprojectScan(benchmark::State& state) {
 }
 
 BENCHMARK(BM_PlanAllTerms)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK(BM_PlanAllTerms_BlockRays5m)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK(BM_PlanAllTerms_ColumnBound)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK(BM_TermsAQO_ColumnBound)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK(BM_TermA_ColumnBound)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK(BM_TermQ_ColumnBound)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK(BM_TermO_ColumnBound)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_PlanAllTerms_EveryRayEmbree)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermsAQO)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK(BM_TermsAQO_SingleRays)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_TermsAQO_EveryRayEmbree)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermsAQO_NoRays)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermA)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermQ)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();

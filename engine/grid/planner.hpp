@@ -43,7 +43,7 @@ struct Plan {
   double winner_absolute_utility = 0.0;
 
   std::uint64_t rays_cast = 0;       // occlusion rays over all candidates
-  std::uint64_t rays_embree = 0;     // of those, cast with Embree (the rest: column-top bound)
+  std::uint64_t rays_embree = 0;     // of those, cast with Embree (the column walk decided the rest)
   std::uint64_t states_settled = 0;  // cost-search states popped
 };
 

@@ -38,8 +38,7 @@ struct NbvPlannerConfig {
   double a_max_m2 = 0.0025;
   double omega_a = 0.93, omega_n = 0.07;
   double fan_min_elevation_deg = -45.0;
-  double visibility_block_beyond_m = 0.0;  // > 0: farther explored cells share a ray per 2 x 2 block
-  bool visibility_column_bound = false;    // tried: rays above every column top skip Embree (same answers, slower)
+  bool visibility_column_shortcut = true;  // rays with one end inside a column skip Embree (same answers)
   // Stop criteria (paper 4).
   double stop_coverage = 0.9;            // stop above this covered fraction of the area
   double stop_min_utility = 0.001;       // stop when the winner's absolute utility is below
@@ -78,8 +77,7 @@ inline planning::ViewParams view_params(const NbvPlannerConfig& c) {
   p.omega_a = c.omega_a;
   p.omega_n = c.omega_n;
   p.fan_min_elevation_rad = c.fan_min_elevation_deg * deg;
-  p.block_visibility_beyond_m = c.visibility_block_beyond_m;
-  p.column_bound = c.visibility_column_bound;
+  p.column_shortcut = c.visibility_column_shortcut;
   return p;
 }
 

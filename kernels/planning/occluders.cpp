@@ -31,6 +31,10 @@ void column_mesh(const CellsView& g, std::uint32_t col0, std::uint32_t row0, std
                   t01[3] = {x0, y1, z1};
       quad(out, t00, t10, t11, t01);
       if (z1 <= z0) continue;  // a single height: the top face is all there is
+      // The bottom face: the column is solid, so a ray rising into it from
+      // below is stopped too.
+      const float b00[3] = {x0, y0, z0}, b10[3] = {x1, y0, z0}, b11[3] = {x1, y1, z0}, b01[3] = {x0, y1, z0};
+      quad(out, b00, b01, b11, b10);
       // Side faces, only where they bound the union of the columns: the parts
       // of this column's side not inside the neighbour's column.
       auto side = [&](int dc, int dr, float ax, float ay, float bx, float by) {

@@ -16,9 +16,11 @@ struct ColumnMesh {
   std::size_t triangles() const { return indices.size() / 3; }
 };
 
-// Columns of the explored cells in [col0, col1) x [row0, row1): the top face,
-// and the parts of each side face outside the neighbouring column (faces
-// inside the union of the columns cannot change an occlusion answer).
+// Columns of the explored cells in [col0, col1) x [row0, row1): the top and
+// bottom faces, and the parts of each side face outside the neighbouring
+// column (faces inside the union of the columns cannot change an occlusion
+// answer). The surface closes the union, so a ray is stopped exactly when it
+// enters a column (column_sight.hpp relies on that).
 void column_mesh(const CellsView& grid, std::uint32_t col0, std::uint32_t row0, std::uint32_t col1,
                  std::uint32_t row1, ColumnMesh& out);
 

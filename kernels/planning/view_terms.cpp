@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "kernels/core/parallel.hpp"
-#include "kernels/planning/column_tops.hpp"
+#include "kernels/planning/column_sight.hpp"
 
 namespace vantage::planning {
 namespace {
@@ -149,11 +149,11 @@ struct Item {
   double gain;
 };
 
-// Marks the occluded jobs: rtcOccluded16 packets (or single rays) in bearing
-// order. With the column-top bound (`tops`, off by default) a job whose
-// segment stays above every column top under it is seen without a query
-// (column_tops.hpp: certain, so the answer is the one Embree would give).
-void cast(RTCScene scene, const ColumnTops* tops, const SensorAt& s, const ViewParams& p, std::vector<RayJob>& jobs,
+// Marks the occluded jobs. With the column field, a job that certainly
+// crosses the columns' surface (one end inside a column, column_sight.hpp) is
+// occluded without a query; the others go to Embree in rtcOccluded16 packets,
+// in bearing order.
+void cast(RTCScene scene, const ColumnField* field, const SensorAt& s, std::vector<RayJob>& jobs,
           std::vector<std::uint32_t>& pending, ViewTerms& v) {
   pending.clear();
   if (scene == nullptr) return;  // nothing occludes
@@ -168,20 +168,16 @@ void cast(RTCScene scene, const ColumnTops* tops, const SensorAt& s, const ViewP
     if (!(t_hi > t_lo)) continue;  // next to the sensor: seen
     j.dx = static_cast<float>(dx), j.dy = static_cast<float>(dy), j.dz = static_cast<float>(dz);
     j.t_lo = static_cast<float>(t_lo), j.t_hi = static_cast<float>(t_hi);
-    if (tops != nullptr) {
-      const double o[3] = {ox, oy, oz}, d[3] = {j.dx, j.dy, j.dz};
-      const double until = segment_clear_until(*tops, o, d, j.t_lo, j.t_hi);
-      if (until >= j.t_hi) {
-        ++v.rays;
+    ++v.rays;
+    if (field != nullptr) {
+      const float o[3] = {ox, oy, oz}, d[3] = {j.dx, j.dy, j.dz};
+      if (certainly_occluded(*field, o, d, j.t_lo, j.t_hi)) {
+        j.occluded = 1;
         continue;
       }
-      // Nothing lies within a millimetre of [t_lo, until]: Embree need only
-      // look at the rest (a hit there is the same hit).
-      if (p.column_trim) j.t_lo = std::max(j.t_lo, static_cast<float>(until));
     }
     pending.push_back(static_cast<std::uint32_t>(k));
   }
-  v.rays += static_cast<std::uint32_t>(pending.size());
   v.rays_embree += static_cast<std::uint32_t>(pending.size());
   for (std::size_t k0 = 0; k0 < pending.size(); k0 += 16) {
     alignas(64) RTCRay16 ray;
@@ -206,19 +202,8 @@ void cast(RTCScene scene, const ColumnTops* tops, const SensorAt& s, const ViewP
     }
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    if (p.packets) {
-      ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-      rtcOccluded16(valid, scene, &ctx, &ray);
-    } else {
-      ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-      for (int l = 0; l < 16; ++l) {
-        if (!valid[l]) continue;
-        RTCRay one{ray.org_x[l], ray.org_y[l], ray.org_z[l], ray.tnear[l], ray.dir_x[l], ray.dir_y[l],
-                   ray.dir_z[l], 0.0f, ray.tfar[l], 0xFFFFFFFFu, 0u, 0u};
-        rtcOccluded1(scene, &ctx, &one);
-        ray.tfar[l] = one.tfar;
-      }
-    }
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    rtcOccluded16(valid, scene, &ctx, &ray);
     for (int l = 0; l < 16; ++l)
       if (valid[l] && ray.tfar[l] == -std::numeric_limits<float>::infinity())
         jobs[pending[k0 + static_cast<std::size_t>(l)]].occluded = 1;
@@ -242,10 +227,6 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
   const std::vector<Offset> offsets = bearing_order(R, geo.cell_m);
   const float cell_start = static_cast<float>(0.71 * geo.cell_m);   // leave the sensor's own cell
   const float cell_end = static_cast<float>(p.ray_end_cells * geo.cell_m);
-  // A block ray stops before the 2 x 2 block it looks at.
-  const float block_end = static_cast<float>((std::numbers::sqrt2 + 0.5 * p.ray_end_cells) * geo.cell_m);
-  const int hb = static_cast<int>(std::ceil(R / (2 * geo.cell_m))) + 2;  // block window half size
-  const double lod2 = p.block_visibility_beyond_m * p.block_visibility_beyond_m;
   const double sin_pt = std::sin(p.res_p_rad) * std::sin(p.res_t_rad);
   const double tan_fan_min = std::tan(p.fan_min_elevation_rad);  // fan_min in (-90, 0] degrees
   const bool fan_down = p.fan_min_elevation_rad > -std::numbers::pi / 2;  // straight down is blind
@@ -284,48 +265,26 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
     return info[static_cast<std::size_t>(r - wr0) * static_cast<std::size_t>(ww) + static_cast<std::size_t>(c - wc0)];
   };
 
-  ColumnTops tops;
-  if (p.column_bound && occluders != nullptr && ww > 0 && wr1 > wr0)
-    column_tops(g, static_cast<std::uint32_t>(wc0), static_cast<std::uint32_t>(wr0), static_cast<std::uint32_t>(wc1),
-                static_cast<std::uint32_t>(wr1), tops);
-  const ColumnTops* tops_used = tops.top.empty() ? nullptr : &tops;
+  ColumnField field;
+  if (p.column_shortcut && occluders != nullptr && ww > 0 && wr1 > wr0)
+    column_field(g, static_cast<std::uint32_t>(wc0), static_cast<std::uint32_t>(wr0), static_cast<std::uint32_t>(wc1),
+                 static_cast<std::uint32_t>(wr1), field);
+  const ColumnField* field_used = field.span.empty() ? nullptr : &field;
 
   par::for_blocks(sensors.size(), 1, [&](std::size_t begin, std::size_t end) {
     std::vector<RayJob> jobs;
     std::vector<std::uint32_t> pending;
     std::vector<Item> items;
-    std::vector<std::int32_t> block_job(static_cast<std::size_t>(2 * hb + 1) * (2 * hb + 1));
     for (std::size_t t = begin; t < end; ++t) {
       const SensorAt s = sensors[t];
       ViewTerms v;
       jobs.clear();
       items.clear();
-      std::fill(block_job.begin(), block_job.end(), -1);
       const int sc = static_cast<int>(std::floor((s.x - geo.origin_x) / geo.cell_m));
       const int sr = static_cast<int>(std::floor((s.y - geo.origin_y) / geo.cell_m));
       // Below the fan: elevation atan2(z - s.z, d) < fan_min, without the atan2.
       auto below_fan = [&](double d, double z) {
         return d > 0 ? (z - s.z) < d * tan_fan_min : (fan_down && z < s.z);
-      };
-      // The ray that tells whether the 2 x 2 block holding (c, r) is seen: to its
-      // centre at the top of its highest column.
-      auto block_ray = [&](int c, int r) -> std::int32_t {
-        const int bc = c >> 1, br = r >> 1;
-        const std::size_t slot =
-            static_cast<std::size_t>(br - (sr >> 1) + hb) * (2 * hb + 1) + static_cast<std::size_t>(bc - (sc >> 1) + hb);
-        if (block_job[slot] >= 0) return block_job[slot];
-        float top = -std::numeric_limits<float>::infinity();
-        for (int k = 0; k < 4; ++k) {
-          const int cc = 2 * bc + (k & 1), rr = 2 * br + (k >> 1);
-          if (cc < wc0 || rr < wr0 || cc >= wc1 || rr >= wr1) continue;
-          const CellInfo& q = info_at(cc, rr);
-          if (q.count > 0) top = std::max(top, q.h_max);
-        }
-        const float x = static_cast<float>(geo.origin_x + (2 * bc + 1) * geo.cell_m);
-        const float y = static_cast<float>(geo.origin_y + (2 * br + 1) * geo.cell_m);
-        block_job[slot] = static_cast<std::int32_t>(jobs.size());
-        jobs.push_back({x, y, top, cell_start, block_end, 0});
-        return block_job[slot];
       };
       for (const Offset& off : offsets) {
         const int c = sc + off.dc, r = sr + off.dr;
@@ -366,18 +325,12 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
                        : 0.0;
           if (q <= 0.0 && !zones) continue;  // nothing a ray could add
           if (below_fan(std::sqrt(d2), ci.h_max)) continue;
-          std::int32_t job;
-          if (d2 > lod2 && lod2 > 0) {
-            job = block_ray(c, r);
-          } else {
-            job = static_cast<std::int32_t>(jobs.size());
-            jobs.push_back({static_cast<float>(cx), static_cast<float>(cy), ci.h_max, cell_start, cell_end, 0});
-          }
-          items.push_back({cell, static_cast<std::uint32_t>(job), 1, kind_explored, q});
+          items.push_back({cell, static_cast<std::uint32_t>(jobs.size()), 1, kind_explored, q});
+          jobs.push_back({static_cast<float>(cx), static_cast<float>(cy), ci.h_max, cell_start, cell_end, 0});
         }
       }
 
-      cast(occluders, tops_used, s, p, jobs, pending, v);
+      cast(occluders, field_used, s, jobs, pending, v);
 
       // Sums in the fixed bearing order.
       for (const Item& it : items) {

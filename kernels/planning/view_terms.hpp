@@ -27,20 +27,12 @@ struct ViewParams {
   // A ray stops this many cells (in x/y) short of its target, so the target
   // cell's own column and its grazing neighbour do not hide it.
   double ray_end_cells = 0.75;
-  // Level of detail (off by default): explored cells farther than this share
-  // one ray per 2 x 2 block of cells (to the top of its highest column); 0 =
-  // one ray per cell, as (22) and (11) are written. See docs/planner.md.
-  double block_visibility_beyond_m = 0.0;
   // Which terms to evaluate (all by default); a term left out casts no rays.
   bool want_A = true, want_Q = true, want_O = true;
-  bool packets = true;  // rtcOccluded16; false: one rtcOccluded1 per ray (for comparison)
-  // Tried, off by default: rays that stay above every column top under them
-  // are answered "seen" without an Embree query (column_tops.hpp; the same
-  // answers, tested), the others go to Embree starting where the bound
-  // stopped being sure (column_trim). On `simple` the per-ray walk costs more
-  // than the queries it saves (docs/planner.md).
-  bool column_bound = false;
-  bool column_trim = true;
+  // A ray with one end inside a column and the other outside is occluded
+  // without an Embree query (column_sight.hpp: the answer Embree gives).
+  // false: every ray through Embree (the reference).
+  bool column_shortcut = true;
 };
 
 struct SensorAt {
@@ -55,8 +47,8 @@ struct ViewTerms {
   std::uint32_t occluded = 0;    // n_il of (17)
   std::uint32_t visible = 0;     // explored cells found visible (the set delta of (11))
   std::uint32_t rays = 0;         // occlusion rays the terms need (3.3.3)
-  std::uint32_t rays_embree = 0;  // of those, the ones cast with Embree; the others were
-                                  // answered "seen" by the column-top bound (column_tops.hpp)
+  std::uint32_t rays_embree = 0;  // of those, the ones cast with Embree; the others
+                                  // certainly cross a column's surface (column_sight.hpp)
 };
 
 // (19) PA_c: expected area per point at distance r_e.

@@ -116,14 +116,16 @@ TEST(Occlusion, WallHidesTheFarSideOnly) {
   EXPECT_LT(west.A, east.A);
   EXPECT_EQ(west.O, 0.0);  // the zone cell is behind the wall
   EXPECT_GT(east.O, 0.9);
-  // Farther than block_visibility_beyond_m the explored cells share a ray per
-  // 2 x 2 block; the wall still hides the zone cell from 7 m west.
-  std::vector<ViewTerms> far(1);
-  ViewParams lod;
-  lod.block_visibility_beyond_m = 5.0;
-  view_terms(g, scene.scene, ground, std::vector<SensorAt>{{9.25, 10.25, 1.0}}, lod, far);
-  EXPECT_EQ(far[0].O, 0.0);
-  EXPECT_GE(far[0].occluded, strip_cells);
+  // The same answers with every ray through Embree (no column walk).
+  std::vector<ViewTerms> embree(2);
+  ViewParams every_ray;
+  every_ray.column_shortcut = false;
+  view_terms(g, scene.scene, ground, s, every_ray, embree);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(embree[k].occluded, out[k].occluded);
+    EXPECT_EQ(embree[k].O, out[k].O);
+    EXPECT_EQ(embree[k].rays_embree, embree[k].rays);
+  }
   // Same candidates without the wall: nothing is occluded from either side.
   std::vector<ViewTerms> open(2);
   view_terms(g, nullptr, ground, s, ViewParams{}, open);
