@@ -15,9 +15,14 @@
 namespace vantage::slam {
 namespace {
 
-Eigen::Isometry3d random_pose(std::uint64_t seed, std::uint64_t stream, double t_scale, double r_scale) {
+Vector6d random_increment(std::uint64_t seed, std::uint64_t stream, double t_scale, double r_scale) {
   Vector6d d;
   for (int k = 0; k < 6; ++k) d(k) = rng::normal(seed, stream, static_cast<std::uint64_t>(k)) * (k < 3 ? t_scale : r_scale);
+  return d;
+}
+
+Eigen::Isometry3d random_pose(std::uint64_t seed, std::uint64_t stream, double t_scale, double r_scale) {
+  const Vector6d d = random_increment(seed, stream, t_scale, r_scale);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = so3_exp(d.tail<3>());
   T.translation() = d.head<3>();
@@ -208,6 +213,20 @@ TEST(PoseGraphOptimise, ParkingGarageReachesCeresMinimumDeterministically) {
   EXPECT_EQ(a.result.chi2_final, b.result.chi2_final);
   ASSERT_EQ(a.poses.size(), b.poses.size());
   EXPECT_EQ(0, std::memcmp(a.poses.data(), b.poses.data(), a.poses.size() * sizeof(Eigen::Isometry3d)));
+}
+
+// The near-Gauss-Newton start (lambda_0 = 1e-12) must not depend on the
+// file's good initial poses: from every pose disturbed by 0.2 (m, rad) per
+// component the garage still reaches the minimum.
+TEST(PoseGraphOptimise, ParkingGarageFromADisturbedStartReachesTheSameMinimum) {
+  VANTAGE_REQUIRE_DATA(file, "posegraph/parking_garage/parking-garage.g2o");
+  io::G2oGraph g = io::read_g2o(file);
+  for (std::size_t i = 1; i < g.graph.T_world_node.size(); ++i)
+    g.graph.T_world_node[i] = apply_increment(g.graph.T_world_node[i], random_increment(3, i, 0.2, 0.2));
+  const PoseGraphResult r = optimise(g.graph);
+  EXPECT_GT(r.chi2_initial / 2, 10000.0);
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_NEAR(r.chi2_final / 2, 0.6342, 0.6342e-3);
 }
 
 TEST(PoseGraphOptimise, ParkingGarageSimplicialReachesTheSameMinimum) {
