@@ -45,8 +45,28 @@ bool ExplorationArea::contains(double x, double y) const {
   return inside;
 }
 
+std::vector<std::uint8_t> area_mask(const planning::GridGeometry& geo, const ExplorationArea& area) {
+  std::vector<std::uint8_t> mask(geo.size(), 0);
+  for (std::uint32_t c = 0; c < geo.size(); ++c) mask[c] = area.contains(geo.centre_x(c), geo.centre_y(c)) ? 1 : 0;
+  return mask;
+}
+
+std::vector<std::uint8_t> disk_mask(const planning::GridGeometry& geo, std::span<const Eigen::Vector2d> points,
+                                    double radius_m) {
+  std::vector<std::uint8_t> mask(geo.size(), 0);
+  for (const Eigen::Vector2d& p : points) {
+    const Window w = window_around(geo, p.x(), p.y(), radius_m);
+    for (std::uint32_t r = w.r0; r < w.r1; ++r)
+      for (std::uint32_t c = w.c0; c < w.c1; ++c) {
+        const std::uint32_t cell = r * geo.cols + c;
+        if (std::hypot(geo.centre_x(cell) - p.x(), geo.centre_y(cell) - p.y()) <= radius_m) mask[cell] = 1;
+      }
+  }
+  return mask;
+}
+
 Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const NbvPlannerConfig& cfg,
-          std::uint64_t seed, std::uint64_t plan_index) {
+          std::uint64_t seed, std::uint64_t plan_index, const PlanLimits& limits) {
   Plan out;
   out.kind = cfg.kind;
   const planning::CellsView g = grid.view();
@@ -56,12 +76,14 @@ Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const 
   const planning::RobotOnGrid robot{pos.x(), pos.y(), pos.z() - cfg.sensor_height_m,
                                     std::atan2(fwd.y(), fwd.x())};
 
-  // Step 7: candidates.
-  planning::sample_candidates(g, robot.x, robot.y, seed, plan_index, candidate_params(cfg), out.candidates);
+  // Step 7: candidates (the frontier baseline needs none: it goes to the nearest frontier).
+  if (cfg.kind != PlannerKind::frontier)
+    planning::sample_candidates(g, robot.x, robot.y, seed, plan_index, candidate_params(cfg), out.candidates);
   std::vector<std::uint32_t> goals;
   goals.reserve(out.candidates.size());
   for (const auto& c : out.candidates) goals.push_back(c.cell);
-  const planning::PathCostParams path_params = path_cost_params(cfg);
+  planning::PathCostParams path_params = path_cost_params(cfg);
+  path_params.blocked = limits.blocked;
   std::vector<std::uint32_t> frontier;
   bool frontier_found = false;
   if (cfg.kind == PlannerKind::frontier) {
@@ -75,6 +97,7 @@ Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const 
     const double blind = fan_down > 0.0 ? cfg.sensor_height_m / fan_down : cfg.footprint_m;
     fp.robot_x = robot.x, fp.robot_y = robot.y;
     fp.blind_radius_m = std::max(cfg.footprint_m, blind) + 0.5 * std::numbers::sqrt2 * geo.cell_m;
+    fp.explorable = limits.explorable;
     planning::frontier_cells(g, w.c0, w.r0, w.c1, w.r1, fp, frontier);
     goals.insert(goals.end(), frontier.begin(), frontier.end());
   }
@@ -121,7 +144,9 @@ Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const 
   const Window fw = window_around(geo, robot.x, robot.y, reach + cfg.scanner_range_m + geo.cell_m);
   planning::fill_unknown_ground(g, robot.x, robot.y, robot.ground_z, fw.c0, fw.r0, fw.c1, fw.r1, ground);
   std::vector<planning::ViewTerms> terms(sensors.size());
-  planning::view_terms(g, grid.occluders(), ground, sensors, view_params(cfg), terms);
+  planning::ViewParams vp = view_params(cfg);
+  vp.explorable = limits.explorable;
+  planning::view_terms(g, grid.occluders(), ground, sensors, vp, terms);
   out.raw.assign(n, planning::ViewTerms{});
   for (std::size_t k = 0; k < which.size(); ++k) {
     out.raw[which[k]] = terms[k];

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,23 @@ struct ExplorationArea {
   bool contains(double x, double y) const;
 };
 
+// What the session knows beyond the grid, as one byte per grid cell (empty:
+// no limit). explorable: 1 inside the exploration area; unknown cells outside
+// add nothing to A(t) and make no frontier. blocked: 1 where the base refused
+// to go; the cost search never enters those cells (the robot's own excepted),
+// so no candidate, frontier or path uses them.
+struct PlanLimits {
+  std::span<const std::uint8_t> explorable;
+  std::span<const std::uint8_t> blocked;
+};
+
+// 1 for the cells whose centre lies inside the area.
+std::vector<std::uint8_t> area_mask(const planning::GridGeometry& grid, const ExplorationArea& area);
+// 1 for the cells whose centre lies within radius_m of one of `points` (world
+// x/y): e.g. the targets the base refused, or where it stopped short of its path.
+std::vector<std::uint8_t> disk_mask(const planning::GridGeometry& grid, std::span<const Eigen::Vector2d> points,
+                                    double radius_m);
+
 struct Plan {
   bool found = false;      // a reachable target exists
   int winner = -1;         // index into candidates
@@ -31,7 +49,7 @@ struct Plan {
   Eigen::Isometry3d T_world_target = Eigen::Isometry3d::Identity();  // sensor pose at the target
   std::vector<Eigen::Vector3d> path;  // ground waypoints, world frame, robot first, target last
 
-  // One entry per candidate (for the frontier planner the last one is the frontier cell).
+  // One entry per candidate (for the frontier planner: the frontier cell only).
   std::vector<planning::Candidate> candidates;
   std::vector<std::uint8_t> reachable;
   std::vector<planning::ViewTerms> raw;  // A (16)-(18), Q (22), O (11) before normalisation
@@ -49,9 +67,10 @@ struct Plan {
 
 // Plans the next view from the robot at T_world_sensor (the laser's pose).
 // `plan_index` picks the random stream, so successive plans differ while the
-// same (seed, plan_index) always gives the same candidates.
+// same (seed, plan_index) always gives the same candidates. The frontier
+// baseline draws no candidates: its plan holds the chosen frontier cell only.
 Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const NbvPlannerConfig& config,
-          std::uint64_t seed, std::uint64_t plan_index = 0);
+          std::uint64_t seed, std::uint64_t plan_index = 0, const PlanLimits& limits = {});
 
 // Cells of the area holding at least one point / all cells of the area.
 double coverage(const planning::CellsView& grid, const ExplorationArea& area);

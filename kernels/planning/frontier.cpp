@@ -1,10 +1,16 @@
 #include "kernels/planning/frontier.hpp"
 
+#include <stdexcept>
+#include <string>
+
 namespace vantage::planning {
 
 void frontier_cells(const CellsView& g, std::uint32_t col0, std::uint32_t row0, std::uint32_t col1,
                     std::uint32_t row1, const FrontierParams& p, std::vector<std::uint32_t>& out) {
   out.clear();
+  if (!p.explorable.empty() && p.explorable.size() != g.size())
+    throw std::invalid_argument("frontier_cells: explorable has " + std::to_string(p.explorable.size()) +
+                                " cells, grid has " + std::to_string(g.size()));
   const std::uint32_t wc = col1 - col0, wr = row1 - row0;
   const std::size_t n = static_cast<std::size_t>(wc) * wr;
   auto cell_of = [&](std::size_t w) {
@@ -12,7 +18,7 @@ void frontier_cells(const CellsView& g, std::uint32_t col0, std::uint32_t row0, 
   };
   const double blind2 = p.blind_radius_m * p.blind_radius_m;
   auto unknown = [&](std::uint32_t cell) {
-    if (g.count[cell] > 0) return false;
+    if (g.count[cell] > 0 || (!p.explorable.empty() && !p.explorable[cell])) return false;
     const double dx = g.geometry.centre_x(cell) - p.robot_x, dy = g.geometry.centre_y(cell) - p.robot_y;
     return !(dx * dx + dy * dy <= blind2);  // the robot's own blind disk is no frontier
   };

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "kernels/planning/cells.hpp"
@@ -20,6 +21,9 @@ struct FrontierParams {
   // of (robot_x, robot_y) are unknown only because the robot stands there; the
   // next scan from anywhere else sees them, so they make no frontier. 0: off.
   double robot_x = 0.0, robot_y = 0.0, blind_radius_m = 0.0;
+  // One byte per grid cell, 1 inside the exploration area; unknown cells
+  // outside it are nothing to explore and make no frontier. Empty: every cell.
+  std::span<const std::uint8_t> explorable;
 };
 
 // Frontier cells inside [col0,col1) x [row0,row1), ascending. Unknown regions

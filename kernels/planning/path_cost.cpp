@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <queue>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace vantage::planning {
@@ -70,6 +72,9 @@ std::vector<std::uint32_t> CostField::path_to(std::uint32_t cell) const {
 void trajectory_costs(const CellsView& g, const RobotOnGrid& robot, const PathCostParams& p,
                       std::span<const std::uint32_t> goals, CostField& out) {
   const GridGeometry& geo = g.geometry;
+  if (!p.blocked.empty() && p.blocked.size() != geo.size())
+    throw std::invalid_argument("trajectory_costs: blocked has " + std::to_string(p.blocked.size()) +
+                                " cells, grid has " + std::to_string(geo.size()));
   out = CostField{};
   out.grid = geo;
   const std::uint32_t start = geo.cell_at(robot.x, robot.y);
@@ -107,6 +112,7 @@ void trajectory_costs(const CellsView& g, const RobotOnGrid& robot, const PathCo
         nav[w] = 1.0f;
         hmin[w] = static_cast<float>(robot.ground_z);
       }
+      if (!p.blocked.empty() && p.blocked[cell] && cell != start) nav[w] = 0.0f;  // refused by the base
     }
   std::vector<std::uint8_t> goal(wcells, 0);
   std::size_t goals_left = 0;

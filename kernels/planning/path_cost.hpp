@@ -27,6 +27,10 @@ struct PathCostParams {
   // Unknown cells this close to the robot are the ground it stands on (the
   // laser's blind cone looks down into the mount): traversable, at its height.
   double footprint_m = 1.0;
+  // One byte per grid cell, 1 where the base refused to go (a target it could
+  // not reach, the place it stopped short of its path): never entered, the
+  // robot's own cell excepted. Empty: none.
+  std::span<const std::uint8_t> blocked;
 };
 
 // The robot on the grid: ground point under it and heading (yaw from +x).

@@ -137,7 +137,7 @@ std::vector<Offset> bearing_order(double range_m, double cell_m) {
 struct alignas(64) CellInfo {
   float h_max, mean_z, mean_ap, ground;
   float nn[6];  // normal second moment / n_normal
-  std::uint32_t count, zone_begin, zone_end, has_normals;
+  std::uint32_t count, zone_begin, zone_end, has_normals, explorable;
 };
 
 // One cell's share of the sums: its rays are jobs[first, first + n).
@@ -218,6 +218,9 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
   if (out.size() != sensors.size())
     throw std::invalid_argument("view_terms: " + std::to_string(out.size()) + " outputs for " +
                                 std::to_string(sensors.size()) + " sensors");
+  if (!p.explorable.empty() && p.explorable.size() != geo.size())
+    throw std::invalid_argument("view_terms: explorable has " + std::to_string(p.explorable.size()) +
+                                " cells, grid has " + std::to_string(geo.size()));
   if (unknown_ground.size() != geo.size())
     throw std::invalid_argument("view_terms: unknown_ground has " +
                                 std::to_string(unknown_ground.size()) + " cells, grid has " +
@@ -252,6 +255,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
     ci.zone_begin = g.zone_begin[cell];
     ci.zone_end = g.zone_begin[cell + 1];
     ci.ground = unknown_ground[cell];
+    ci.explorable = p.explorable.empty() || p.explorable[cell] != 0;
     ci.h_max = g.h_max[cell];
     ci.mean_z = ci.count > 0 ? g.mean_z(cell) : 0.0f;
     ci.mean_ap = ci.count > 0 ? g.mean_quality(cell) : 0.0f;
@@ -296,7 +300,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
         const CellInfo& ci = info_at(c, r);
         const bool zones = p.want_O && ci.zone_end > ci.zone_begin;
         if (ci.count == 0) {
-          if (!p.want_A && !zones) continue;
+          if ((!p.want_A || !ci.explorable) && !zones) continue;
           // (16)-(17): three points, ground, the highest the scanner reaches, the middle.
           ++v.unexplored;
           const double d = std::sqrt(d2);

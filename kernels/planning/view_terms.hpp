@@ -29,6 +29,9 @@ struct ViewParams {
   double ray_end_cells = 0.75;
   // Which terms to evaluate (all by default); a term left out casts no rays.
   bool want_A = true, want_Q = true, want_O = true;
+  // One byte per grid cell, 1 inside the exploration area: unknown cells
+  // outside it add nothing to A (16) and cast no rays. Empty: every cell.
+  std::span<const std::uint8_t> explorable;
   // A ray with one end inside a column and the other outside is occluded
   // without an Embree query (column_sight.hpp: the answer Embree gives).
   // false: every ray through Embree (the reference).

@@ -137,6 +137,47 @@ TEST(Planner, BaselinesUseTheSameInterface) {
   EXPECT_EQ(frontier.winner, static_cast<int>(frontier.candidates.size()) - 1);
 }
 
+// The session's limits: a refused target's disk is never driven into, so the
+// winner moves out of it; unknown cells outside the exploration area add
+// nothing to A(t) and make no frontier; the frontier baseline draws no
+// candidates.
+TEST(Planner, LimitsRefusedCellsAndTheExplorationArea) {
+  Site site;
+  const NbvPlannerConfig cfg = weights(1.0, 0.05, 0.05);
+  const planning::GridGeometry& geo = site.grid.view().geometry;
+  const Plan free = plan(site.grid, site.robot, cfg, 7);
+  ASSERT_TRUE(free.found);
+  const Eigen::Vector2d refused(winner(free).x, winner(free).y);
+  const std::vector<std::uint8_t> blocked = disk_mask(geo, std::span(&refused, 1), 3.0);
+  const Plan away = plan(site.grid, site.robot, cfg, 7, 0, PlanLimits{{}, blocked});
+  ASSERT_TRUE(away.found);
+  EXPECT_EQ(away.candidates.size(), free.candidates.size());  // same candidates, fewer reachable
+  EXPECT_GT(std::hypot(winner(away).x - refused.x(), winner(away).y - refused.y()), 3.0);
+  for (std::size_t i = 0; i < away.candidates.size(); ++i)
+    EXPECT_TRUE(!blocked[away.candidates[i].cell] || !away.reachable[i]) << i;
+  const std::uint32_t start = geo.cell_at(0.0, 0.0);
+  for (const Eigen::Vector3d& w : away.path) {
+    const std::uint32_t c = geo.cell_at(w.x(), w.y());
+    EXPECT_TRUE(c == start || !blocked[c]);
+  }
+  // The explored square as the area: no unknown cell inside, so no gain anywhere, no frontier.
+  const std::vector<std::uint8_t> square = area_mask(geo, ExplorationArea::rectangle(-15, -15, 15, 15));
+  const Plan inside = plan(site.grid, site.robot, cfg, 7, 0, PlanLimits{square, {}});
+  double gain_free = 0.0;
+  for (std::size_t i = 0; i < inside.raw.size(); ++i) {
+    EXPECT_EQ(inside.raw[i].A, 0.0) << i;
+    EXPECT_EQ(inside.raw[i].Q, free.raw[i].Q) << i;  // Q and O do not depend on the area
+    gain_free += free.raw[i].A;
+  }
+  EXPECT_GT(gain_free, 0.0);
+  NbvPlannerConfig frontier = cfg;
+  frontier.kind = PlannerKind::frontier;
+  const Plan nearest = plan(site.grid, site.robot, frontier, 7);
+  ASSERT_TRUE(nearest.found);
+  EXPECT_EQ(nearest.candidates.size(), 1u);  // only the frontier cell is evaluated
+  EXPECT_FALSE(plan(site.grid, site.robot, frontier, 7, 0, PlanLimits{square, {}}).found);
+}
+
 TEST(Planner, StopCriteria) {
   Site site;
   const NbvPlannerConfig cfg = weights(0.65, 0.25, 0.10);

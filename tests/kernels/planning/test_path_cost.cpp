@@ -41,6 +41,39 @@ TEST(TrajectoryCost, StraightCorridorAndTurningBack) {
   EXPECT_NEAR(f.cell_cost(4), 2 * 0.5 + 3 * 0.5, 1e-9);
 }
 
+// Cells the base refused are never entered: a blocked cell in a corridor
+// forces a detour, a blocked cross-section cuts the corridor, the robot's own
+// cell is never blocked, and a mask of the wrong size is an error.
+TEST(TrajectoryCost, BlockedCellsAreNeverEntered) {
+  test::HandGrid h(0.0, 0.0, 5, 3);
+  for (std::uint32_t c = 0; c < h.geo.size(); ++c) h.ground(c);
+  const CellsView g = h.view();
+  const RobotOnGrid robot{0.25, 0.75, 0.0, 0.0};
+  const std::uint32_t goal_cell = h.at(2.25, 0.75), middle = h.at(1.25, 0.75);
+  const std::vector<std::uint32_t> goal{goal_cell};
+  std::vector<std::uint8_t> blocked(g.size(), 0);
+  PathCostParams p;
+  p.blocked = blocked;
+  CostField f;
+  trajectory_costs(g, robot, p, goal, f);
+  EXPECT_NEAR(f.cell_cost(goal_cell), 4 * 0.5, 1e-9);
+  blocked[middle] = 1;
+  trajectory_costs(g, robot, p, goal, f);
+  EXPECT_GT(f.cell_cost(goal_cell), 4 * 0.5 + 1e-6);
+  EXPECT_TRUE(std::isfinite(f.cell_cost(goal_cell)));
+  for (const std::uint32_t c : f.path_to(goal_cell)) EXPECT_NE(c, middle);
+  for (std::uint32_t r = 0; r < 3; ++r) blocked[r * 5 + 2] = 1;  // the whole column x = 1.0..1.5
+  trajectory_costs(g, robot, p, goal, f);
+  EXPECT_FALSE(std::isfinite(f.cell_cost(goal_cell)));
+  std::fill(blocked.begin(), blocked.end(), 0);
+  blocked[h.at(0.25, 0.75)] = 1;  // the robot's own cell: it can always leave it
+  trajectory_costs(g, robot, p, goal, f);
+  EXPECT_NEAR(f.cell_cost(goal_cell), 4 * 0.5, 1e-9);
+  const std::vector<std::uint8_t> short_mask(3, 0);
+  p.blocked = short_mask;
+  EXPECT_THROW(trajectory_costs(g, robot, p, goal, f), std::invalid_argument);
+}
+
 // A candidate behind a steep slope costs more than one as far away on flat ground.
 TEST(TrajectoryCost, SlopeCostsMoreThanFlat) {
   test::HandGrid h(0.0, 0.0, 21, 3);
