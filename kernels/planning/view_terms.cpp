@@ -275,11 +275,24 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
                  static_cast<std::uint32_t>(wr1), field);
   const ColumnField* field_used = field.span.empty() ? nullptr : &field;
 
-  par::for_blocks(sensors.size(), 1, [&](std::size_t begin, std::size_t end) {
+  // Sensors in Morton order of their cells: a thread's next sensor reads
+  // mostly the cells its last one read (each sensor's terms are its own, so
+  // the order changes no sum).
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> order(sensors.size());
+  for (std::size_t t = 0; t < sensors.size(); ++t) {
+    const auto c = static_cast<std::uint32_t>(std::clamp((sensors[t].x - geo.origin_x) / geo.cell_m, 0.0, 65535.0));
+    const auto r = static_cast<std::uint32_t>(std::clamp((sensors[t].y - geo.origin_y) / geo.cell_m, 0.0, 65535.0));
+    std::uint64_t key = 0;
+    for (int b = 0; b < 16; ++b) key |= static_cast<std::uint64_t>(((c >> b) & 1u) | (((r >> b) & 1u) << 1)) << (2 * b);
+    order[t] = {key, static_cast<std::uint32_t>(t)};
+  }
+  std::sort(order.begin(), order.end());
+  par::for_blocks(sensors.size(), 4, [&](std::size_t begin, std::size_t end) {
     std::vector<RayJob> jobs;
     std::vector<std::uint32_t> pending;
     std::vector<Item> items;
-    for (std::size_t t = begin; t < end; ++t) {
+    for (std::size_t n = begin; n < end; ++n) {
+      const std::size_t t = order[n].second;
       const SensorAt s = sensors[t];
       ViewTerms v;
       jobs.clear();
