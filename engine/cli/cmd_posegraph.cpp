@@ -17,7 +17,7 @@ namespace {
 struct PoseGraphOptions {
   std::string file, out;
   int max_iterations = slam::PoseGraphParams{}.max_iterations;
-  std::string factorisation = "simplicial";
+  std::string factorisation = "supernodal";
 };
 
 static const RegisterCommand register_posegraph{"posegraph", [](CLI::App& app) {

@@ -81,6 +81,9 @@ struct SlamSettings {
   bool loop_closure = true;
   double loop_radius_m = 10.0;         // candidate loop scans within this distance
   double min_inlier_ratio = 0.3;       // accept an alignment above this
+  bool absolute_priors = true;         // a unary prior factor per scan from localization
+  double prior_roll_pitch_sigma_rad = 0.05;  // floor of that prior's roll/pitch sigma
+  std::string factorisation = "supernodal";  // CHOLMOD: supernodal | simplicial
 };
 
 // When the exploration stops (paper 4: > 90 % covered or best u < 0.001).

@@ -91,6 +91,9 @@ void visit_keys(C& c, V&& v) {
   v("slam", "loop_closure", m.loop_closure, Range{}, "look for loop closures and relax the pose graph");
   v("slam", "loop_radius_m", m.loop_radius_m, Range{0.0, 1000.0, true}, "earlier scans within this distance are loop candidates, metres");
   v("slam", "min_inlier_ratio", m.min_inlier_ratio, Range{0.0, 1.0}, "accept an alignment only above this inlier ratio");
+  v("slam", "absolute_priors", m.absolute_priors, Range{}, "add an absolute prior factor per scan from its localization prior (DGPS + heading)");
+  v("slam", "prior_roll_pitch_sigma_rad", m.prior_roll_pitch_sigma_rad, Range{0.0, 3.2, true}, "least roll/pitch sigma of that prior, radians");
+  v("slam", "factorisation", m.factorisation, Choices{"supernodal", "simplicial"}, "CHOLMOD factorisation of the pose-graph normal equations");
 
   auto& t = c.stop;
   v("stop", "coverage", t.coverage, Range{0.0, 1.0, true}, "stop when this fraction of the exploration area is covered (paper: 0.9)");

@@ -88,6 +88,10 @@ RegistrationParams registration_params(const Config& c) {
   // Without loop closure an edge to an old scan is an ordinary edge and the
   // graph is never relaxed.
   if (!c.slam.loop_closure) p.loop_min_gap = std::numeric_limits<std::uint32_t>::max();
+  p.absolute_priors = c.slam.absolute_priors;
+  p.prior_roll_pitch_sigma_rad = c.slam.prior_roll_pitch_sigma_rad;
+  p.graph.factorisation = c.slam.factorisation == "simplicial" ? slam::CholmodFactorisation::simplicial
+                                                               : slam::CholmodFactorisation::supernodal;
   return p;
 }
 
