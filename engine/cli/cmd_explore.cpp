@@ -16,6 +16,7 @@
 #include "drivers/sim/mesh_world.hpp"
 #include "drivers/sim/sim_base.hpp"
 #include "drivers/sim/sim_laser.hpp"
+#include "drivers/sim/sim_robot.hpp"
 #include "engine/cli/command.hpp"
 #include "engine/cli/explore_run.hpp"
 #include "engine/config/config.hpp"
@@ -50,23 +51,6 @@ Config build_config(const ExploreOptions& o) {
 }
 
 namespace {
-
-// The simulated laser sits on the simulated base: before each sweep it takes
-// the base's true sensor pose. The loop only sees the Laser interface.
-class SimRobotLaser final : public Laser {
- public:
-  SimRobotLaser(const sim::World& world, sim::LaserParams params, std::uint64_t seed, const sim::SimBase& base)
-      : laser_(world, params, seed), base_(base) {}
-  FanGeometry fan() const override { return laser_.fan(); }
-  RawScan acquire_sweep(Turret& turret, std::uint64_t sequence) override {
-    laser_.set_pose(base_.T_world_sensor());
-    return laser_.acquire_sweep(turret, sequence);
-  }
-
- private:
-  sim::SimLaser laser_;
-  const sim::SimBase& base_;
-};
 
 double now_s() {
   using namespace std::chrono;
@@ -160,6 +144,7 @@ std::string progress_line(const ScanRecord& r) {
   o << "scan " << r.index << ": coverage " << fixed(100.0 * r.coverage, 1) << " %, quality "
     << fixed(r.quality, 4) << ", distance " << fixed(r.distance_m, 1) << " m";
   if (r.plan.found) o << ", next u " << fixed(r.plan.utility, 4);
+  if (r.drive.attempted && !r.drive.reached) o << ", base " << r.drive.stop_reason << " (target refused)";
   o << " | scan " << fixed(t.scan_s, 2) << " s, mesh " << fixed(t.mesh_s, 3) << " s, register "
     << fixed(t.register_s, 3) << " s, analyse " << fixed(t.analyse_s, 3) << " s, project "
     << fixed(t.project_s, 3) << " s, plan " << fixed(t.plan_s, 3) << " s, drive " << fixed(t.drive_s, 2) << " s";
@@ -190,7 +175,7 @@ RunRecord run_simulated(const Config& config, const ExploreOptions& o) {
   tp.full_turn = config.sensor.turret_sweep_deg >= 360.0;
 
   sim::SimBase base(world, bp, rng::key(config.seed, 0xBA5E, 0));
-  SimRobotLaser laser(world, lp, rng::key(config.seed, 0x1A5E, 0), base);
+  sim::MountedLaser laser(world, lp, rng::key(config.seed, 0x1A5E, 0), base);
   sim::SimTurret turret(tp);
 
   ExplorationArea area;

@@ -39,6 +39,14 @@ struct PlanRecord {
   double path_length_m = 0.0;
 };
 
+// What the base did with the planned path.
+struct DriveRecord {
+  bool attempted = false;   // a path was handed to the base
+  bool reached = false;     // it arrived at the target
+  double distance_m = 0.0;  // driven on this leg
+  std::string stop_reason;  // why it stopped early (empty when reached)
+};
+
 struct RegistrationRecord {
   bool attempted = false;
   bool converged = false;
@@ -58,6 +66,7 @@ struct ScanRecord {
   double quality = 0.0;     // quality score after this scan
   RegistrationRecord registration;
   PlanRecord plan;          // plan made after this scan (path to the next view)
+  DriveRecord drive;        // the base on that path; a refused target is not chosen again
   StageTimes time;
 };
 

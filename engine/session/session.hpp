@@ -48,6 +48,9 @@ struct SessionParams {
   // The robot's ground for planning is the median h_min of the explored cells
   // within this distance of it, not the pose's height (see plan()).
   double ground_radius_m = 1.25;
+  // Candidates within this distance of a target the base refused (or stopped
+  // short of) are not chosen again; 0 switches the feedback off.
+  double refused_radius_m = 2.5;
 };
 
 class Session {
@@ -67,6 +70,12 @@ class Session {
   // ground around it. Throws std::logic_error before the first scan.
   Plan plan();
 
+  // The base could not follow the path to `target_xy` (world x, y): later
+  // plans choose no candidate within refused_radius_m of it (the next best of
+  // the plan's own ranking instead, with its own path).
+  void refuse_target(const Eigen::Vector2d& target_xy);
+  const std::vector<Eigen::Vector2d>& refused_targets() const { return refused_; }
+
   SessionState state() const;
   const Config& config() const { return config_; }
   const ExplorationArea& area() const { return area_; }
@@ -78,6 +87,8 @@ class Session {
  private:
   RegistrationRecord register_latest(IngestReport& report);
   void require_usable(const char* what) const;
+  bool refused(double x, double y) const;
+  void choose_unrefused(Plan& p, const Eigen::Isometry3d& T_world_sensor);
 
   Config config_;
   SessionParams params_;
@@ -89,6 +100,7 @@ class Session {
   InformationGrid grid_;
   ScanRegistrar registrar_;
   std::vector<Scan> scans_;
+  std::vector<Eigen::Vector2d> refused_;  // targets the base could not reach
   std::string failure_;  // set when an ingest failed half-way
   std::size_t plans_ = 0;
 };

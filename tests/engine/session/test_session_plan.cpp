@@ -5,6 +5,8 @@
 #include "drivers/sim/builtin_worlds.hpp"
 #include "drivers/sim/sim_base.hpp"
 #include "drivers/sim/sim_laser.hpp"
+#include "drivers/sim/sim_robot.hpp"
+#include "engine/explore/explore.hpp"
 #include "engine/session/session.hpp"
 
 namespace vantage {
@@ -66,6 +68,66 @@ TEST(SessionPlan, ARobotWhosePoseIsTooHighCanStillLeave) {
   EXPECT_GT(reachable(p), 50u);
   ASSERT_TRUE(p.found);
   EXPECT_GE(p.path.size(), 2u);
+}
+
+// The base refuses the first path it is given (the map says drivable, the
+// base says not, as in cluttered Exp. I), then drives as the simulator does.
+class RefusingBase final : public Base {
+ public:
+  explicit RefusingBase(sim::SimBase& base) : base_(base) {}
+  PosePrior pose_prior() const override { return base_.pose_prior(); }
+  FollowResult follow(std::span<const Eigen::Vector2d> waypoints) override {
+    if (refusals_++ == 0) return FollowResult{false, 0.0, "stopped: obstacle ahead"};
+    return base_.follow(waypoints);
+  }
+
+ private:
+  sim::SimBase& base_;
+  int refusals_ = 0;
+};
+
+// Three scans; the first drive is refused, so the robot scans again where it stood.
+RunRecord refused_once(double refused_radius_m) {
+  const sim::World world = sim::make_simple_world(1);
+  sim::SimBase sim_base(world, sim::BaseParams{}, 31);
+  RefusingBase base(sim_base);
+  sim::SimTurret turret;
+  sim::MountedLaser laser(world, sim::LaserParams{}, 32, sim_base);
+  Config c;
+  c.planner.candidates = 100;
+  c.stop.max_scans = 3;
+  SessionParams sp;
+  sp.refused_radius_m = refused_radius_m;
+  Session session(c, ExplorationArea{world.area().polygon}, {}, sp);
+  return explore(session, Robot{laser, turret, base});
+}
+
+double target_gap(const RunRecord& run) {
+  return std::hypot(run.scans[1].plan.target_x - run.scans[0].plan.target_x,
+                    run.scans[1].plan.target_y - run.scans[0].plan.target_y);
+}
+
+TEST(SessionPlan, ARefusedTargetIsNotChosenAgain) {
+  const RunRecord without = refused_once(0.0);  // no feedback: the same place wins again
+  ASSERT_EQ(without.scans.size(), 3u);
+  EXPECT_FALSE(without.scans[0].drive.reached);
+  EXPECT_LT(target_gap(without), 2.5) << "the constructed case needs the same winner twice without feedback";
+
+  const RunRecord with = refused_once(2.5);
+  ASSERT_EQ(with.scans.size(), 3u);
+  ASSERT_TRUE(with.scans[0].drive.attempted);
+  EXPECT_FALSE(with.scans[0].drive.reached);
+  EXPECT_EQ(with.scans[0].drive.distance_m, 0.0);
+  ASSERT_TRUE(with.scans[1].plan.found);
+  EXPECT_GE(target_gap(with), 2.5);
+  // The new winner comes with its own drivable path, from the robot to it.
+  const auto& path = with.scans[1].plan.path;
+  ASSERT_GE(path.size(), 2u);
+  EXPECT_DOUBLE_EQ(path.back()[0], with.scans[1].plan.target_x);
+  EXPECT_DOUBLE_EQ(path.back()[1], with.scans[1].plan.target_y);
+  EXPECT_LT(std::hypot(path.front()[0] - with.scans[1].T_world_scan.translation().x(),
+                       path.front()[1] - with.scans[1].T_world_scan.translation().y()), 1.0);
+  EXPECT_TRUE(with.scans[1].drive.reached) << with.scans[1].drive.stop_reason;
 }
 
 }  // namespace
