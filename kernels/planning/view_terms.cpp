@@ -19,6 +19,7 @@ struct RayJob {
   float tx, ty, tz;       // target point
   float start_m, end_m;   // the ray runs from start_m past the sensor to end_m short of the target (x/y)
   std::uint8_t occluded;
+  std::uint8_t lane = 0;  // 0: a cell's top or an unknown cell's ground, 1: its middle, 2: its top
   float dx = 0, dy = 0, dz = 0, t_lo = 0, t_hi = 0;  // the ray as cast (sensor + t * d)
 };
 
@@ -152,9 +153,9 @@ struct Item {
 // Marks the occluded jobs. With the column field, a job that certainly
 // crosses the columns' surface (one end inside a column, column_sight.hpp) is
 // occluded without a query; the others go to Embree in rtcOccluded16 packets,
-// in bearing order.
+// one lane (elevation class) at a time, in bearing order.
 void cast(RTCScene scene, const ColumnField* field, const SensorAt& s, std::vector<RayJob>& jobs,
-          std::vector<std::uint32_t>& pending, ViewTerms& v) {
+          std::vector<std::uint32_t>& pending, std::vector<std::uint32_t>& by_lane, ViewTerms& v) {
   pending.clear();
   if (scene == nullptr) return;  // nothing occludes
   // The ray exactly as Embree gets it, in float.
@@ -179,6 +180,13 @@ void cast(RTCScene scene, const ColumnField* field, const SensorAt& s, std::vect
     pending.push_back(static_cast<std::uint32_t>(k));
   }
   v.rays_embree += static_cast<std::uint32_t>(pending.size());
+  // Packets of one lane each, in bearing order: the rays of a packet leave at
+  // nearly the same elevation as well as the same bearing.
+  by_lane.clear();
+  for (std::uint8_t lane = 0; lane < 3; ++lane)
+    for (const std::uint32_t k : pending)
+      if (jobs[k].lane == lane) by_lane.push_back(k);
+  pending.swap(by_lane);
   for (std::size_t k0 = 0; k0 < pending.size(); k0 += 16) {
     alignas(64) RTCRay16 ray;
     alignas(64) int valid[16];
@@ -289,7 +297,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
   std::sort(order.begin(), order.end());
   par::for_blocks(sensors.size(), 4, [&](std::size_t begin, std::size_t end) {
     std::vector<RayJob> jobs;
-    std::vector<std::uint32_t> pending;
+    std::vector<std::uint32_t> pending, by_lane;
     std::vector<Item> items;
     for (std::size_t n = begin; n < end; ++n) {
       const std::size_t t = order[n].second;
@@ -324,13 +332,15 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
             continue;
           }
           Item it{cell, static_cast<std::uint32_t>(jobs.size()), 0, kind_unexplored, 0.0};
-          for (const double z : {z_lo, 0.5 * (z_lo + z_hi), z_hi}) {
+          const double zs[3] = {z_lo, 0.5 * (z_lo + z_hi), z_hi};
+          for (std::uint8_t lane = 0; lane < 3; ++lane) {
+            const double z = zs[lane];
             if (below_fan(d, z)) {
               ++v.occluded;  // outside the fan: never seen
               continue;
             }
             jobs.push_back({static_cast<float>(cx), static_cast<float>(cy), static_cast<float>(z), cell_start,
-                            cell_end, 0});
+                            cell_end, 0, lane});
             ++it.n;
           }
           if (it.n > 0) items.push_back(it);
@@ -347,7 +357,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
         }
       }
 
-      cast(occluders, field_used, s, jobs, pending, v);
+      cast(occluders, field_used, s, jobs, pending, by_lane, v);
 
       // Sums in the fixed bearing order.
       for (const Item& it : items) {
