@@ -64,8 +64,9 @@ void BM_Triangulate(benchmark::State& state) {
   auto& t = f.scan.triangles;
   TriangulateParams params = f.config.mesh;
   params.angular_step_rad = angular_step(f.scan, f.config);
+  params.full_turn = f.scan.full_turn;  // 720 profiles of 0.5 deg: the last joins the first
   two_threads(state, [&] {
-    count_triangles(f.scan.points.view(), f.ws.row_first);
+    count_triangles(f.scan.points.view(), f.ws.row_first, params.full_turn);
     triangulate(f.scan.points.view(), params, f.ws.row_first, TriangleSpans{t.a, t.b, t.c, t.kept, f.ws.face_x, f.ws.face_y, f.ws.face_z}, f.ws.slot_triangle);
     benchmark::ClobberMemory();
   });

@@ -75,6 +75,7 @@ RawScan simulate_sweep(const World& world, const Eigen::Isometry3d& T_world_sens
   scan.fan = fan_geometry(laser);
   scan.fan.rows = static_cast<std::uint32_t>(turret_rad.size());
   scan.turret_rad.assign(turret_rad.begin(), turret_rad.end());
+  scan.profile_step_rad = std::fabs(mean_turret_step(scan.turret_rad));  // the turret's step
   scan.sequence = sequence;
   scan.stamp_ns = (sequence + 1) * 30'000'000'000ull;  // simulated clock: one view per 30 s
   const std::uint32_t rows = scan.fan.rows, cols = scan.fan.cols;

@@ -37,7 +37,8 @@ void check_sizes(const Scan& scan) {
 double angular_step(const Scan& scan, const AnalysisConfig& config) {
   const double beam = std::fabs(scan.fan.beam_step_rad);
   if (!(beam > 0.0) || !std::isfinite(beam)) return config.mesh.angular_step_rad;
-  return std::fmax(beam, config.profile_step_rad);
+  const double profile = scan.profile_step_rad > 0.0 ? scan.profile_step_rad : config.profile_step_rad;
+  return std::fmax(beam, profile);
 }
 
 GroundFrame ground_frame(const Scan& scan, const AnalysisConfig& config) {
@@ -72,8 +73,9 @@ void analyse_scan(Scan& scan, const AnalysisConfig& config, AnalysisWorkspace& w
   // 1. Mesh (3.1.1).
   TriangulateParams mesh_params = config.mesh;
   mesh_params.angular_step_rad = angular_step(scan, config);
+  mesh_params.full_turn = scan.full_turn;
   ws.row_first.assign(p.rows, 0);
-  const std::size_t triangles = count_triangles(points, ws.row_first);
+  const std::size_t triangles = count_triangles(points, ws.row_first, scan.full_turn);
   TriangleBuffer& t = scan.triangles;
   t.a.resize(triangles);
   t.b.resize(triangles);

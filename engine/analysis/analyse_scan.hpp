@@ -30,8 +30,10 @@ struct AnalysisConfig {
   // the near field is not one plane); `vantage analyse --scan` turns it on.
   bool estimate_ground_plane = false;
   GroundPlaneParams ground_plane;
-  // dtheta of the shape test is max(|fan.beam_step_rad|, profile_step_rad); when
-  // the scan has no fan geometry (beam step 0) mesh.angular_step_rad is used.
+  // dtheta of the shape test is max(|fan.beam_step_rad|, the profile step), the
+  // profile step being the scan's own (Scan::profile_step_rad) and this value
+  // only when the scan has none (0). When the scan has no fan geometry (beam
+  // step 0) mesh.angular_step_rad is used.
   double profile_step_rad = 0.5 * 3.14159265358979323846 / 180.0;
 };
 

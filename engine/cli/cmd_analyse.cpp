@@ -141,7 +141,6 @@ static const RegisterCommand register_analyse{"analyse", [](CLI::App& app) {
         sim::TurretParams turret;
         laser.beam_step_deg = turret.step_deg = std::stod(o->step);
         turret.full_turn = o->full_turn;
-        cfg.profile_step_rad = turret.step_deg * 3.14159265358979323846 / 180.0;
         const sim::PlanarPose at = sim::parse_planar_pose(o->pose, "--pose", true);
         const sim::World w = sim::open_world(o->world, o->seed, "", "");
         sim::SimBase base(w, sim::BaseParams{}, o->seed);

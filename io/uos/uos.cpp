@@ -280,7 +280,7 @@ UosScan read_uos_scan(const std::filesystem::path& path, const UosOptions& optio
   scan.fan.beam_step_rad = options.beam_step_deg * kPi / 180.0;
   scan.fan.min_range_m = options.min_range_m;
   scan.fan.max_range_m = options.max_range_m;
-  out.profile_step_rad = measured_profile_step(scan.points);
+  scan.profile_step_rad = measured_profile_step(scan.points);  // a nodding unit: never a full turn
 
   const std::filesystem::path pose = sibling(path, ".pose");
   if (options.require_pose || std::filesystem::exists(pose)) out.T_world_scan_prior = read_uos_pose(pose);

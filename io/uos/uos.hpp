@@ -48,14 +48,14 @@ struct UosFrame {
 };
 
 struct UosScan {
-  Scan scan;  // points in the sensor frame; T_world_scan = final frame, else the prior
+  // Points in the sensor frame; T_world_scan = final frame, else the prior.
+  // scan.profile_step_rad is the angle between neighbouring profiles measured
+  // on the data (median over the middle beams; 0 when fewer than two valid
+  // neighbours), for the shape test alongside fan.beam_step_rad.
+  Scan scan;
   Eigen::Isometry3d T_world_scan_prior = Eigen::Isometry3d::Identity();   // from .pose
   std::optional<Eigen::Isometry3d> T_world_scan_registered;               // last .frames line
   std::vector<UosFrame> frames;                                           // whole .frames history
-  // Angle between neighbouring profiles, measured on the data (median over
-  // the middle beam; 0 when fewer than two valid neighbours), for the
-  // triangulation's angular step alongside Scan::fan.beam_step_rad.
-  double profile_step_rad = 0.0;
 };
 
 // Reads `path` (the .3d file) and the .pose / .frames beside it.

@@ -4,6 +4,11 @@
 // A slot stores the index of its triangle in the TrianglesView, or no_triangle
 // when a corner had no valid return. Every per-point kernel gathers from its
 // grid neighbourhood through this map, so none of them scatters or needs atomics.
+//
+// When the profiles close a full turn (and there are at least 3), quad row
+// rows-1 joins the last profile to the first. The map stores quad rows -1 ..
+// rows-1 (rows + 1 of them): row -1 is a copy of row rows-1 on a closed turn,
+// and both are empty on an open one, so a lookup needs no test of the row.
 #pragma once
 
 #include <cstddef>
@@ -17,8 +22,23 @@ namespace vantage {
 
 inline constexpr std::uint32_t no_triangle = std::numeric_limits<std::uint32_t>::max();
 
+// The last profile is joined to the first only for a full turn of 3 or more.
+inline bool closes_turn(std::uint32_t rows, bool full_turn) { return full_turn && rows >= 3; }
+
+// Quad rows that hold triangles: rows - 1, or rows when the turn is closed.
+inline std::uint32_t quad_rows(std::uint32_t rows, bool full_turn) {
+  if (rows < 2) return 0;
+  return closes_turn(rows, full_turn) ? rows : rows - 1;
+}
+
+// Entries of the slot map: 2 slots per quad, quad rows -1 .. rows-1.
 inline std::size_t quad_slot_count(std::uint32_t rows, std::uint32_t cols) {
-  return rows > 1 && cols > 1 ? 2 * static_cast<std::size_t>(rows - 1) * (cols - 1) : 0;
+  return rows > 0 && cols > 1 ? 2 * (static_cast<std::size_t>(rows) + 1) * (cols - 1) : 0;
+}
+
+// Index in the slot map of slot k of quad (r, c), r in -1 .. rows-1.
+inline std::size_t slot_index(std::int64_t r, std::int64_t c, std::uint32_t cols, int k) {
+  return 2 * (static_cast<std::size_t>(r + 1) * (cols - 1) + static_cast<std::size_t>(c)) + static_cast<std::size_t>(k);
 }
 
 struct GridMeshView {
@@ -26,11 +46,17 @@ struct GridMeshView {
   std::uint32_t cols = 0;
   std::span<const std::uint32_t> slot_triangle;  // quad_slot_count(rows, cols) entries
 
-  // Triangle index in slot k of quad (r, c); no_triangle outside the grid.
+  // Triangle index in slot k of quad (r, c), r in -1 .. rows-1 (the quads
+  // around a point); no_triangle outside the grid.
   std::uint32_t at(std::int64_t r, std::int64_t c, int k) const {
-    if (r < 0 || c < 0 || r + 1 >= rows || c + 1 >= cols) return no_triangle;
-    return slot_triangle[2 * (static_cast<std::size_t>(r) * (cols - 1) + static_cast<std::size_t>(c)) +
-                         static_cast<std::size_t>(k)];
+    if (c < 0 || c + 1 >= cols) return no_triangle;
+    return slot_triangle[slot_index(r, c, cols, k)];
+  }
+  // Profile r (-1 .. rows) of a neighbour reached through a kept triangle,
+  // wrapped into 0 .. rows-1 (only a closed turn has such triangles).
+  std::size_t row(std::int64_t r) const {
+    const auto w = static_cast<std::size_t>(r + rows);
+    return w >= rows ? w - rows : w;
   }
 };
 
@@ -65,7 +91,7 @@ void for_each_neighbour(const GridMeshView& mesh, const TrianglesView& tri, std:
   for (const Edge& e : edges) {
     if (is_kept(tri, mesh.at(r + e.qr0, c + e.qc0, e.k0)) ||
         is_kept(tri, mesh.at(r + e.qr1, c + e.qc1, e.k1))) {
-      f(static_cast<std::size_t>(r + e.dr) * mesh.cols + static_cast<std::size_t>(c + e.dc));
+      f(mesh.row(r + e.dr) * mesh.cols + static_cast<std::size_t>(c + e.dc));
     }
   }
 }

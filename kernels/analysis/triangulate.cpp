@@ -16,12 +16,13 @@ inline bool usable(const PointsView& p, std::size_t i) {
          std::isfinite(p.z[i]);
 }
 
-// Which of the two slots of quad (r, c) have all three corners usable.
-inline void quad_slots(const PointsView& p, std::uint32_t r, std::uint32_t c, bool slot[2]) {
+// Which of the two slots of quad (r, c) have all three corners usable; r1 is
+// the next profile (r + 1, or 0 where a full turn closes).
+inline void quad_slots(const PointsView& p, std::uint32_t r, std::uint32_t r1, std::uint32_t c, bool slot[2]) {
   const bool p00 = usable(p, p.index(r, c));
   const bool p01 = usable(p, p.index(r, c + 1));
-  const bool p10 = usable(p, p.index(r + 1, c));
-  const bool p11 = usable(p, p.index(r + 1, c + 1));
+  const bool p10 = usable(p, p.index(r1, c));
+  const bool p11 = usable(p, p.index(r1, c + 1));
   slot[0] = p00 && p01 && p10;
   slot[1] = p01 && p11 && p10;
 }
@@ -62,17 +63,19 @@ double shape_ratio(const float p0[3], const float p1[3], const float p2[3], doub
   return diameter / spacing;
 }
 
-std::size_t count_triangles(const PointsView& points, std::span<std::uint32_t> row_first) {
+std::size_t count_triangles(const PointsView& points, std::span<std::uint32_t> row_first, bool full_turn) {
   const std::uint32_t rows = points.rows, cols = points.cols;
   if (rows == 0) return 0;
+  const std::uint32_t quads = quad_rows(rows, full_turn);
   // Per-row counts in parallel (each row writes its own entry), then an
   // exclusive prefix sum in row order.
   par::for_each(rows, row_grain, [&](std::size_t r) {
     std::uint32_t n = 0;
-    if (r + 1 < rows) {
+    if (r < quads) {
+      const auto rr = static_cast<std::uint32_t>(r);
       for (std::uint32_t c = 0; c + 1 < cols; ++c) {
         bool slot[2];
-        quad_slots(points, static_cast<std::uint32_t>(r), c, slot);
+        quad_slots(points, rr, (rr + 1) % rows, c, slot);
         n += static_cast<std::uint32_t>(slot[0]) + static_cast<std::uint32_t>(slot[1]);
       }
     }
@@ -91,21 +94,29 @@ void triangulate(const PointsView& points, const TriangulateParams& params,
                  std::span<const std::uint32_t> row_first, const TriangleSpans& out,
                  std::span<std::uint32_t> slot_triangle) {
   const std::uint32_t rows = points.rows, cols = points.cols;
-  if (rows < 2 || cols < 2) return;
-  par::for_each(rows - 1, row_grain, [&](std::size_t r) {
+  if (rows == 0 || cols < 2) return;
+  const std::uint32_t quads = quad_rows(rows, params.full_turn);
+  for (std::uint32_t c = 0; c + 1 < cols; ++c) {
+    for (int k = 0; k < 2; ++k) {
+      slot_triangle[slot_index(-1, c, cols, k)] = no_triangle;
+      if (quads < rows) slot_triangle[slot_index(rows - 1, c, cols, k)] = no_triangle;  // open: no row rows-1
+    }
+  }
+  par::for_each(quads, row_grain, [&](std::size_t r) {
     std::uint32_t t = row_first[r];
+    const std::uint32_t rr = static_cast<std::uint32_t>(r);
+    const std::uint32_t r1 = (rr + 1) % rows;  // 0 for the quad row closing a full turn
     for (std::uint32_t c = 0; c + 1 < cols; ++c) {
       bool slot[2];
-      quad_slots(points, static_cast<std::uint32_t>(r), c, slot);
-      const std::uint32_t rr = static_cast<std::uint32_t>(r);
+      quad_slots(points, rr, r1, c, slot);
       const std::uint32_t corners[2][3] = {
           {static_cast<std::uint32_t>(points.index(rr, c)), static_cast<std::uint32_t>(points.index(rr, c + 1)),
-           static_cast<std::uint32_t>(points.index(rr + 1, c))},
+           static_cast<std::uint32_t>(points.index(r1, c))},
           {static_cast<std::uint32_t>(points.index(rr, c + 1)),
-           static_cast<std::uint32_t>(points.index(rr + 1, c + 1)),
-           static_cast<std::uint32_t>(points.index(rr + 1, c))}};
+           static_cast<std::uint32_t>(points.index(r1, c + 1)),
+           static_cast<std::uint32_t>(points.index(r1, c))}};
       for (int k = 0; k < 2; ++k) {
-        const std::size_t s = 2 * (r * (cols - 1) + c) + static_cast<std::size_t>(k);
+        const std::size_t s = slot_index(static_cast<std::int64_t>(r), c, cols, k);
         if (!slot[k]) {
           slot_triangle[s] = no_triangle;
           continue;
@@ -135,6 +146,11 @@ void triangulate(const PointsView& points, const TriangulateParams& params,
       }
     }
   });
+  // A closed turn: quad row -1 of the first profile is quad row rows-1.
+  if (quads == rows) {
+    for (std::uint32_t c = 0; c + 1 < cols; ++c)
+      for (int k = 0; k < 2; ++k) slot_triangle[slot_index(-1, c, cols, k)] = slot_triangle[slot_index(rows - 1, c, cols, k)];
+  }
 }
 
 }  // namespace vantage

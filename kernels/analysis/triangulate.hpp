@@ -27,6 +27,9 @@ struct TriangulateParams {
   double gamma_max = 30.0;
   // dtheta: the larger of the beam step and the profile step (0.5 deg, Table I).
   double angular_step_rad = 0.5 * 3.14159265358979323846 / 180.0;
+  // The profiles close a full turn: quad row rows-1 joins the last profile to
+  // the first (grid_mesh.hpp). A property of the scan, set per scan.
+  bool full_turn = false;
 };
 
 // Writable triangle arrays, sized by count_triangles(). face_* receive each
@@ -65,10 +68,12 @@ inline bool keep_triangle(const double u[3], const double v[3], const double w[3
 
 // Pass 1: row_first[r] = index of the first triangle of quad row r, for
 // r = 0 .. rows-1 (row_first.size() == rows, or 0 when rows == 0); returns the
-// total. Triangles are ordered by quad row, then quad column, then slot.
-std::size_t count_triangles(const PointsView& points, std::span<std::uint32_t> row_first);
+// total. Triangles are ordered by quad row, then quad column, then slot. With
+// full_turn, quad row rows-1 (last profile to first) is counted too.
+std::size_t count_triangles(const PointsView& points, std::span<std::uint32_t> row_first, bool full_turn = false);
 
-// Pass 2: fills the triangles and the grid's slot map (quad_slot_count entries).
+// Pass 2: fills the triangles and the grid's slot map (quad_slot_count entries;
+// params.full_turn as given to count_triangles).
 void triangulate(const PointsView& points, const TriangulateParams& params,
                  std::span<const std::uint32_t> row_first, const TriangleSpans& out,
                  std::span<std::uint32_t> slot_triangle);

@@ -117,6 +117,23 @@ TEST(SimLabels, ClutteredWorldSecondSeed) {
   EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall() + 0.15);
 }
 
+// The simulated laser reports its turret step, and a 360 degree sweep closes
+// the turn (the mesh joins its last profile to its first).
+TEST(SimLabels, SimulatedLaserReportsTheTurretStep) {
+  const sim::World world = sim::make_builtin_world("simple", 1);
+  for (const bool full : {false, true}) {
+    sim::TurretParams turret;
+    turret.step_deg = 1.0;
+    turret.full_turn = full;
+    const RawScan raw = sim::simulate_sweep(world, Eigen::Isometry3d::Identity(), sim::LaserParams{},
+                                            sim::sweep_angles(turret), 1, 0);
+    EXPECT_NEAR(raw.profile_step_rad, 3.14159265358979323846 / 180.0, 1e-12);
+    const Scan scan = scan_from_raw(raw, 0, PosePrior{});
+    EXPECT_EQ(scan.profile_step_rad, raw.profile_step_rad);
+    EXPECT_EQ(scan.full_turn, full);
+  }
+}
+
 template <class V>
 bool same_bits(const V& a, const V& b) {
   return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);

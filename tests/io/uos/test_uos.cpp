@@ -135,9 +135,9 @@ TEST(UosRead, RealScansAreOrganizedProfilesOfBeams) {
     EXPECT_NEAR(0.5, median(along_profiles) / kDeg, 0.1);
     // The nodding step itself, seen by the middle beam (perpendicular to the
     // nodding axis; beams nearer the axis sweep less, like our turret's poles).
-    EXPECT_NEAR(0.517, s.profile_step_rad / kDeg, 0.01);
+    EXPECT_NEAR(0.517, s.scan.profile_step_rad / kDeg, 0.01);
     std::printf("[ uos ] scan%03u: %zu valid, %zu too close, %zu no echo; profile step %.3f deg\n", index, valid,
-                close, none, s.profile_step_rad / kDeg);
+                close, none, s.scan.profile_step_rad / kDeg);
   }
 }
 

@@ -182,5 +182,103 @@ TEST(ShapeRatio, KernelTestAgreesWithLawOfSines) {
   EXPECT_LT(kept, 19000);
 }
 
+// A box of walls around the sensor on flat ground, seen over `rows` profiles
+// of 0.5 deg from psi0 (a full turn is 720) by beams from 30 deg above to 60
+// deg below the horizon: every beam returns.
+Scan box_scan(std::uint32_t rows, double psi0 = 0.0, double dpsi = step) {
+  using test::Plane;
+  return test::cast_scan({test::ground_plane(), Plane{{1, 0, 0}, 6.0}, Plane{{-1, 0, 0}, 5.0},
+                          Plane{{0, 1, 0}, 7.0}, Plane{{0, -1, 0}, 4.0}},
+                         rows, 181, psi0, dpsi, test::deg(60.0));
+}
+
+// Number of triangles with corners in both profile ra and profile rb.
+int triangles_joining(const Scan& scan, std::uint32_t ra, std::uint32_t rb) {
+  const auto& t = scan.triangles;
+  const std::uint32_t cols = scan.points.cols;
+  int n = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    bool a = false, b = false;
+    for (const std::uint32_t i : {t.a[k], t.b[k], t.c[k]}) {
+      a = a || i / cols == ra;
+      b = b || i / cols == rb;
+    }
+    n += a && b ? 1 : 0;
+  }
+  return n;
+}
+
+// A full turn is joined at the turret seam: the first and the last profile
+// share a quad row, and the points on them have their 6 triangles like any
+// other profile's (no seam of missing triangles).
+TEST(Triangulate, FullTurnHasNoSeam) {
+  Scan scan = box_scan(720);
+  ASSERT_TRUE(scan.full_turn);
+  EXPECT_NEAR(scan.profile_step_rad, step, 1e-12);
+  analyse_scan(scan);
+  const std::uint32_t cols = scan.points.cols;
+  EXPECT_EQ(triangles_joining(scan, 719, 0), 2 * static_cast<int>(cols - 1));  // every beam returns
+  EXPECT_EQ(triangles_joining(scan, 359, 360), 2 * static_cast<int>(cols - 1));
+  EXPECT_EQ(scan.triangles.size(), 2u * 720 * (cols - 1));
+  // Profiles 0 and 719 look the way profiles 1 and 718 do: same kept triangles.
+  const auto kept = test::kept_triangle_counts(scan);
+  int whole = 0;
+  for (std::uint32_t c = 1; c + 1 < cols; ++c) {
+    EXPECT_EQ(kept[test::at(scan, 0, c)], kept[test::at(scan, 1, c)]) << "beam " << c;
+    EXPECT_EQ(kept[test::at(scan, 719, c)], kept[test::at(scan, 718, c)]) << "beam " << c;
+    whole += kept[test::at(scan, 0, c)] == 6 ? 1 : 0;
+  }
+  EXPECT_GT(whole, 150);
+  // The normals across the seam are as good as elsewhere: flat ground faces up.
+  int ground = 0;
+  for (const std::uint32_t r : {0u, 719u}) {
+    for (std::uint32_t c = 1; c + 1 < cols; ++c) {
+      const std::size_t i = test::at(scan, r, c);
+      // Flat ground short of the wall ahead (x = 6 m), whose foot shares faces with it.
+      if (kept[i] != 6 || std::fabs(scan.points.z[i] + 1.0f) > 1e-3f || scan.points.x[i] > 5.5f) continue;
+      ++ground;
+      EXPECT_NEAR(scan.points.nz[i], 1.0f, 1e-4) << "profile " << r << " beam " << c;
+    }
+  }
+  EXPECT_GT(ground, 50);
+}
+
+// A partial turn is not wrapped: no triangle joins its last profile to its first.
+TEST(Triangulate, PartialTurnHasNoWrap) {
+  Scan half = box_scan(360);
+  EXPECT_FALSE(half.full_turn);
+  analyse_scan(half);
+  EXPECT_EQ(triangles_joining(half, 359, 0), 0);
+  EXPECT_EQ(half.triangles.size(), 2u * 359 * 180);
+  // One profile short of a full turn, and one profile past it, do not close either.
+  EXPECT_FALSE(box_scan(719).full_turn);
+  EXPECT_FALSE(box_scan(721).full_turn);
+  // A full turn from any start, turning either way, does.
+  EXPECT_TRUE(box_scan(720, test::deg(-180.0)).full_turn);
+  EXPECT_TRUE(box_scan(720, test::deg(90.0), -step).full_turn);
+  Scan reversed = box_scan(720, test::deg(90.0), -step);
+  analyse_scan(reversed);
+  EXPECT_EQ(triangles_joining(reversed, 719, 0), 2 * 180);
+}
+
+// The shape test's profile step is the scan's own; the configured one only
+// stands in when the scan has none.
+TEST(Triangulate, ProfileStepComesFromTheScan) {
+  Scan scan = box_scan(40, 0.0, test::deg(1.0));
+  EXPECT_NEAR(scan.profile_step_rad, test::deg(1.0), 1e-12);
+  AnalysisConfig cfg;
+  cfg.profile_step_rad = test::deg(0.1);
+  EXPECT_NEAR(angular_step(scan, cfg), test::deg(1.0), 1e-12);  // max(beam 0.5, profile 1.0)
+  scan.profile_step_rad = 0.0;
+  cfg.profile_step_rad = test::deg(0.7);
+  EXPECT_NEAR(angular_step(scan, cfg), test::deg(0.7), 1e-12);
+  RawScan raw;
+  raw.fan = scan.fan;
+  raw.turret_rad.assign(scan.points.rows, 0.0);
+  raw.range_m.assign(scan.points.size(), 0.0f);
+  raw.profile_step_rad = test::deg(0.25);  // the driver's word wins over the angles' spacing
+  EXPECT_NEAR(scan_from_raw(raw, 0, PosePrior{}).profile_step_rad, test::deg(0.25), 1e-12);
+}
+
 }  // namespace
 }  // namespace vantage
