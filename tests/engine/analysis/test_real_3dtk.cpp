@@ -64,6 +64,7 @@ enum class Mount {
   level,      // sensor z = the base's up, sensor height from the test's plane (former setting)
   from_test,  // robot_up and sensor height from the test's own plane
   estimated,  // AnalysisConfig::estimate_ground_plane: the engine's own plane, no input from the test
+  registered,  // robot_up = world up seen through the registered pose (.frames), sensor height as level
 };
 
 void check_scan(unsigned index, double min_agreement, Mount mount) {
@@ -79,6 +80,12 @@ void check_scan(unsigned index, double min_agreement, Mount mount) {
     cfg.sensor_height_m = plane.offset;  // the plane passes this far below the sensor
     if (mount == Mount::from_test)
       for (int k = 0; k < 3; ++k) cfg.robot_up[k] = plane.normal[k];
+  }
+  if (mount == Mount::registered) {
+    ASSERT_TRUE(uos.T_world_scan_registered.has_value());
+    ASSERT_TRUE(scan.T_world_scan.isApprox(*uos.T_world_scan_registered));  // the engine's flow: register, then analyse
+    const Eigen::Vector3d up = scan.T_world_scan.linear().transpose() * Eigen::Vector3d::UnitZ();
+    for (int k = 0; k < 3; ++k) cfg.robot_up[k] = up[k];
   }
   analyse_scan(scan, cfg);
   const GroundFrame frame = ground_frame(scan, cfg);
@@ -111,7 +118,7 @@ void check_scan(unsigned index, double min_agreement, Mount mount) {
   const double found = double(plane_found) / double(std::max<std::size_t>(plane_points, 1));
   std::printf("scan%03u%s: %zu triangles (%zu kept), %zu zones; plane n=(%.3f %.3f %.3f), sensor %.3f m above it;"
               " F>=eps_f within 6 m: %zu, on the plane %.4f (%.4f within 0.1 m); plane points found by F %.4f\n",
-              index, mount == Mount::level ? "" : mount == Mount::from_test ? " (robot up from the test's plane)" : " (plane estimated)", scan.triangles.size(), kept, scan.interest_zones.size(), plane.normal.x(), plane.normal.y(),
+              index, mount == Mount::level ? "" : mount == Mount::from_test ? " (robot up from the test's plane)" : mount == Mount::registered ? " (robot up from the registered pose)" : " (plane estimated)", scan.triangles.size(), kept, scan.interest_zones.size(), plane.normal.x(), plane.normal.y(),
               plane.normal.z(), plane.offset, extracted, agreement,
               double(on_tight) / double(std::max<std::size_t>(extracted, 1)), found);
   EXPECT_GT(kept, 50000u);                     // a real mesh, not a few scraps
@@ -119,7 +126,7 @@ void check_scan(unsigned index, double min_agreement, Mount mount) {
   EXPECT_GT(plane.normal.z(), 0.95);            // the robot stands on near-level ground
   std::printf("  robot up %.3f %.3f %.3f, %.2f deg from the test's plane; sensor %.3f m above the ground\n",
               frame.robot_up[0], frame.robot_up[1], frame.robot_up[2], angle * 180.0 / 3.14159265358979, frame.sensor_height_m);
-  EXPECT_GT(extracted, 1000u);
+  EXPECT_GT(extracted, mount == Mount::registered ? 500u : 1000u);  // registered scan 2: 907
   EXPECT_GE(agreement, min_agreement);
   for (std::size_t i = 0; i < p.size(); ++i) {
     ASSERT_TRUE(p.ground[i] >= 0.0f && p.ground[i] <= 1.0f);
@@ -147,6 +154,14 @@ TEST(Real3dtk, Scan001WithEstimatedPlane) { check_scan(1, 0.90, Mount::estimated
 // and the two planes differ by 4 deg and 0.11 m. Measured 0.855, with 10x the
 // ground of the level mount (docs/analysis.md).
 TEST(Real3dtk, Scan002WithEstimatedPlane) { check_scan(2, 0.84, Mount::estimated); }
+// The registered pose does not level scan 2: 3DTK's world frame is scan 0's
+// sensor frame (its .frames line is the identity), whose own ground is 3.8 deg
+// off its z axis, and scan 2's registered z is 0.45 deg from it, so world up
+// through the registration is 7.2 deg from scan 2's plane (level: 6.7).
+// Measured 0.991 / 0.982 / 0.792 (docs/analysis.md).
+TEST(Real3dtk, Scan000WithRegisteredPose) { check_scan(0, 0.90, Mount::registered); }
+TEST(Real3dtk, Scan001WithRegisteredPose) { check_scan(1, 0.90, Mount::registered); }
+TEST(Real3dtk, Scan002WithRegisteredPose) { check_scan(2, 0.75, Mount::registered); }
 
 }  // namespace
 }  // namespace vantage
