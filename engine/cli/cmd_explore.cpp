@@ -153,53 +153,138 @@ std::string progress_line(const ScanRecord& r) {
 
 }  // namespace
 
-// One simulated exploration with outputs in `out` (created if missing).
-// Throws ConfigError / std::invalid_argument for bad input before anything is written.
-RunRecord run_simulated(const Config& config, const ExploreOptions& o) {
+namespace {
+
+// The stops of a crashed run, read back from its session log, with the
+// configuration it ran with.
+struct ResumeLog {
+  Config config;
+  std::vector<LoggedStop> stops;
+};
+
+ResumeLog read_resume_log(const fs::path& log_path) {
+  if (!fs::exists(log_path)) throw std::invalid_argument("--resume: " + log_path.string() + ": no such file");
+  ResumeLog r;
+  io::replay_session_log(
+      log_path, [&](const std::string& toml) { r.config = parse_config(toml, log_path.string()); },
+      [&](const RawScan& raw, const PosePrior& prior) { r.stops.push_back(LoggedStop{raw, prior, false, {}, {}}); },
+      [&](const io::LoggedDrive& d) {
+        LoggedStop& s = r.stops.back();
+        s.driven = true;
+        s.waypoints = d.waypoints;
+        s.drive = FollowResult{d.reached, d.distance_m, d.stop_reason};
+      });
+  return r;
+}
+
+// The simulated robot of `config` in `world`.
+struct SimRig {
+  SimRig(const sim::World& world, const Config& config)
+      : base(world, base_params(config), rng::key(config.seed, 0xBA5E, 0)),
+        turret(turret_params(config)),
+        laser(world, laser_params(config), rng::key(config.seed, 0x1A5E, 0), base) {}
+  static sim::BaseParams base_params(const Config& config) {
+    sim::BaseParams bp;
+    bp.sensor_height_m = config.sensor.height_m;
+    bp.max_slope_deg = config.robot.max_slope_deg;
+    bp.dgps_sigma_xy_m = config.robot.dgps_sigma_xy_m;
+    bp.heading_sigma_deg = config.robot.heading_sigma_deg;
+    bp.drift_xy_per_sqrt_m = config.robot.drift_xy_per_sqrt_m;
+    bp.drift_yaw_deg_per_sqrt_m = config.robot.drift_yaw_deg_per_sqrt_m;
+    return bp;
+  }
+  static sim::LaserParams laser_params(const Config& config) {
+    sim::LaserParams lp;
+    lp.fan_deg = config.sensor.fan_deg;
+    lp.beam_step_deg = config.sensor.res_t_deg;
+    lp.min_range_m = config.sensor.min_range_m;
+    lp.max_range_m = config.sensor.max_range_m;
+    lp.range_sigma_m = config.sensor.range_sigma_m;
+    return lp;
+  }
+  static sim::TurretParams turret_params(const Config& config) {
+    sim::TurretParams tp;
+    tp.step_deg = config.sensor.res_p_deg;
+    tp.full_turn = config.sensor.turret_sweep_deg >= 360.0;
+    return tp;
+  }
+  sim::SimBase base;
+  sim::SimTurret turret;
+  sim::MountedLaser laser;
+};
+
+// A crashed run's robot lost its state with the process; the simulator is
+// deterministic, so it is brought back by driving the logged paths again.
+// Its first scan from the start must be the logged one: otherwise the log
+// was made in another world (the log does not name it).
+void catch_up(SimRig& rig, const std::vector<LoggedStop>& stops, const std::string& world, std::uint64_t seed,
+              const fs::path& log) {
+  sim::SimTurret turret = rig.turret;
+  if (!stops.empty() && rig.laser.acquire_sweep(turret, 0).range_m != stops.front().raw.range_m)
+    throw std::invalid_argument("--resume: " + log.string() + " was not recorded in world " + world + " with seed " +
+                                std::to_string(seed) + " (its first scan differs; give the run's --world)");
+  for (std::size_t k = 0; k < stops.size(); ++k) {
+    if (!stops[k].driven) continue;
+    const FollowResult again = rig.base.follow(stops[k].waypoints);
+    if (again.distance_m != stops[k].drive.distance_m || again.reached != stops[k].drive.reached)
+      throw std::invalid_argument("--resume: " + log.string() + ": the simulator does not repeat the drive after scan " +
+                                  std::to_string(k));
+  }
+}
+
+// One simulated run into o.out; `replay` holds the stops of a crashed run
+// whose log in o.out is continued.
+RunRecord run_in_sim(const Config& config, const ExploreOptions& o, const std::vector<LoggedStop>& replay) {
   const sim::World world = sim::make_world(o.world, config.seed);
-  sim::BaseParams bp;
-  bp.sensor_height_m = config.sensor.height_m;
-  bp.max_slope_deg = config.robot.max_slope_deg;
-  bp.dgps_sigma_xy_m = config.robot.dgps_sigma_xy_m;
-  bp.heading_sigma_deg = config.robot.heading_sigma_deg;
-  bp.drift_xy_per_sqrt_m = config.robot.drift_xy_per_sqrt_m;
-  bp.drift_yaw_deg_per_sqrt_m = config.robot.drift_yaw_deg_per_sqrt_m;
-  sim::LaserParams lp;
-  lp.fan_deg = config.sensor.fan_deg;
-  lp.beam_step_deg = config.sensor.res_t_deg;
-  lp.min_range_m = config.sensor.min_range_m;
-  lp.max_range_m = config.sensor.max_range_m;
-  lp.range_sigma_m = config.sensor.range_sigma_m;
-  sim::TurretParams tp;
-  tp.step_deg = config.sensor.res_p_deg;
-  tp.full_turn = config.sensor.turret_sweep_deg >= 360.0;
-
-  sim::SimBase base(world, bp, rng::key(config.seed, 0xBA5E, 0));
-  sim::MountedLaser laser(world, lp, rng::key(config.seed, 0x1A5E, 0), base);
-  sim::SimTurret turret(tp);
-
+  SimRig rig(world, config);
   ExplorationArea area;
   area.polygon = world.area().polygon;
   Session session(config, area, now_s);
 
-  fs::create_directories(o.out);
   const fs::path log_path = o.out / "session.vlog";
-  if (fs::exists(log_path)) fs::remove(log_path);  // a new run replaces the old one's log
-  io::SessionLogWriter log = io::SessionLogWriter::create(log_path, to_toml(config));
+  std::optional<io::SessionLogWriter> log;
+  if (o.resume.empty()) {
+    fs::create_directories(o.out);
+    if (fs::exists(log_path)) fs::remove(log_path);  // a new run replaces the old one's log
+    log.emplace(io::SessionLogWriter::create(log_path, to_toml(config)));
+  } else {
+    catch_up(rig, replay, o.world, config.seed, log_path);
+    log.emplace(io::SessionLogWriter::resume(log_path));  // cuts a torn last record off
+  }
 
   ExploreHooks hooks;
   hooks.clock = now_s;
-  hooks.before_ingest = [&](const RawScan& raw, const PosePrior& prior) { log.append_scan(raw, prior); };
+  hooks.before_ingest = [&](const RawScan& raw, const PosePrior& prior) { log->append_scan(raw, prior); };
+  hooks.after_drive = [&](std::uint32_t scan, std::span<const Eigen::Vector2d> waypoints, const FollowResult& f) {
+    log->append_drive(io::LoggedDrive{scan, {waypoints.begin(), waypoints.end()}, f.reached, f.distance_m, f.stop_reason});
+  };
   hooks.after_scan = [&](const ScanRecord& r, const SessionState&) {
     if (o.progress) std::cout << progress_line(r) << std::endl;
   };
-  RunRecord run = explore(session, Robot{laser, turret, base}, hooks);
+  RunRecord run = explore(session, Robot{rig.laser, rig.turret, rig.base}, hooks, replay);
   run.world = o.world;
 
   if (o.write_model) io::write_ply(o.out / "model.ply", merged_model(session));
   write_maps(o.out, session, run);
   io::write_reports(o.out, run);
   return run;
+}
+
+}  // namespace
+
+// One simulated exploration with outputs in `out` (created if missing).
+// Throws ConfigError / std::invalid_argument for bad input before anything is written.
+RunRecord run_simulated(const Config& config, const ExploreOptions& o) {
+  ExploreOptions fresh = o;
+  fresh.resume.clear();
+  return run_in_sim(config, fresh, {});
+}
+
+RunRecord resume_simulated(const ExploreOptions& o) {
+  const ResumeLog r = read_resume_log(o.resume / "session.vlog");
+  ExploreOptions here = o;
+  here.out = o.resume;
+  return run_in_sim(r.config, here, r.stops);
 }
 
 namespace {
@@ -216,10 +301,18 @@ const RegisterCommand explore_command{"explore", [](CLI::App& app) {
   cmd->add_option("--max-scans", o->max_scans, "scan budget (stop.max_scans)");
   cmd->add_option("--out", o->out, "output folder");
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)");
+  cmd->add_option("--resume", o->resume,
+                  "continue the crashed run in DIR from its session log (configuration from the log; give its --world)");
   cmd->add_flag("--no-model", [o](std::int64_t) { o->write_model = false; }, "skip model.ply");
   cmd->add_flag("--quiet", [o](std::int64_t) { o->progress = false; }, "no progress lines");
   cmd->add_flag("--print-config", *print_config, "print the effective configuration as TOML and exit");
   return [o, print_config]() -> int {
+    if (!o->resume.empty() && (!o->out.empty() || !o->planner.empty() || !o->weights.empty() ||
+                               !o->config_file.empty() || o->seed || o->max_scans || *print_config)) {
+      std::cerr << "vantage explore: --resume DIR takes the configuration from DIR's session log and writes into DIR; "
+                   "give only --world, --threads, --quiet, --no-model with it\n";
+      return exit_bad_input;
+    }
     Config config;
     try {
       config = build_config(*o);
@@ -231,21 +324,25 @@ const RegisterCommand explore_command{"explore", [](CLI::App& app) {
       std::cout << to_toml(config);
       return exit_ok;
     }
-    if (o->out.empty()) {
+    if (o->out.empty() && o->resume.empty()) {
       std::cerr << "vantage explore: --out DIR is required\n";
       return exit_bad_input;
     }
     std::optional<tbb::global_control> threads;
     if (o->threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, o->threads);
     try {
-      const RunRecord run = run_simulated(config, *o);
+      const RunRecord run = o->resume.empty() ? run_simulated(config, *o) : resume_simulated(*o);
       std::cout << "explore: " << run.scans.size() << " scans, coverage " << fixed(100.0 * run.coverage, 1)
                 << " %, quality " << fixed(run.quality, 4) << ", distance " << fixed(run.distance_m, 1)
-                << " m, stopped by " << run.stop_reason << "; outputs in " << o->out.string() << "\n";
+                << " m, stopped by " << run.stop_reason << "; outputs in "
+                << (o->resume.empty() ? o->out : o->resume).string() << "\n";
     } catch (const ConfigError& e) {
       std::cerr << "vantage explore: " << e.what() << "\n";
       return exit_bad_input;
     } catch (const std::invalid_argument& e) {
+      std::cerr << "vantage explore: " << e.what() << "\n";
+      return exit_bad_input;
+    } catch (const io::SessionLogError& e) {
       std::cerr << "vantage explore: " << e.what() << "\n";
       return exit_bad_input;
     }

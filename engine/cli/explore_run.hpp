@@ -20,6 +20,7 @@ struct ExploreOptions {
   std::optional<std::uint64_t> seed;
   std::optional<std::int64_t> max_scans;
   std::filesystem::path out;
+  std::filesystem::path resume;  // continue the crashed run in this folder
   int threads = 0;       // 0: all cores
   bool progress = true;
   bool write_model = true;
@@ -30,5 +31,9 @@ Config build_config(const ExploreOptions& o);
 
 // One simulated exploration with its outputs in o.out.
 RunRecord run_simulated(const Config& config, const ExploreOptions& o);
+
+// Continues the crashed run in o.resume (its session log: replay, then the
+// simulated robot carries on) and writes the outputs there.
+RunRecord resume_simulated(const ExploreOptions& o);
 
 }  // namespace vantage::cli

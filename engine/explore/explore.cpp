@@ -1,6 +1,8 @@
 #include "engine/explore/explore.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace vantage {
 namespace {
@@ -32,7 +34,10 @@ PlanRecord plan_record(const Plan& p) {
 
 }  // namespace
 
-RunRecord explore(Session& session, Robot robot, const ExploreHooks& hooks) {
+RunRecord explore(Session& session, Robot robot, const ExploreHooks& hooks, std::span<const LoggedStop> replay) {
+  if (!replay.empty() && !session.scans().empty())
+    throw std::logic_error("explore: a replay needs a fresh session, this one holds " +
+                           std::to_string(session.scans().size()) + " scans");
   const Config& config = session.config();
   RunRecord run;
   run.planner = config.planner.kind;
@@ -48,12 +53,19 @@ RunRecord explore(Session& session, Robot robot, const ExploreHooks& hooks) {
   for (std::uint64_t k = session.scans().size();; ++k) {
     ScanRecord rec;
     timer.stop();
-    const PosePrior prior = robot.base.pose_prior();
-    const RawScan raw = robot.laser.acquire_sweep(robot.turret, k);
+    const LoggedStop* logged = k < replay.size() ? &replay[k] : nullptr;
+    PosePrior prior;
+    RawScan raw;
+    if (logged == nullptr) {
+      prior = robot.base.pose_prior();
+      raw = robot.laser.acquire_sweep(robot.turret, k);
+    }
+    const PosePrior& prior_used = logged ? logged->prior : prior;
+    const RawScan& raw_used = logged ? logged->raw : raw;
     rec.time.scan_s = timer.stop();
     rec.time.drive_s = drive_s;
-    if (hooks.before_ingest) hooks.before_ingest(raw, prior);
-    const IngestReport ingest = session.ingest(raw, prior);
+    if (!logged && hooks.before_ingest) hooks.before_ingest(raw_used, prior_used);
+    const IngestReport ingest = session.ingest(raw_used, prior_used);
     timer.stop();
     rec.index = ingest.scan_id;
     rec.valid_points = ingest.valid_points;
@@ -63,7 +75,7 @@ RunRecord explore(Session& session, Robot robot, const ExploreHooks& hooks) {
     rec.time.analyse_s = ingest.time.analyse_s;
     rec.time.project_s = ingest.time.project_s;
     rec.time.navmap_s = ingest.time.navmap_s;
-    rec.T_world_prior = prior.T_world_sensor;
+    rec.T_world_prior = prior_used.T_world_sensor;
     rec.T_world_scan = session.scans().back().T_world_scan;
     rec.distance_m = distance;
     SessionState state = session.state();
@@ -87,7 +99,16 @@ RunRecord explore(Session& session, Robot robot, const ExploreHooks& hooks) {
       if (stop.empty()) {
         std::vector<Eigen::Vector2d> waypoints;
         for (const auto& p : plan.path) waypoints.emplace_back(p.x(), p.y());
-        const FollowResult moved = robot.base.follow(waypoints);
+        FollowResult moved;
+        if (logged && logged->driven) {
+          if (logged->waypoints != waypoints)
+            throw std::runtime_error("replay: the path planned after scan " + std::to_string(k) +
+                                     " differs from the logged one (another build or configuration?)");
+          moved = logged->drive;
+        } else {
+          moved = robot.base.follow(waypoints);
+          if (hooks.after_drive) hooks.after_drive(rec.index, waypoints, moved);
+        }
         distance += moved.distance_m;
         drive_s = timer.stop();
         rec.drive = {true, moved.reached, moved.distance_m, moved.stop_reason};

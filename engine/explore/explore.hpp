@@ -6,6 +6,8 @@
 #pragma once
 
 #include <functional>
+#include <span>
+#include <vector>
 
 #include "drivers/base.hpp"
 #include "drivers/laser.hpp"
@@ -26,13 +28,29 @@ struct ExploreHooks {
   // Called with every raw scan and prior before the session sees it: the
   // place to write the crash-safe session log.
   std::function<void(const RawScan&, const PosePrior&)> before_ingest;
+  // Called after the base followed a path (the place to log the drive).
+  std::function<void(std::uint32_t scan, std::span<const Eigen::Vector2d> waypoints, const FollowResult&)> after_drive;
   // Called once per scan when its record is complete (progress lines).
   std::function<void(const ScanRecord&, const SessionState&)> after_scan;
 };
 
-// Runs the loop on `session` (which may already hold scans, e.g. after a
-// resume: the loop then continues from the robot's current stop) and returns
-// the run's record. `first_sequence` numbers the driver scans.
-RunRecord explore(Session& session, Robot robot, const ExploreHooks& hooks = {});
+// One stop of an earlier run as its session log holds it: the scan and its
+// prior and, if the base was sent on, the path and what the base did.
+struct LoggedStop {
+  RawScan raw;
+  PosePrior prior;
+  bool driven = false;
+  std::vector<Eigen::Vector2d> waypoints;
+  FollowResult drive;
+};
+
+// Runs the loop on `session` and returns the run's record. The first stops
+// come from `replay` (a crashed run's log; the session must then be fresh):
+// their scans, priors and drive outcomes stand in for the robot's, the
+// session re-plans (same seed, same plans) and the path must be the logged
+// one, else std::runtime_error. The robot takes over where the log ends;
+// hooks.before_ingest and hooks.after_drive see only what the robot does.
+RunRecord explore(Session& session, Robot robot, const ExploreHooks& hooks = {},
+                  std::span<const LoggedStop> replay = {});
 
 }  // namespace vantage

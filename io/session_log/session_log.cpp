@@ -25,6 +25,7 @@ constexpr std::size_t kRecordHeader = 12;  // u32 type + u64 length
 constexpr std::size_t kRecordTrailer = 4;  // u32 crc
 constexpr std::uint32_t kTypeConfig = 1;
 constexpr std::uint32_t kTypeScan = 2;
+constexpr std::uint32_t kTypeDrive = 3;
 constexpr std::uint64_t kMaxPayload = 1ull << 32;  // 4 GiB: far above any scan
 
 std::array<std::uint32_t, 256> make_crc_table() {
@@ -131,6 +132,41 @@ void decode_scan(Decoder& d, RawScan& raw, PosePrior& prior) {
   if (d.pos != d.bytes.size()) d.fail("end", std::to_string(d.bytes.size() - d.pos) + " unexpected trailing bytes");
 }
 
+std::string encode_drive(const LoggedDrive& drive) {
+  Encoder e;
+  e.put(drive.after_scan);
+  e.put(static_cast<std::uint8_t>(drive.reached ? 1 : 0));
+  e.put(drive.distance_m);
+  e.put_array(drive.stop_reason.data(), drive.stop_reason.size());
+  std::vector<double> xy;
+  for (const auto& w : drive.waypoints) xy.push_back(w.x()), xy.push_back(w.y());
+  e.put_array(xy.data(), xy.size());
+  return std::move(e.bytes);
+}
+
+void decode_drive(Decoder& d, LoggedDrive& drive) {
+  drive.after_scan = d.get<std::uint64_t>("scan");
+  const auto reached = d.get<std::uint8_t>("reached");
+  if (reached > 1) d.fail("reached", "value " + std::to_string(reached) + " is not 0 or 1");
+  drive.reached = reached == 1;
+  drive.distance_m = d.get<double>("distance_m");
+  const std::uint64_t n = d.get<std::uint64_t>("stop_reason");
+  if (d.bytes.size() - d.pos < n) d.fail("stop_reason", "payload ends early");
+  drive.stop_reason.assign(d.bytes.data() + d.pos, n);
+  d.pos += n;
+  const std::uint64_t m = d.get<std::uint64_t>("waypoints");
+  if (m % 2 != 0) d.fail("waypoints", "odd count " + std::to_string(m));
+  if ((d.bytes.size() - d.pos) / sizeof(double) < m) d.fail("waypoints", "payload ends early");
+  drive.waypoints.resize(m / 2);
+  for (std::size_t i = 0; i < m / 2; ++i) {
+    double xy[2];
+    std::memcpy(xy, d.bytes.data() + d.pos, sizeof(xy));
+    d.pos += sizeof(xy);
+    drive.waypoints[i] = Eigen::Vector2d(xy[0], xy[1]);
+  }
+  if (d.pos != d.bytes.size()) d.fail("end", std::to_string(d.bytes.size() - d.pos) + " unexpected trailing bytes");
+}
+
 void write_all(int fd, const std::string& bytes, const std::filesystem::path& path) {
   std::size_t done = 0;
   while (done < bytes.size()) {
@@ -160,6 +196,11 @@ SessionLogSummary replay_session_log(const std::filesystem::path& path, const Sc
 
 SessionLogSummary replay_session_log(const std::filesystem::path& path, const ConfigVisitor& on_config,
                                      const ScanVisitor& on_scan) {
+  return replay_session_log(path, on_config, on_scan, [](const LoggedDrive&) {});
+}
+
+SessionLogSummary replay_session_log(const std::filesystem::path& path, const ConfigVisitor& on_config,
+                                     const ScanVisitor& on_scan, const DriveVisitor& on_drive) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SessionLogError(path.string() + ": cannot open the session log");
   in.seekg(0, std::ios::end);
@@ -182,6 +223,8 @@ SessionLogSummary replay_session_log(const std::filesystem::path& path, const Co
   std::string payload;
   RawScan raw;
   PosePrior prior;
+  LoggedDrive drive;
+  bool driven = false;  // the latest scan already has its drive record
   while (offset < size) {
     const std::uint64_t left = size - offset;
     char head[kRecordHeader];
@@ -225,6 +268,17 @@ SessionLogSummary replay_session_log(const std::filesystem::path& path, const Co
       decode_scan(d, raw, prior);
       on_scan(raw, prior);
       ++summary.scans;
+      driven = false;
+    } else if (type == kTypeDrive) {
+      Decoder d{payload, 0, offset + kRecordHeader, where + " (drive)"};
+      decode_drive(d, drive);
+      if (summary.scans == 0 || driven || drive.after_scan != summary.scans - 1)
+        throw SessionLogError(where + " (drive), field scan at byte " + std::to_string(offset + kRecordHeader) +
+                              ": drive after scan " + std::to_string(drive.after_scan) + " does not follow " +
+                              (summary.scans == 0 ? std::string("any scan")
+                                                  : "scan " + std::to_string(summary.scans - 1) + " once"));
+      driven = true;
+      on_drive(drive);
     } else {
       throw SessionLogError(where + " at byte " + std::to_string(offset) + ": unknown record type " +
                             std::to_string(type));
@@ -285,6 +339,8 @@ void SessionLogWriter::append_scan(const RawScan& raw, const PosePrior& prior) {
   append_record(kTypeScan, encode_scan(raw, prior));
   ++scans_;
 }
+
+void SessionLogWriter::append_drive(const LoggedDrive& drive) { append_record(kTypeDrive, encode_drive(drive)); }
 
 void SessionLogWriter::append_record(std::uint32_t type, const std::string& payload) {
   if (fd_ < 0) throw SessionLogError(path_.string() + ": the session log is closed");

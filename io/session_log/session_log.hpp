@@ -8,6 +8,9 @@
 //   record = u32 type, u64 payload length, payload, u32 CRC-32 (IEEE) of the
 //            type, length and payload bytes
 //   type 1 = configuration (TOML text), exactly once, first
+//   type 3 = drive (after the scan it followed): u64 scan index, u8 reached,
+//            f64 distance_m, u64 n + char[n] stop_reason, u64 n + f64[2n]
+//            waypoints (x, y)
 //   type 2 = scan: u64 sequence, u64 stamp_ns, u32 rows, u32 cols,
 //            f64 first_beam_rad, beam_step_rad, min_range_m, max_range_m,
 //            u64 n + f64[n] turret_rad, u64 n + f32[n] range_m,
@@ -23,6 +26,10 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "engine/raw_scan.hpp"
 
@@ -40,7 +47,17 @@ struct SessionLogSummary {
   std::uint64_t torn_tail_bytes = 0;  // bytes after it (an interrupted append)
 };
 
+// What the base did with the path planned after scan `after_scan`.
+struct LoggedDrive {
+  std::uint64_t after_scan = 0;
+  std::vector<Eigen::Vector2d> waypoints;  // world x, y, as handed to the base
+  bool reached = false;
+  double distance_m = 0.0;
+  std::string stop_reason;
+};
+
 using ScanVisitor = std::function<void(const RawScan& raw, const PosePrior& prior)>;
+using DriveVisitor = std::function<void(const LoggedDrive& drive)>;
 using ConfigVisitor = std::function<void(const std::string& config_toml)>;
 
 // Reads the whole log in order: on_config with the configuration first, then
@@ -48,6 +65,10 @@ using ConfigVisitor = std::function<void(const std::string& config_toml)>;
 SessionLogSummary replay_session_log(const std::filesystem::path& path, const ConfigVisitor& on_config,
                                      const ScanVisitor& on_scan);
 SessionLogSummary replay_session_log(const std::filesystem::path& path, const ScanVisitor& on_scan);
+// The same with the drive records (the three-visitor forms skip them). A
+// drive must follow the scan it names, else the log is corrupt.
+SessionLogSummary replay_session_log(const std::filesystem::path& path, const ConfigVisitor& on_config,
+                                     const ScanVisitor& on_scan, const DriveVisitor& on_drive);
 
 class SessionLogWriter {
  public:
@@ -64,6 +85,8 @@ class SessionLogWriter {
 
   // Appends one scan record and returns once it is on disk.
   void append_scan(const RawScan& raw, const PosePrior& prior);
+  // Appends one drive record (after the scan it followed) and returns once it is on disk.
+  void append_drive(const LoggedDrive& drive);
 
   std::uint64_t scans() const { return scans_; }
   const std::filesystem::path& path() const { return path_; }

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -236,6 +237,59 @@ TEST_F(Explore, MapsReadBackAsRosMapAndPngs) {
     EXPECT_EQ(png.colour_type, 2) << name;
     EXPECT_EQ(png.bit_depth, 8) << name;
   }
+}
+
+// A crash half-way through a record of the session log (the 7th scan's):
+// `--resume DIR` replays the log, the simulated robot carries on, and the
+// run ends with the same report (apart from timing), trajectory and log as
+// the uninterrupted one.
+TEST_F(Explore, ResumeAfterACrashEndsWithTheSameReport) {
+  ASSERT_EQ(nbv_.code, 0) << nbv_.err;
+  const fs::path dir = scratch("resumed");
+  fs::create_directories(dir);
+  fs::copy_file(runs() / "nbv" / "session.vlog", dir / "session.vlog", fs::copy_options::overwrite_existing);
+  // Walk the records (u32 type, u64 length, payload, u32 crc) to the 7th scan.
+  const std::string log = read(dir / "session.vlog");
+  std::size_t offset = 16, scans = 0, cut = 0;
+  while (offset + 12 <= log.size() && cut == 0) {
+    std::uint32_t type;
+    std::uint64_t length;
+    std::memcpy(&type, log.data() + offset, 4);
+    std::memcpy(&length, log.data() + offset + 4, 8);
+    if (type == 2 && ++scans == 7) cut = offset + 12 + length / 2;
+    offset += 12 + length + 4;
+  }
+  ASSERT_GT(cut, 0u) << "the uninterrupted run has fewer than 7 scans";
+  fs::resize_file(dir / "session.vlog", cut);
+
+  const Result r = run("explore --world simple --resume " + dir.string() + " --threads 2 --no-model --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto a = report(runs() / "nbv");
+  auto b = report(dir);
+  a.erase("timing");
+  b.erase("timing");
+  EXPECT_EQ(a.dump(), b.dump());
+  EXPECT_EQ(read(runs() / "nbv" / "trajectory.csv"), read(dir / "trajectory.csv"));
+  EXPECT_EQ(read(runs() / "nbv" / "session.vlog"), read(dir / "session.vlog"));
+}
+
+TEST(ExploreErrors, ResumeNeedsALogOfThisWorld) {
+  const fs::path dir = scratch("resume_bad");
+  fs::create_directories(dir);
+  Result r = run("explore --resume " + dir.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("session.vlog: no such file"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  r = run("explore --resume " + dir.string() + " --seed 4");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("takes the configuration from"), std::string::npos) << r.err;
+  // A one-scan log of `simple` resumed as `structured`.
+  ASSERT_EQ(run("explore --world simple --seed 3 --max-scans 1 --no-model --quiet --out " + dir.string()).code, 0);
+  r = run("explore --world structured --resume " + dir.string() + " --quiet");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("was not recorded in world structured"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  fs::remove_all(dir);
 }
 
 // Bad configuration: one clear error line naming the key, exit code 2, and

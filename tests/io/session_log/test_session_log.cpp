@@ -172,5 +172,42 @@ TEST(SessionLog, MalformedScanRecordNamesTheField) {
   }
 }
 
+TEST(SessionLog, DriveRecordsRoundTripAndMustFollowTheirScan) {
+  TempLog t;
+  const LoggedDrive drive{0, {{1.0, 2.0}, {1.5, 2.5}, {3.25, -4.0}}, false, 1.75, "stopped at (1.50, 2.50): ledge ahead"};
+  {
+    auto w = SessionLogWriter::create(t.path, "cfg");
+    w.append_scan(make_scan(0), make_prior(0));
+    w.append_drive(drive);
+    w.append_scan(make_scan(1), make_prior(1));
+  }
+  std::vector<LoggedDrive> drives;
+  std::size_t scans = 0;
+  replay_session_log(
+      t.path, [](const std::string&) {}, [&](const RawScan&, const PosePrior&) { ++scans; },
+      [&](const LoggedDrive& d) { drives.push_back(d); });
+  EXPECT_EQ(scans, 2u);
+  ASSERT_EQ(drives.size(), 1u);
+  EXPECT_EQ(drives[0].after_scan, 0u);
+  EXPECT_EQ(drives[0].waypoints, drive.waypoints);
+  EXPECT_FALSE(drives[0].reached);
+  EXPECT_EQ(drives[0].distance_m, 1.75);
+  EXPECT_EQ(drives[0].stop_reason, drive.stop_reason);
+  EXPECT_EQ(read_all(t.path).size(), 2u);  // readers of scans alone skip the drives
+
+  {
+    auto w = SessionLogWriter::resume(t.path);
+    w.append_drive(drive);  // names scan 0, but scan 1 is the latest
+  }
+  try {
+    read_all(t.path);
+    FAIL();
+  } catch (const SessionLogError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("record 4 (drive), field scan"), std::string::npos) << m;
+    EXPECT_NE(m.find("drive after scan 0 does not follow scan 1"), std::string::npos) << m;
+  }
+}
+
 }  // namespace
 }  // namespace vantage::io
