@@ -125,6 +125,9 @@ void check_cross_keys(const Config& c, const std::string& source) {
   if (!(c.analysis.gamma_min < c.analysis.gamma_max))
     throw ConfigError(source + ": key analysis.gamma_min = " + format_number(c.analysis.gamma_min) +
                       " must be below analysis.gamma_max = " + format_number(c.analysis.gamma_max));
+  if (c.analysis.steep_angle_deg < c.robot.max_slope_deg)
+    throw ConfigError(source + ": key analysis.steep_angle_deg = " + format_number(c.analysis.steep_angle_deg) +
+                      " must not be below robot.max_slope_deg = " + format_number(c.robot.max_slope_deg));
   if (c.analysis.omega_a + c.analysis.omega_n <= 0.0)
     throw ConfigError(source + ": keys analysis.omega_a and analysis.omega_n are both 0; (10) needs one");
   if (c.planner.candidate_min_radius_m >= c.planner.candidate_radius_m)

@@ -43,6 +43,9 @@ struct AnalysisSettings {
   double gamma_min = 0.5;  // keep a triangle when gamma_min <= 2R/(r dtheta) <= gamma_max
   double gamma_max = 30.0;
   double obstacle_below_ground_m = 0.25;  // obstacle band starts this far below the local ground
+  std::string obstacle_reading = "too_steep";  // (5): too_steep | upright | upright_facing
+  double steep_angle_deg = 30.0;          // too_steep: B_l reaches 1 at this slope
+  double steep_min_spacing_m = 0.03;      // too_steep: finer mesh than this uses |N_xy|
 };
 
 // The 2D information grid and navigation map (12)-(15).

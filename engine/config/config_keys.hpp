@@ -59,6 +59,9 @@ void visit_keys(C& c, V&& v) {
   v("analysis", "gamma_min", a.gamma_min, Range{0.0, kBig}, "triangle shape test: keep when gamma >= gamma_min (gamma = 2R / (mean range * step))");
   v("analysis", "gamma_max", a.gamma_max, Range{0.0, kBig, true}, "triangle shape test: keep when gamma <= gamma_max");
   v("analysis", "obstacle_below_ground_m", a.obstacle_below_ground_m, Range{0.0, 10.0}, "(5) the obstacle band starts this far below the local ground, metres");
+  v("analysis", "obstacle_reading", a.obstacle_reading, Choices{"too_steep", "upright", "upright_facing"}, "(5) local obstacle term: steeper than the climbable angle (default), |N_xy|, or DESIGN's literal |N_xy| |P.N| (docs/decisions.md)");
+  v("analysis", "steep_angle_deg", a.steep_angle_deg, Range{0.0, 90.0, true}, "too_steep: B_l ramps from 0 at robot.max_slope_deg to 1 at this slope, degrees");
+  v("analysis", "steep_min_spacing_m", a.steep_min_spacing_m, Range{0.0, 1.0}, "too_steep: where the mesh is finer than this (range noise dominates the slope) B_l = |N_xy|, metres");
 
   auto& g = c.grid;
   v("grid", "cell_size_m", g.cell_size_m, Range{0.0, 5.0, true}, "side of a square cell of the 2D information grid, metres");

@@ -23,6 +23,11 @@ AnalysisConfig analysis_config(const Config& c) {
   a.obstacle.robot_height_m = c.robot.height_m;  // DESIGN.md reading of (5)
   a.obstacle.below_ground_m = c.analysis.obstacle_below_ground_m;
   a.obstacle.flat_angle_rad = c.robot.max_slope_deg * kDeg;
+  a.obstacle.reading = c.analysis.obstacle_reading == "upright"          ? ObstacleReading::upright
+                       : c.analysis.obstacle_reading == "upright_facing" ? ObstacleReading::upright_facing
+                                                                           : ObstacleReading::too_steep;
+  a.obstacle.steep_angle_rad = c.analysis.steep_angle_deg * kDeg;
+  a.obstacle.steep_min_spacing_m = c.analysis.steep_min_spacing_m;
   a.quality.w_area = c.analysis.omega_a;         // (10)
   a.quality.w_incidence = c.analysis.omega_n;
   a.quality.max_point_area_m2 = c.analysis.a_max_m2;  // (8)

@@ -127,6 +127,10 @@ TEST(Config, NonFiniteAndCrossKeyRulesAreRejected) {
   EXPECT_NE(e.find("sensor.min_range_m = 5.0 must be below sensor.max_range_m = 4.0"), std::string::npos) << e;
   e = error_of("[planner]\nw_A = 0\nw_Q = 0\nw_O = 0\n");
   EXPECT_NE(e.find("all 0"), std::string::npos) << e;
+  e = error_of("[analysis]\nsteep_angle_deg = 15.0\n");
+  EXPECT_NE(e.find("analysis.steep_angle_deg = 15.0 must not be below robot.max_slope_deg"), std::string::npos) << e;
+  e = error_of("[analysis]\nobstacle_reading = \"sideways\"\n");
+  EXPECT_NE(e.find("obstacle_reading"), std::string::npos) << e;
 }
 
 TEST(Config, SyntaxErrorNamesTheLine) {
