@@ -4,30 +4,17 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <string_view>
 
 #include <Eigen/SVD>
 
+#include "io/core/read_file.hpp"
 #include "io/uos/uos_frame.hpp"
 
 namespace vantage::io {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-std::string slurp(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw UosError(path.string() + ": is a directory");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw UosError(path.string() + ": cannot open for reading (missing?)");
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw UosError(path.string() + ": cannot determine the file size");
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  in.seekg(0);
-  if (!in.read(bytes.data(), size)) throw UosError(path.string() + ": read error");
-  return bytes;
-}
 
 // Walks a text file line by line, splitting on blanks; keeps the line number.
 class Lines {
@@ -161,7 +148,7 @@ std::filesystem::path uos_scan_path(const std::filesystem::path& dir, unsigned i
 }
 
 PointBuffer read_uos_points(const std::filesystem::path& path, const UosOptions& options) {
-  return parse_uos_points(slurp(path), path.string(), options);
+  return parse_uos_points(read_whole_file<UosError>(path), path.string(), options);
 }
 
 PointBuffer parse_uos_points(std::string_view text, const std::string& name, const UosOptions& options) {
@@ -221,7 +208,7 @@ PointBuffer parse_uos_points(std::string_view text, const std::string& name, con
 }
 
 Eigen::Isometry3d read_uos_pose(const std::filesystem::path& path) {
-  const std::string text = slurp(path);
+  const std::string text = read_whole_file<UosError>(path);
   Lines lines(text, path.string());
   if (!lines.next()) throw UosError(path.string() + ": line 1: empty pose file, expected 'x y z' (cm)");
   lines.expect_words(3, "x y z in cm");
@@ -237,7 +224,7 @@ Eigen::Isometry3d read_uos_pose(const std::filesystem::path& path) {
 }
 
 std::vector<UosFrame> read_uos_frames(const std::filesystem::path& path) {
-  const std::string text = slurp(path);
+  const std::string text = read_whole_file<UosError>(path);
   Lines lines(text, path.string());
   std::vector<UosFrame> frames;
   while (lines.next()) {

@@ -14,6 +14,7 @@
 #include "io/uos/uos_frame.hpp"
 #include "kernels/core/random.hpp"
 #include "tests/support/data.hpp"
+#include "tests/support/files.hpp"
 
 namespace vantage::io {
 namespace {
@@ -21,17 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::path(VANTAGE_BINARY_DIR) / "test_scratch" / "io_uos" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-void spit(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
+fs::path scratch(const std::string& name) { return test::scratch_dir("io_uos", name); }
+void spit(const fs::path& p, const std::string& text) { test::write_bytes(p, text); }
 
 double angle_between(const PointBuffer& p, std::size_t i, std::size_t j) {
   const Eigen::Vector3d a(p.x[i], p.y[i], p.z[i]);
