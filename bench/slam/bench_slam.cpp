@@ -1,6 +1,8 @@
-// 6D SLAM benchmarks on 2 threads: one ICP of two simulated full-turn scans
-// (about 390k points each, 0.25 m voxels as the engine registers them), the
-// real Velodyne pair with the real-data parameters (5 cm voxels), and the
+// 6D SLAM benchmarks on 2 threads: ICP of two simulated full-turn scans
+// (about 390k points each, 0.25 m voxels as the engine registers them) and of
+// the three real pairs with the real-data parameters (5 cm voxels), each with
+// its error against the pair's reference; with Open3D installed, Open3D's
+// point-to-plane ICP on the same pairs right after ours; and the
 // parking-garage pose graph. Times are wall clock (UseRealTime) and the
 // process CPU time is recorded beside them.
 #include <benchmark/benchmark.h>
@@ -9,66 +11,74 @@
 
 #include <filesystem>
 #include <memory>
-#include <numbers>
 
-#include "drivers/sim/builtin_worlds.hpp"
-#include "drivers/sim/sim_laser.hpp"
-#include "engine/registration/scan_registration.hpp"
-#include "engine/scan.hpp"
+#include "bench/slam/icp_pairs.hpp"
 #include "io/g2o/g2o.hpp"
-#include "io/pcd/pcd.hpp"
 #include "kernels/slam/icp.hpp"
 #include "kernels/slam/pose_graph.hpp"
 #include "kernels/slam/voxel_hash_map.hpp"
 #include "kernels/core/parallel.hpp"
 
+#ifdef VANTAGE_HAVE_OPEN3D
+#include "bench/slam/open3d_icp.hpp"
+#endif
+
 namespace {
 
 using namespace vantage;
-constexpr double deg = std::numbers::pi / 180.0;
 const std::filesystem::path data = VANTAGE_DATA_DIR;
 
-struct FullTurnPair {
-  Scan source, target;
-  Eigen::Isometry3d T_target_source_true;
-};
-
-const FullTurnPair& full_turn_pair() {
-  static const FullTurnPair pair = [] {
-    const sim::World world = sim::make_builtin_world("simple", 1);
-    sim::TurretParams turret;
-    turret.full_turn = true;
-    const auto angles = sim::sweep_angles(turret);
-    const Eigen::Isometry3d T_world_target = world.T_world_start() * slam::pose_from_xyzrpy(0, 0, 1.0, 0, 0, 0);
-    const Eigen::Isometry3d T_move = slam::pose_from_xyzrpy(0.8, 0.4, 0.05, 0.0, 0.0, 6 * deg);
-    FullTurnPair p;
-    p.T_target_source_true = T_move;
-    p.target = scan_from_raw(sim::simulate_sweep(world, T_world_target, {}, angles, 1, 0), 0, {});
-    p.source = scan_from_raw(sim::simulate_sweep(world, T_world_target * T_move, {}, angles, 1, 1), 1, {});
-    return p;
-  }();
-  return pair;
-}
-
-slam::CloudView view(const Scan& s) { return {s.points.x, s.points.y, s.points.z}; }
-
-// Downsampling of both scans, target normals and kd-tree, and the ICP itself.
-void BM_IcpFullTurnScans(benchmark::State& state) {
-  const FullTurnPair& p = full_turn_pair();
-  const slam::IcpParams params = RegistrationParams{}.icp;
+// Our ICP on one pair: downsampling of both clouds, target normals and
+// kd-tree, and the ICP itself, from the pair's starting guess.
+void run_our_icp(benchmark::State& state, bench::IcpPairId id) {
+  const bench::IcpPair* pair = bench::icp_pair_or_skip(id, state);
+  if (!pair) return;
+  const slam::IcpParams& params = pair->params;
   slam::IcpResult r;
   for (auto _ : state) {
-    const slam::IcpTarget target = slam::prepare_target(view(p.target), params);
-    r = slam::align(view(p.source), target, Eigen::Isometry3d::Identity(), params);
+    const slam::IcpTarget target = slam::prepare_target(pair->target.view(), params);
+    r = slam::align(pair->source.view(), target, pair->T_target_source_start, params);
     benchmark::DoNotOptimize(r.T_target_source);
   }
-  state.counters["points_each"] = static_cast<double>(p.source.points.size());
+  bench::set_error_counters(state, *pair, r.T_target_source);
+  state.counters["points_each"] = static_cast<double>(pair->source.size());
   state.counters["voxel_m"] = params.source_voxel.voxel_m;
   state.counters["iterations"] = r.iterations;
-  state.counters["error_cm"] = 100 * slam::translation_error_m(r.T_target_source, p.T_target_source_true);
-  state.counters["error_deg"] = slam::rotation_error_rad(r.T_target_source, p.T_target_source_true) / deg;
+  state.counters["fitness"] = r.fitness;
+  state.counters["source_points"] = static_cast<double>(r.source_points);
 }
-BENCHMARK(BM_IcpFullTurnScans)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+
+// Each pair: ours, then (when built with Open3D) the peer on the same pair,
+// so one run prints the two side by side.
+const bool icp_benchmarks_registered = [] {
+  struct Entry {
+    const char *ours, *open3d, *open3d_l2;
+    bench::IcpPairId id;
+  };
+  const Entry entries[] = {
+      {"BM_IcpFullTurnScans", "BM_Open3dIcpFullTurnScans", "BM_Open3dIcpFullTurnScans/l2",
+       bench::IcpPairId::full_turn_scans},
+      {"BM_IcpVelodynePair", "BM_Open3dIcpVelodynePair", "BM_Open3dIcpVelodynePair/l2",
+       bench::IcpPairId::velodyne_pair},
+      {"BM_IcpCarClouds", "BM_Open3dIcpCarClouds", "BM_Open3dIcpCarClouds/l2", bench::IcpPairId::car_clouds},
+      {"BM_Icp3dtkScans", "BM_Open3dIcp3dtkScans", "BM_Open3dIcp3dtkScans/l2",
+       bench::IcpPairId::threedtk_scans},
+  };
+  const auto timed = [](benchmark::internal::Benchmark* b) {
+    b->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+  };
+  for (const Entry& e : entries) {
+    timed(benchmark::RegisterBenchmark(e.ours, run_our_icp, e.id));
+#ifdef VANTAGE_HAVE_OPEN3D
+    timed(benchmark::RegisterBenchmark(e.open3d, bench::run_open3d_icp, e.id, bench::Open3dKernel::geman_mcclure));
+    timed(benchmark::RegisterBenchmark(e.open3d_l2, bench::run_open3d_icp, e.id, bench::Open3dKernel::l2));
+#else
+    (void)e.open3d;
+    (void)e.open3d_l2;
+#endif
+  }
+  return true;
+}();
 
 // Nearest-neighbour structures for the correspondence search: the downsampled
 // full-turn target, queried with the source points moved by the true motion,
@@ -78,12 +88,11 @@ struct NnQueries {
 };
 const NnQueries& nn_queries() {
   static const NnQueries q = [] {
-    const FullTurnPair& p = full_turn_pair();
-    const slam::IcpParams params = RegistrationParams{}.icp;
+    const bench::IcpPair& p = *bench::icp_pair(bench::IcpPairId::full_turn_scans);
     NnQueries n;
-    n.target = slam::voxel_downsample(view(p.target), params.target_voxel);
-    for (const auto& s : slam::voxel_downsample(view(p.source), params.source_voxel))
-      n.queries.push_back(p.T_target_source_true * s);
+    n.target = slam::voxel_downsample(p.target.view(), p.params.target_voxel);
+    for (const auto& s : slam::voxel_downsample(p.source.view(), p.params.source_voxel))
+      n.queries.push_back(p.T_target_source_reference * s);
     return n;
   }();
   return q;
@@ -123,26 +132,6 @@ void BM_NearestVoxelHashMap(benchmark::State& state) {
   run_nn(state, [](const std::vector<Eigen::Vector3d>& t) { return std::make_unique<slam::VoxelHashMap>(t, 0.5); });
 }
 BENCHMARK(BM_NearestVoxelHashMap)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-
-void BM_IcpVelodynePair(benchmark::State& state) {
-  const auto dir = data / "scans/velodyne_pair";
-  if (!std::filesystem::exists(dir)) {
-    state.SkipWithError("data set scans/velodyne_pair is absent");
-    return;
-  }
-  const auto source = io::read_pcd(dir / "251371071.pcd");
-  const auto target = io::read_pcd(dir / "251370668.pcd");
-  const slam::IcpParams params;
-  slam::IcpResult r;
-  for (auto _ : state) {
-    const slam::IcpTarget t = slam::prepare_target(target.points.view(), params);
-    r = slam::align(source.points.view(), t, Eigen::Isometry3d::Identity(), params);
-    benchmark::DoNotOptimize(r.T_target_source);
-  }
-  state.counters["iterations"] = r.iterations;
-  state.counters["source_points"] = static_cast<double>(r.source_points);
-}
-BENCHMARK(BM_IcpVelodynePair)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 void BM_ParkingGarage(benchmark::State& state) {
   const auto file = data / "posegraph/parking_garage/parking-garage.g2o";
