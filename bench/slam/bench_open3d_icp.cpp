@@ -13,7 +13,9 @@
 // - kernel: Geman-McClure with our scale (gate * kernel_ratio), or Open3D's
 //   default L2.
 // Open3D runs on OpenMP: 2 threads inside the benchmark, and the program's
-// serial-OpenMP policy is restored after it.
+// serial-OpenMP policy is restored after it. On a shared machine run with
+// OMP_WAIT_POLICY=PASSIVE (read by libgomp at start-up), or its spinning
+// threads inflate both of Open3D's times.
 #include "bench/slam/open3d_icp.hpp"
 
 #include <omp.h>
