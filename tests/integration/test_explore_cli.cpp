@@ -107,7 +107,7 @@ class Explore : public ::testing::Test {
 Result Explore::nbv_, Explore::nbv1_, Explore::greedy_;
 
 // The two acceptance targets of the main job that do not hold yet (measured
-// with seed 3: 29 scans to pass 90 %; quality 0.260 against greedy's 0.313).
+// with seed 3: 22 scans to pass 90 %; quality 0.2605 against greedy's 0.2906).
 // They stay here, disabled, so the gap is visible in every run (gtest lists
 // disabled tests) and they are enabled again once the planner meets them; see
 // docs/session.md.
