@@ -3,11 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <stdexcept>
 
-#include "kernels/planning/path_cost.hpp"
-#include "kernels/planning/utility.hpp"
 #include "engine/session/settings_bridge.hpp"
 
 namespace vantage {
@@ -75,6 +72,7 @@ Session::Session(const Config& config, ExplorationArea area, Clock clock, Sessio
       analysis_(analysis_config(config)),
       planner_(planner_config(config)),
       grid_(grid_for(area_, config), projection_params(config)),
+      explorable_(area_mask(grid_.geometry(), area_)),
       registrar_(registration_params(config)) {}
 
 void Session::require_usable(const char* what) const {
@@ -148,68 +146,22 @@ Plan Session::plan() {
   if (scans_.empty()) throw std::logic_error("Session::plan: no scan ingested yet");
   const Eigen::Isometry3d T_world_sensor =
       on_map_ground(scans_.back().T_world_scan, grid_.view(), planner_.sensor_height_m, params_.ground_radius_m);
-  Plan p = vantage::plan(grid_, T_world_sensor, planner_, config_.seed, plans_);
+  // A refused target the robot stands near (it stopped just short) blocks
+  // nothing: its disk would wall the robot in.
+  std::vector<Eigen::Vector2d> away;
+  const Eigen::Vector2d here = T_world_sensor.translation().head<2>();
+  for (const auto& t : refused_)
+    if ((t - here).norm() > params_.refused_radius_m + grid_.geometry().cell_m) away.push_back(t);
+  const std::vector<std::uint8_t> blocked =
+      away.empty() ? std::vector<std::uint8_t>{} : disk_mask(grid_.geometry(), away, params_.refused_radius_m);
+  Plan p = vantage::plan(grid_, T_world_sensor, planner_, config_.seed, plans_, PlanLimits{explorable_, blocked});
   ++plans_;
-  if (p.found && refused(p.candidates[static_cast<std::size_t>(p.winner)].x,
-                         p.candidates[static_cast<std::size_t>(p.winner)].y))
-    choose_unrefused(p, T_world_sensor);
   return p;
 }
 
 void Session::refuse_target(const Eigen::Vector2d& target_xy) {
   if (!target_xy.allFinite()) throw std::invalid_argument("Session::refuse_target: target is not finite");
   refused_.push_back(target_xy);
-}
-
-bool Session::refused(double x, double y) const {
-  for (const auto& t : refused_)
-    if (std::hypot(x - t.x(), y - t.y()) < params_.refused_radius_m) return true;
-  return false;
-}
-
-// The planner takes no exclusion yet: the winner is the best candidate of the
-// plan's own ranking (u for nbv and frontier, raw A for greedy) outside every
-// refused disk, and its path, arrival pose and absolute utility are made as
-// plan() makes them for its winner. None left: no target.
-void Session::choose_unrefused(Plan& p, const Eigen::Isometry3d& T_world_sensor) {
-  const auto rank = [&](std::size_t i) { return p.kind == PlannerKind::greedy ? p.raw[i].A : p.u[i]; };
-  int best = -1;
-  for (std::size_t i = 0; i < p.candidates.size(); ++i) {
-    if (!p.reachable[i] || refused(p.candidates[i].x, p.candidates[i].y)) continue;
-    if (best < 0 || rank(i) > rank(static_cast<std::size_t>(best))) best = static_cast<int>(i);
-  }
-  p.path.clear();
-  p.winner = best;
-  p.found = best >= 0;
-  p.winner_absolute_utility = 0.0;
-  if (!p.found) return;
-
-  const planning::CellsView g = grid_.view();
-  const planning::GridGeometry& geo = g.geometry;
-  const auto w = static_cast<std::size_t>(best);
-  const planning::Candidate& t = p.candidates[w];
-  const Eigen::Vector3d pos = T_world_sensor.translation();
-  const Eigen::Vector3d fwd = T_world_sensor.linear().col(0);
-  const planning::RobotOnGrid robot{pos.x(), pos.y(), pos.z() - planner_.sensor_height_m,
-                                    std::atan2(fwd.y(), fwd.x())};
-  planning::CostField field;  // the same search as plan()'s, stopped at this goal: same costs and parents
-  const std::uint32_t goal[1] = {t.cell};
-  planning::trajectory_costs(g, robot, path_cost_params(planner_), goal, field);
-  const auto ground = [&](std::uint32_t cell) {
-    return g.count[cell] > 0 ? static_cast<double>(g.h_min[cell]) : robot.ground_z;
-  };
-  for (const std::uint32_t cell : field.path_to(t.cell)) p.path.emplace_back(geo.centre_x(cell), geo.centre_y(cell), ground(cell));
-  if (!p.path.empty()) p.path.back() = Eigen::Vector3d(t.x, t.y, p.path.back().z());
-  const int h = field.arrival_heading(t.cell);
-  p.T_world_target = Eigen::Isometry3d::Identity();
-  p.T_world_target.linear() =
-      Eigen::AngleAxisd(h < 0 ? robot.yaw : h * std::numbers::pi / 4.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  p.T_world_target.translation() = Eigen::Vector3d(t.x, t.y, ground(t.cell) + planner_.sensor_height_m);
-  const double disk_cells = std::numbers::pi * planner_.scanner_range_m * planner_.scanner_range_m / geo.cell_area();
-  constexpr double tiny = 1e-9;
-  p.winner_absolute_utility =
-      planning::utility(std::max(p.raw[w].A, tiny), std::max(p.raw[w].Q / disk_cells, tiny),
-                        std::max(p.raw[w].O / disk_cells, tiny), p.C[w], utility_params(planner_));
 }
 
 SessionState Session::state() const {

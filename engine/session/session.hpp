@@ -48,8 +48,9 @@ struct SessionParams {
   // The robot's ground for planning is the median h_min of the explored cells
   // within this distance of it, not the pose's height (see plan()).
   double ground_radius_m = 1.25;
-  // Candidates within this distance of a target the base refused (or stopped
-  // short of) are not chosen again; 0 switches the feedback off.
+  // Cells within this distance of a target the base refused (or stopped
+  // short of) are blocked for later plans (PlanLimits::blocked): no
+  // candidate there, no path through; 0 switches the feedback off.
   double refused_radius_m = 2.5;
 };
 
@@ -67,12 +68,12 @@ class Session {
   IngestReport ingest(const RawScan& raw, const PosePrior& prior);
 
   // Steps 7-9 from the latest scan's pose, its height moved onto the map's
-  // ground around it. Throws std::logic_error before the first scan.
+  // ground around it, limited to the exploration area and away from refused
+  // targets (PlanLimits). Throws std::logic_error before the first scan.
   Plan plan();
 
   // The base could not follow the path to `target_xy` (world x, y): later
-  // plans choose no candidate within refused_radius_m of it (the next best of
-  // the plan's own ranking instead, with its own path).
+  // plans neither choose nor cross the cells within refused_radius_m of it.
   void refuse_target(const Eigen::Vector2d& target_xy);
   const std::vector<Eigen::Vector2d>& refused_targets() const { return refused_; }
 
@@ -87,8 +88,6 @@ class Session {
  private:
   RegistrationRecord register_latest(IngestReport& report);
   void require_usable(const char* what) const;
-  bool refused(double x, double y) const;
-  void choose_unrefused(Plan& p, const Eigen::Isometry3d& T_world_sensor);
 
   Config config_;
   SessionParams params_;
@@ -98,6 +97,7 @@ class Session {
   NbvPlannerConfig planner_;
   AnalysisWorkspace workspace_;
   InformationGrid grid_;
+  std::vector<std::uint8_t> explorable_;  // cells of the area: A(t) and the frontier count no others
   ScanRegistrar registrar_;
   std::vector<Scan> scans_;
   std::vector<Eigen::Vector2d> refused_;  // targets the base could not reach

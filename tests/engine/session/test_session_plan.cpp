@@ -1,5 +1,6 @@
 // What the Session adds around plan(): the robot's ground taken from the map,
-// not from the pose's height (a DGPS height error must not strand the robot).
+// not from the pose's height (a DGPS height error must not strand the robot),
+// and targets the base refused blocked for later plans.
 #include <gtest/gtest.h>
 
 #include "drivers/sim/builtin_worlds.hpp"
@@ -128,6 +129,10 @@ TEST(SessionPlan, ARefusedTargetIsNotChosenAgain) {
   EXPECT_LT(std::hypot(path.front()[0] - with.scans[1].T_world_scan.translation().x(),
                        path.front()[1] - with.scans[1].T_world_scan.translation().y()), 1.0);
   EXPECT_TRUE(with.scans[1].drive.reached) << with.scans[1].drive.stop_reason;
+  // Nor does the new path cross the refused disk (blocked cells, PlanLimits).
+  for (const auto& w : path)
+    EXPECT_GE(std::hypot(w[0] - with.scans[0].plan.target_x, w[1] - with.scans[0].plan.target_y), 2.5)
+        << w[0] << ", " << w[1];
 }
 
 }  // namespace
