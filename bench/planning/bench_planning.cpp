@@ -6,6 +6,7 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <numbers>
 #include <vector>
@@ -80,6 +81,26 @@ std::vector<planning::SensorAt> candidate_sensors(const Site& s, std::vector<std
   return out;
 }
 
+// A 32-bit fingerprint of every candidate's raw terms, counts and utility (their
+// bits), so two builds can be checked for bit-identical plans.
+double plan_fingerprint(const Plan& p) {
+  std::uint32_t h = 2166136261u;  // FNV-1a
+  auto mix = [&](const void* data, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (std::size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 16777619u;
+  };
+  for (std::size_t i = 0; i < p.raw.size(); ++i) {
+    const double terms[3] = {p.raw[i].A, p.raw[i].Q, p.raw[i].O};
+    mix(terms, sizeof terms);
+    const std::uint32_t counts[3] = {p.raw[i].unexplored, p.raw[i].occluded, p.raw[i].visible};
+    mix(counts, sizeof counts);
+  }
+  for (const double u : p.u) mix(&u, sizeof u);
+  for (const double c : p.C) mix(&c, sizeof c);
+  mix(&p.winner, sizeof p.winner);
+  return static_cast<double>(h);
+}
+
 void plan_bench(benchmark::State& state, bool column_shortcut) {
   Site& s = site();
   NbvPlannerConfig cfg = s.config;
@@ -102,6 +123,11 @@ void plan_bench(benchmark::State& state, bool column_shortcut) {
   for (const auto c : s.grid->view().count) explored += c > 0 ? 1 : 0;
   state.counters["explored_cells"] = static_cast<double>(explored);
   state.counters["winner"] = p.winner;
+  state.counters["fingerprint"] = plan_fingerprint(p);
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    state.counters["fingerprint_1_thread"] = plan_fingerprint(plan(*s.grid, s.robot, cfg, seed, 0));
+  }
   const Plan reference = [&] {
     NbvPlannerConfig c = cfg;
     c.visibility_column_shortcut = false;  // every ray through Embree
