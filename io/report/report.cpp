@@ -106,7 +106,11 @@ nlohmann::json report_json(const RunRecord& run) {
                                        {"inlier_ratio", s.registration.inlier_ratio},
                                        {"loop_closures", s.registration.loop_closures},
                                        {"correction_m", s.registration.correction_m}}},
-                     {"plan", plan}});
+                     {"plan", plan},
+                     {"drive", {{"attempted", s.drive.attempted},
+                                {"reached", s.drive.reached},
+                                {"distance_m", s.drive.distance_m},
+                                {"stop_reason", s.drive.stop_reason}}}});
     nlohmann::json t = times_json(s.time);
     t["scan"] = s.index;
     per_scan.push_back(t);

@@ -147,5 +147,19 @@ TEST(Report, RecordsRegistrationAndLoopClosuresPerScan) {
   EXPECT_EQ(j.at("scans").at(0).at("registration").at("loop_closures").get<int>(), 0);
 }
 
+TEST(Report, RecordsWhatTheBaseDidWithEachPath) {
+  RunRecord run = sample_run(1.0);
+  run.scans[1].drive = {true, false, 2.25, "tilt beyond the climbable angle"};
+  run.scans[2].drive = {true, true, 4.5, ""};
+  const nlohmann::json j = report_json(run);
+  const nlohmann::json& refused = j.at("scans").at(1).at("drive");
+  EXPECT_TRUE(refused.at("attempted").get<bool>());
+  EXPECT_FALSE(refused.at("reached").get<bool>());
+  EXPECT_DOUBLE_EQ(refused.at("distance_m").get<double>(), 2.25);
+  EXPECT_EQ(refused.at("stop_reason").get<std::string>(), "tilt beyond the climbable angle");
+  EXPECT_TRUE(j.at("scans").at(2).at("drive").at("reached").get<bool>());
+  EXPECT_FALSE(j.at("scans").at(0).at("drive").at("attempted").get<bool>());
+}
+
 }  // namespace
 }  // namespace vantage::io
