@@ -14,28 +14,13 @@
 #include "drivers/sim/sim_base.hpp"
 #include "drivers/sim/sim_laser.hpp"
 #include "engine/registration/scan_registration.hpp"
+#include "tests/support/pose_errors.hpp"
 
 namespace vantage {
 namespace {
 
-constexpr double deg = std::numbers::pi / 180.0;
-
-struct Errors {
-  double rms_m = 0.0, rms_deg = 0.0;
-};
-
-Errors relative_errors(const std::vector<Eigen::Isometry3d>& est, const std::vector<Eigen::Isometry3d>& truth) {
-  Errors e;
-  for (std::size_t i = 0; i < est.size(); ++i) {
-    const Eigen::Isometry3d a = est[0].inverse() * est[i];
-    const Eigen::Isometry3d b = truth[0].inverse() * truth[i];
-    e.rms_m += slam::translation_error_m(a, b) * slam::translation_error_m(a, b);
-    e.rms_deg += std::pow(slam::rotation_error_rad(a, b) / deg, 2);
-  }
-  e.rms_m = std::sqrt(e.rms_m / static_cast<double>(est.size()));
-  e.rms_deg = std::sqrt(e.rms_deg / static_cast<double>(est.size()));
-  return e;
-}
+using Errors = test::TrajectoryErrors;
+using test::relative_errors;
 
 struct Drive {
   std::vector<Scan> scans;
