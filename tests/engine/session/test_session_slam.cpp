@@ -22,7 +22,6 @@
 namespace vantage {
 namespace {
 
-
 using Errors = test::TrajectoryErrors;
 using test::relative_errors;
 
