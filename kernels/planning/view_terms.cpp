@@ -22,8 +22,6 @@ struct RayJob {
   float tx, ty, tz;       // target point
   float start_m, end_m;   // the ray runs from start_m past the sensor to end_m short of the target (x/y)
   std::uint8_t occluded;
-  std::uint8_t lane = 0;  // 0: a cell's top or an unknown cell's ground, 1: its middle, 2: its top
-  float dx = 0, dy = 0, dz = 0, t_lo = 0, t_hi = 0;  // the ray as cast (sensor + t * d)
 };
 
 }  // namespace
@@ -171,11 +169,14 @@ class DenormalsOff {
 
 // Marks the occluded jobs. With the column field, a job that certainly
 // crosses the columns' surface (one end inside a column, column_sight.hpp) is
-// occluded without a query; the others go to Embree in rtcOccluded16 packets,
-// one lane (elevation class) at a time, in bearing order.
+// occluded without a query; the others go to Embree as one incoherent
+// rtcOccluded1M stream per sensor, in bearing order. Embree regroups a
+// stream's rays itself; for these grazing rays, fanning out in length and
+// elevation, that takes about a quarter less CPU than coherent 16-packets
+// sorted by elevation class (the same answers).
 void cast(RTCScene scene, const ColumnField* field, const SensorAt& s, std::vector<RayJob>& jobs,
-          std::vector<std::uint32_t>& pending, std::vector<std::uint32_t>& by_lane, ViewTerms& v) {
-  pending.clear();
+          std::vector<RTCRay>& rays, ViewTerms& v) {
+  rays.clear();
   if (scene == nullptr) return;  // nothing occludes
   // The ray exactly as Embree gets it, in float.
   const float ox = static_cast<float>(s.x), oy = static_cast<float>(s.y), oz = static_cast<float>(s.z);
@@ -186,57 +187,30 @@ void cast(RTCScene scene, const ColumnField* field, const SensorAt& s, std::vect
     const double t_hi = dxy > 0 ? 1.0 - j.end_m / dxy : 0.0;
     const double t_lo = dxy > 0 ? std::min(j.start_m / dxy, 1.0) : 1.0;
     if (!(t_hi > t_lo)) continue;  // next to the sensor: seen
-    j.dx = static_cast<float>(dx), j.dy = static_cast<float>(dy), j.dz = static_cast<float>(dz);
-    j.t_lo = static_cast<float>(t_lo), j.t_hi = static_cast<float>(t_hi);
+    const float d[3] = {static_cast<float>(dx), static_cast<float>(dy), static_cast<float>(dz)};
+    const float t0 = static_cast<float>(t_lo), t1 = static_cast<float>(t_hi);
     ++v.rays;
     if (field != nullptr) {
-      const float o[3] = {ox, oy, oz}, d[3] = {j.dx, j.dy, j.dz};
-      if (certainly_occluded(*field, o, d, j.t_lo, j.t_hi)) {
+      const float o[3] = {ox, oy, oz};
+      if (certainly_occluded(*field, o, d, t0, t1)) {
         j.occluded = 1;
         continue;
       }
     }
-    pending.push_back(static_cast<std::uint32_t>(k));
+    RTCRay& r = rays.emplace_back();
+    r.org_x = ox, r.org_y = oy, r.org_z = oz;
+    r.dir_x = d[0], r.dir_y = d[1], r.dir_z = d[2];
+    r.tnear = t0, r.tfar = t1;
+    r.time = 0.0f, r.mask = 0xFFFFFFFFu, r.id = static_cast<unsigned>(k), r.flags = 0;
   }
-  v.rays_embree += static_cast<std::uint32_t>(pending.size());
-  // Packets of one lane each, in bearing order: the rays of a packet leave at
-  // nearly the same elevation as well as the same bearing.
-  by_lane.clear();
-  for (std::uint8_t lane = 0; lane < 3; ++lane)
-    for (const std::uint32_t k : pending)
-      if (jobs[k].lane == lane) by_lane.push_back(k);
-  pending.swap(by_lane);
-  for (std::size_t k0 = 0; k0 < pending.size(); k0 += 16) {
-    alignas(64) RTCRay16 ray;
-    alignas(64) int valid[16];
-    for (int l = 0; l < 16; ++l) {
-      const std::size_t k = k0 + static_cast<std::size_t>(l);
-      const bool live = k < pending.size();
-      const RayJob* j = live ? &jobs[pending[k]] : nullptr;
-      valid[l] = live ? -1 : 0;
-      ray.org_x[l] = live ? ox : 0.0f;
-      ray.org_y[l] = live ? oy : 0.0f;
-      ray.org_z[l] = live ? oz : 0.0f;
-      ray.dir_x[l] = live ? j->dx : 0.0f;
-      ray.dir_y[l] = live ? j->dy : 0.0f;
-      ray.dir_z[l] = live ? j->dz : 1.0f;
-      ray.tnear[l] = live ? j->t_lo : 0.0f;
-      ray.tfar[l] = live ? j->t_hi : 0.0f;
-      ray.time[l] = 0.0f;
-      ray.mask[l] = 0xFFFFFFFFu;
-      ray.id[l] = static_cast<unsigned>(l);
-      ray.flags[l] = 0;
-    }
-    // Incoherent: these grazing rays fan out in length and elevation, and
-    // Embree's coherent packet traversal cost 12 % more CPU (same answers).
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-    rtcOccluded16(valid, scene, &ctx, &ray);
-    for (int l = 0; l < 16; ++l)
-      if (valid[l] && ray.tfar[l] == -std::numeric_limits<float>::infinity())
-        jobs[pending[k0 + static_cast<std::size_t>(l)]].occluded = 1;
-  }
+  v.rays_embree += static_cast<std::uint32_t>(rays.size());
+  if (rays.empty()) return;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  rtcOccluded1M(scene, &ctx, rays.data(), static_cast<unsigned>(rays.size()), sizeof(RTCRay));
+  for (const RTCRay& r : rays)
+    if (r.tfar == -std::numeric_limits<float>::infinity()) jobs[r.id].occluded = 1;  // Embree's "hit"
 }
 
 }  // namespace
@@ -319,7 +293,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
   par::for_blocks(sensors.size(), 4, [&](std::size_t begin, std::size_t end) {
     const DenormalsOff denormals_off;
     std::vector<RayJob> jobs;
-    std::vector<std::uint32_t> pending, by_lane;
+    std::vector<RTCRay> rays;
     std::vector<Item> items;
     for (std::size_t n = begin; n < end; ++n) {
       const std::size_t t = order[n].second;
@@ -355,14 +329,14 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
           }
           Item it{cell, static_cast<std::uint32_t>(jobs.size()), 0, kind_unexplored, 0.0};
           const double zs[3] = {z_lo, 0.5 * (z_lo + z_hi), z_hi};
-          for (std::uint8_t lane = 0; lane < 3; ++lane) {
-            const double z = zs[lane];
+          for (int k = 0; k < 3; ++k) {
+            const double z = zs[k];
             if (below_fan(d, z)) {
               ++v.occluded;  // outside the fan: never seen
               continue;
             }
             jobs.push_back({static_cast<float>(cx), static_cast<float>(cy), static_cast<float>(z), cell_start,
-                            cell_end, 0, lane});
+                            cell_end, 0});
             ++it.n;
           }
           if (it.n > 0) items.push_back(it);
@@ -379,7 +353,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
         }
       }
 
-      cast(occluders, field_used, s, jobs, pending, by_lane, v);
+      cast(occluders, field_used, s, jobs, rays, v);
 
       // Sums in the fixed bearing order.
       for (const Item& it : items) {

@@ -1,7 +1,7 @@
 // Step 8: what a scan from a candidate would add. For each candidate sensor
 // position: expected information gain A(t) (16)-(18), expected quality gain
 // Q(t) (19)-(22) and interest-zone coverage O(t) (11). Visibility comes from
-// Embree occlusion queries (rtcOccluded16) against the column scene of
+// Embree occlusion queries (rtcOccluded1M streams) against the column scene of
 // occluders.hpp; only rays a term can use are cast.
 #pragma once
 
