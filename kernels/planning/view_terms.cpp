@@ -234,6 +234,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
   const float cell_start = static_cast<float>(0.71 * geo.cell_m);   // leave the sensor's own cell
   const float cell_end = static_cast<float>(p.ray_end_cells * geo.cell_m);
   const double sin_pt = std::sin(p.res_p_rad) * std::sin(p.res_t_rad);
+  const double wa2 = p.omega_a * p.omega_a, wn2 = p.omega_n * p.omega_n, w_norm = wa2 + wn2;
   const double tan_fan_min = std::tan(p.fan_min_elevation_rad);  // fan_min in (-90, 0] degrees
   const bool fan_down = p.fan_min_elevation_rad > -std::numbers::pi / 2;  // straight down is blind
 
@@ -303,6 +304,18 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
       items.clear();
       const int sc = static_cast<int>(std::floor((s.x - geo.origin_x) / geo.cell_m));
       const int sr = static_cast<int>(std::floor((s.y - geo.origin_y) / geo.cell_m));
+      // No positive gain (22) whatever EL_c in [0, 1] is: the current mean AP
+      // already reaches the expected AP with EL_c = 1, i.e. (w_a EQ_AP)^2 + w_n^2
+      // <= mean_ap^2 (w_a^2 + w_n^2), here times PA_c^2 (no root, no division)
+      // and with a relative margin far above the rounding of either side.
+      // Such a cell's q is 0 without evaluating (20)-(21).
+      auto no_gain = [&](double r2, double mean_ap) {
+        if (!(mean_ap > 0.0) || !(w_norm > 0.0)) return false;
+        const double pa = r2 * sin_pt;  // (19)
+        const double have = mean_ap * mean_ap * w_norm;
+        if (pa < p.a_max_m2) return have >= w_norm * (1.0 + 1e-9);  // EQ_AP = 1 (20)
+        return have * pa * pa >= (wa2 * p.a_max_m2 * p.a_max_m2 + wn2 * pa * pa) * (1.0 + 1e-9);
+      };
       // Below the fan: elevation atan2(z - s.z, d) < fan_min, without the atan2.
       auto below_fan = [&](double d, double z) {
         return d > 0 ? (z - s.z) < d * tan_fan_min : (fan_down && z < s.z);
@@ -342,10 +355,12 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
           if (it.n > 0) items.push_back(it);
         } else {
           // A scan adds points, it never lowers quality (DESIGN.md reading of (22)).
-          const double q =
-              p.want_Q ? std::max(0.0, gain_at(cx - s.x, cy - s.y, ci.mean_z - s.z, ci.mean_ap, ci.nn,
-                                               ci.has_normals != 0, p, sin_pt))
-                       : 0.0;
+          double q = 0.0;
+          if (p.want_Q) {
+            const double dx = cx - s.x, dy = cy - s.y, dz = ci.mean_z - s.z;
+            if (!no_gain(dx * dx + dy * dy + dz * dz, ci.mean_ap))
+              q = std::max(0.0, gain_at(dx, dy, dz, ci.mean_ap, ci.nn, ci.has_normals != 0, p, sin_pt));
+          }
           if (q <= 0.0 && !zones) continue;  // nothing a ray could add
           if (below_fan(std::sqrt(d2), ci.h_max)) continue;
           items.push_back({cell, static_cast<std::uint32_t>(jobs.size()), 1, kind_explored, q});
