@@ -130,11 +130,12 @@ void plan_bench(benchmark::State& state, bool column_shortcut) {
   }
   const Plan reference = [&] {
     NbvPlannerConfig c = cfg;
-    c.visibility_column_shortcut = false;  // every ray through Embree
+    c.visibility_column_shortcut = !column_shortcut;  // the other way of answering the rays
     return plan(*s.grid, s.robot, c, seed, 0);
   }();
   state.counters["winner_reference"] = reference.winner;
-  // 1 when every raw term and utility is bit-identical to the all-Embree reference.
+  // 1 when every raw term and utility is bit-identical to the plan made with
+  // the column shortcut toggled (every ray through Embree against the shortcut).
   bool same = p.u == reference.u;
   for (std::size_t i = 0; same && i < p.raw.size(); ++i)
     same = p.raw[i].A == reference.raw[i].A && p.raw[i].Q == reference.raw[i].Q &&
@@ -143,12 +144,12 @@ void plan_bench(benchmark::State& state, bool column_shortcut) {
   state.counters["same_as_reference"] = same ? 1.0 : 0.0;
 }
 
-// All terms and the cost search, as the session calls it.
-void BM_PlanAllTerms(benchmark::State& state) { plan_bench(state, true); }
-// The same with every ray through Embree (no column walk): the reference.
-void BM_PlanAllTerms_EveryRayEmbree(benchmark::State& state) { plan_bench(state, false); }
+// All terms and the cost search, as the session calls it (every ray through Embree).
+void BM_PlanAllTerms(benchmark::State& state) { plan_bench(state, NbvPlannerConfig{}.visibility_column_shortcut); }
+// The same with the column shortcut (column_sight.hpp) in front of Embree.
+void BM_PlanAllTerms_ColumnShortcut(benchmark::State& state) { plan_bench(state, true); }
 
-void view_term_bench(benchmark::State& state, bool a, bool q, bool o, bool column_shortcut = true,
+void view_term_bench(benchmark::State& state, bool a, bool q, bool o, bool column_shortcut = false,
                      bool occlude = true) {
   Site& s = site();
   const std::vector<planning::SensorAt> sensors = candidate_sensors(s, nullptr);
@@ -179,9 +180,9 @@ void BM_TermA(benchmark::State& st) { view_term_bench(st, true, false, false); }
 void BM_TermQ(benchmark::State& st) { view_term_bench(st, false, true, false); }
 void BM_TermO(benchmark::State& st) { view_term_bench(st, false, false, true); }
 void BM_TermsAQO(benchmark::State& st) { view_term_bench(st, true, true, true); }
-void BM_TermsAQO_EveryRayEmbree(benchmark::State& st) { view_term_bench(st, true, true, true, false); }
+void BM_TermsAQO_ColumnShortcut(benchmark::State& st) { view_term_bench(st, true, true, true, true); }
 // The same sums with nothing occluding: the share of the time spent on visibility.
-void BM_TermsAQO_NoRays(benchmark::State& st) { view_term_bench(st, true, true, true, true, false); }
+void BM_TermsAQO_NoRays(benchmark::State& st) { view_term_bench(st, true, true, true, false, false); }
 
 void BM_CostSearch(benchmark::State& state) {
   Site& s = site();
@@ -224,9 +225,9 @@ void BM_ReprojectScan(benchmark::State& state) {
 }
 
 BENCHMARK(BM_PlanAllTerms)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK(BM_PlanAllTerms_EveryRayEmbree)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_PlanAllTerms_ColumnShortcut)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermsAQO)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK(BM_TermsAQO_EveryRayEmbree)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_TermsAQO_ColumnShortcut)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermsAQO_NoRays)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermA)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermQ)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();

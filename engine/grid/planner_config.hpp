@@ -38,7 +38,9 @@ struct NbvPlannerConfig {
   double a_max_m2 = 0.0025;
   double omega_a = 0.93, omega_n = 0.07;
   double fan_min_elevation_deg = -45.0;
-  bool visibility_column_shortcut = true;  // rays with one end inside a column skip Embree (same answers)
+  // Rays with one end inside a column skip Embree (same answers); off: with
+  // incoherent streams Embree is the faster of the two (planner.md).
+  bool visibility_column_shortcut = false;
   // Stop criteria (paper 4).
   double stop_coverage = 0.9;            // stop above this covered fraction of the area
   double stop_min_utility = 0.001;       // stop when the winner's absolute utility is below

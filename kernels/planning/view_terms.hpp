@@ -34,8 +34,9 @@ struct ViewParams {
   std::span<const std::uint8_t> explorable;
   // A ray with one end inside a column and the other outside is occluded
   // without an Embree query (column_sight.hpp: the answer Embree gives).
-  // false: every ray through Embree (the reference).
-  bool column_shortcut = true;
+  // Off by default: since the rays go as incoherent streams, Embree answers
+  // them faster than the test costs (planner.md, Benchmark).
+  bool column_shortcut = false;
 };
 
 struct SensorAt {

@@ -148,6 +148,7 @@ TEST(ColumnSight, ViewTermsIdenticalToEveryRayThroughEmbree) {
   RoughViews site(40, 4);
   const std::vector<SensorAt>& s = site.sensors;
   ViewParams shortcut, every_ray;
+  shortcut.column_shortcut = true;
   every_ray.column_shortcut = false;
   std::vector<ViewTerms> a(s.size()), b(s.size()), one(s.size());
   {

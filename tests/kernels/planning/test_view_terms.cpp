@@ -116,15 +116,16 @@ TEST(Occlusion, WallHidesTheFarSideOnly) {
   EXPECT_LT(west.A, east.A);
   EXPECT_EQ(west.O, 0.0);  // the zone cell is behind the wall
   EXPECT_GT(east.O, 0.9);
-  // The same answers with every ray through Embree (no column walk).
-  std::vector<ViewTerms> embree(2);
-  ViewParams every_ray;
-  every_ray.column_shortcut = false;
-  view_terms(g, scene.scene, ground, s, every_ray, embree);
+  // Every ray through Embree by default; the same answers with the column shortcut.
+  EXPECT_EQ(west.rays_embree, west.rays);
+  std::vector<ViewTerms> shortcut(2);
+  ViewParams with_shortcut;
+  with_shortcut.column_shortcut = true;
+  view_terms(g, scene.scene, ground, s, with_shortcut, shortcut);
   for (int k = 0; k < 2; ++k) {
-    EXPECT_EQ(embree[k].occluded, out[k].occluded);
-    EXPECT_EQ(embree[k].O, out[k].O);
-    EXPECT_EQ(embree[k].rays_embree, embree[k].rays);
+    EXPECT_EQ(shortcut[k].occluded, out[k].occluded);
+    EXPECT_EQ(shortcut[k].O, out[k].O);
+    EXPECT_LE(shortcut[k].rays_embree, shortcut[k].rays);
   }
   // Same candidates without the wall: nothing is occluded from either side.
   std::vector<ViewTerms> open(2);
