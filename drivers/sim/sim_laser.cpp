@@ -5,11 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#if defined(__SSE__)
-#include <xmmintrin.h>
-#endif
-
 #include "engine/point_buffer.hpp"
+#include "kernels/core/flush_denormals.hpp"
 #include "kernels/core/parallel.hpp"
 #include "kernels/core/random.hpp"
 
@@ -29,16 +26,6 @@ std::uint32_t steps(double span_deg, double step_deg, const char* what) {
                                 " deg does not divide " + std::to_string(span_deg) + " deg");
   return static_cast<std::uint32_t>(std::lround(n));
 }
-
-// Embree wants denormals flushed in every thread that traces (its docs'
-// recommendation); the caller's mode is restored so other work is unaffected.
-struct FlushDenormals {
-#if defined(__SSE__)
-  unsigned saved = _mm_getcsr();
-  FlushDenormals() { _mm_setcsr(saved | 0x8040u); }  // FTZ | DAZ
-  ~FlushDenormals() { _mm_setcsr(saved); }
-#endif
-};
 
 }  // namespace
 
@@ -99,7 +86,7 @@ RawScan simulate_sweep(const World& world, const Eigen::Isometry3d& T_world_sens
   const std::uint32_t padded_cols = (cols + 15) / 16 * 16;
 
   par::for_blocks(rows, 4, [&](std::size_t r_begin, std::size_t r_end) {
-    FlushDenormals ftz;
+    const par::FlushDenormalsScope flush_denormals;
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;

@@ -1,8 +1,5 @@
 #include "kernels/planning/view_terms.hpp"
 
-#include <pmmintrin.h>
-#include <xmmintrin.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "kernels/core/flush_denormals.hpp"
 #include "kernels/core/parallel.hpp"
 #include "kernels/planning/column_sight.hpp"
 
@@ -151,22 +149,6 @@ struct Item {
   double gain;
 };
 
-// Embree's traversal wants flush-to-zero and denormals-are-zero in the thread
-// that casts (each worker, not only the caller); the old mode comes back after.
-class DenormalsOff {
- public:
-  DenormalsOff() : csr_(_mm_getcsr()) {
-    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
-    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
-  }
-  ~DenormalsOff() { _mm_setcsr(csr_); }
-  DenormalsOff(const DenormalsOff&) = delete;
-  DenormalsOff& operator=(const DenormalsOff&) = delete;
-
- private:
-  unsigned csr_;
-};
-
 // Marks the occluded jobs. With the column field, a job that certainly
 // crosses the columns' surface (one end inside a column, column_sight.hpp) is
 // occluded without a query; the others go to Embree as one incoherent
@@ -292,7 +274,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
   }
   std::sort(order.begin(), order.end());
   par::for_blocks(sensors.size(), 4, [&](std::size_t begin, std::size_t end) {
-    const DenormalsOff denormals_off;
+    const par::FlushDenormalsScope flush_denormals;
     std::vector<RayJob> jobs;
     std::vector<RTCRay> rays;
     std::vector<Item> items;
