@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "sim_truth.hpp"
+#include "tests/support/bits.hpp"
 
 namespace vantage {
 namespace {
@@ -134,10 +135,7 @@ TEST(SimLabels, SimulatedLaserReportsTheTurretStep) {
   }
 }
 
-template <class V>
-bool same_bits(const V& a, const V& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);
-}
+using test::same_bits;
 
 TEST(SimLabels, SimulatedFullTurnIsBitIdenticalAtOneAndTwoThreads) {
   const sim::World world = sim::make_builtin_world("cluttered", 3);

@@ -9,33 +9,14 @@
 #include "engine/grid/planner.hpp"
 #include "kernels/planning/view_terms.hpp"
 #include "synthetic.hpp"
+#include "tests/support/grid_compare.hpp"
 
 namespace vantage {
 namespace {
 
-template <class A, class B>
-bool same_bits(const A& a, const B& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
-}
+using test::same_bits;
 
-// Every column of two grids, bit for bit.
-void expect_identical(const InformationGrid& x, const InformationGrid& y) {
-  const planning::CellsView a = x.view(), b = y.view();
-  EXPECT_TRUE(same_bits(a.count, b.count));
-  EXPECT_TRUE(same_bits(a.h_min, b.h_min));
-  EXPECT_TRUE(same_bits(a.h_max, b.h_max));
-  EXPECT_TRUE(same_bits(a.n_pf, b.n_pf));
-  EXPECT_TRUE(same_bits(a.sum_f, b.sum_f));
-  EXPECT_TRUE(same_bits(a.n_po, b.n_po));
-  EXPECT_TRUE(same_bits(a.sum_b, b.sum_b));
-  EXPECT_TRUE(same_bits(a.sum_ap, b.sum_ap));
-  EXPECT_TRUE(same_bits(a.sum_z, b.sum_z));
-  EXPECT_TRUE(same_bits(a.nn_zz, b.nn_zz));
-  EXPECT_TRUE(same_bits(a.nav, b.nav));
-  EXPECT_TRUE(same_bits(a.zone_begin, b.zone_begin));
-  ASSERT_EQ(a.zones.size(), b.zones.size());
-  for (std::size_t i = 0; i < a.zones.size(); ++i) EXPECT_EQ(a.zones[i].cx, b.zones[i].cx);
-}
+void expect_identical(const InformationGrid& x, const InformationGrid& y) { test::expect_identical_grids(x, y); }
 
 struct TwoScans {
   test::SyntheticScan first, second;

@@ -14,6 +14,7 @@
 #include "engine/explore/explore.hpp"
 #include "engine/session/session.hpp"
 #include "io/session_log/session_log.hpp"
+#include "tests/support/bits.hpp"
 
 namespace vantage {
 namespace {
@@ -53,10 +54,7 @@ Config test_config() {
   return c;
 }
 
-template <class T>
-bool same_bits(std::span<const T> a, std::span<const T> b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size_bytes()) == 0;
-}
+using test::same_bits;
 
 void expect_same_state(const Session& a, const Session& b) {
   const SessionState sa = a.state(), sb = b.state();

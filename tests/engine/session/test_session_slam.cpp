@@ -18,12 +18,14 @@
 #include "engine/session/settings_bridge.hpp"
 #include "kernels/slam/se3.hpp"
 #include "tests/support/pose_errors.hpp"
+#include "tests/support/grid_compare.hpp"
 
 namespace vantage {
 namespace {
 
 using Errors = test::TrajectoryErrors;
 using test::relative_errors;
+using test::same_bits;
 
 struct Drive {
   std::unique_ptr<Session> session;
@@ -63,11 +65,6 @@ const Drive& twenty_stops() {
     return drive(20, 4.0);
   }();
   return d;
-}
-
-template <class T>
-bool same_bits(std::span<const T> a, std::span<const T> b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size_bytes()) == 0;
 }
 
 TEST(SessionSlam, TwentyStopLoopMatchesTheTruePoses) {
@@ -111,15 +108,7 @@ TEST(SessionSlam, GridHoldsEveryScanAtItsFinalPose) {
   const Session& s = *d.session;
   InformationGrid fresh(s.grid().geometry(), projection_params(s.config()));
   for (const Scan& scan : s.scans()) fresh.project(scan);
-  const planning::CellsView a = s.grid().view(), b = fresh.view();
-  EXPECT_TRUE(same_bits(a.count, b.count));
-  EXPECT_TRUE(same_bits(a.h_min, b.h_min));
-  EXPECT_TRUE(same_bits(a.h_max, b.h_max));
-  EXPECT_TRUE(same_bits(a.sum_f, b.sum_f));
-  EXPECT_TRUE(same_bits(a.sum_b, b.sum_b));
-  EXPECT_TRUE(same_bits(a.sum_ap, b.sum_ap));
-  EXPECT_TRUE(same_bits(a.nav, b.nav));
-  EXPECT_EQ(a.zones.size(), b.zones.size());
+  test::expect_identical_grids(s.grid(), fresh);
 }
 
 TEST(SessionSlam, LoopClosureIsBitIdenticalAtOneAndTwoThreads) {

@@ -13,6 +13,7 @@
 #include "helpers.hpp"
 #include "kernels/core/random.hpp"
 #include "scene.hpp"
+#include "tests/support/bits.hpp"
 
 namespace vantage {
 namespace {
@@ -127,10 +128,7 @@ TEST(Properties, RealisticSceneIsWellFormed) {
   EXPECT_GT(scan.interest_zones.size(), 0u);
 }
 
-template <class V>
-bool same_bits(const V& a, const V& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);
-}
+using test::same_bits;
 
 TEST(Properties, BitIdenticalAtOneAndTwoThreads) {
   const Scan input = noisy_scene(360, 5);
