@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "engine/grid/grid_window.hpp"
 #include "kernels/planning/frontier.hpp"
 #include "kernels/planning/path_cost.hpp"
 #include "kernels/planning/utility.hpp"
@@ -13,20 +14,6 @@ namespace vantage {
 namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
-
-struct Window {
-  std::uint32_t c0, r0, c1, r1;  // [c0, c1) x [r0, r1)
-};
-
-Window window_around(const planning::GridGeometry& geo, double x, double y, double reach_m) {
-  const auto clampi = [](double v, std::uint32_t hi) {
-    return static_cast<std::uint32_t>(std::clamp(v, 0.0, static_cast<double>(hi)));
-  };
-  return Window{clampi(std::floor((x - reach_m - geo.origin_x) / geo.cell_m), geo.cols),
-                clampi(std::floor((y - reach_m - geo.origin_y) / geo.cell_m), geo.rows),
-                clampi(std::floor((x + reach_m - geo.origin_x) / geo.cell_m) + 1, geo.cols),
-                clampi(std::floor((y + reach_m - geo.origin_y) / geo.cell_m) + 1, geo.rows)};
-}
 
 }  // namespace
 
@@ -55,12 +42,7 @@ std::vector<std::uint8_t> disk_mask(const planning::GridGeometry& geo, std::span
                                     double radius_m) {
   std::vector<std::uint8_t> mask(geo.size(), 0);
   for (const Eigen::Vector2d& p : points) {
-    const Window w = window_around(geo, p.x(), p.y(), radius_m);
-    for (std::uint32_t r = w.r0; r < w.r1; ++r)
-      for (std::uint32_t c = w.c0; c < w.c1; ++c) {
-        const std::uint32_t cell = r * geo.cols + c;
-        if (std::hypot(geo.centre_x(cell) - p.x(), geo.centre_y(cell) - p.y()) <= radius_m) mask[cell] = 1;
-      }
+    for_cells_within(geo, p.x(), p.y(), radius_m, [&](std::uint32_t cell) { mask[cell] = 1; });
   }
   return mask;
 }
@@ -87,7 +69,7 @@ Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const 
   std::vector<std::uint32_t> frontier;
   bool frontier_found = false;
   if (cfg.kind == PlannerKind::frontier) {
-    const Window w = window_around(geo, robot.x, robot.y, cfg.search_window_m);
+    const GridWindow w = window_around(geo, robot.x, robot.y, cfg.search_window_m);
     planning::FrontierParams fp;
     fp.min_navigability = static_cast<float>(cfg.min_navigability);
     // The blind disk under the sensor: the fan's lowest ray meets the ground
@@ -141,7 +123,7 @@ Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const 
     reach = std::max(reach, std::hypot(c.x - robot.x, c.y - robot.y));
   }
   std::vector<float> ground(geo.size(), std::numeric_limits<float>::quiet_NaN());
-  const Window fw = window_around(geo, robot.x, robot.y, reach + cfg.scanner_range_m + geo.cell_m);
+  const GridWindow fw = window_around(geo, robot.x, robot.y, reach + cfg.scanner_range_m + geo.cell_m);
   planning::fill_unknown_ground(g, robot.x, robot.y, robot.ground_z, fw.c0, fw.r0, fw.c1, fw.r1, ground);
   std::vector<planning::ViewTerms> terms(sensors.size());
   planning::ViewParams vp = view_params(cfg);

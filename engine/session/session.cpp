@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "engine/grid/grid_window.hpp"
 #include "engine/session/settings_bridge.hpp"
 
 namespace vantage {
@@ -38,17 +39,10 @@ Eigen::Isometry3d on_map_ground(const Eigen::Isometry3d& T_world_sensor, const p
                                 double sensor_height_m, double radius_m) {
   const planning::GridGeometry& geo = g.geometry;
   const Eigen::Vector3d p = T_world_sensor.translation();
-  const int reach = static_cast<int>(std::ceil(radius_m / geo.cell_m));
-  const int c0 = static_cast<int>(std::floor((p.x() - geo.origin_x) / geo.cell_m));
-  const int r0 = static_cast<int>(std::floor((p.y() - geo.origin_y) / geo.cell_m));
   std::vector<float> h;
-  for (int r = r0 - reach; r <= r0 + reach; ++r)
-    for (int c = c0 - reach; c <= c0 + reach; ++c) {
-      if (r < 0 || c < 0 || r >= static_cast<int>(geo.rows) || c >= static_cast<int>(geo.cols)) continue;
-      const auto k = static_cast<std::uint32_t>(r) * geo.cols + static_cast<std::uint32_t>(c);
-      if (g.count[k] == 0 || std::hypot(geo.centre_x(k) - p.x(), geo.centre_y(k) - p.y()) > radius_m) continue;
-      h.push_back(g.h_min[k]);
-    }
+  for_cells_within(geo, p.x(), p.y(), radius_m, [&](std::uint32_t k) {
+    if (g.count[k] > 0) h.push_back(g.h_min[k]);
+  });
   if (h.size() < 3) return T_world_sensor;
   const auto mid = h.begin() + static_cast<std::ptrdiff_t>(h.size() / 2);
   std::nth_element(h.begin(), mid, h.end());
