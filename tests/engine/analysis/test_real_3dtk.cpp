@@ -1,18 +1,28 @@
 // Acceptance on the three real 3DTK ordered scans (issue: scan analysis): the
 // mesh is built, and the ground F >= eps_f extracts agrees with an independent
-// criterion this test computes itself: a least-squares plane through the
-// lowest points near the sensor.
+// criterion this test computes itself from the points alone. Two criteria,
+// both on every valid return within 6 m of the sensor (across its z axis):
+//  - the local lowest surface (local_ground below), the one asserted at the
+//    issue's 90 %: ground bends, and a robot judges it over its footprint;
+//  - a single least-squares plane through the lowest near-field points, the
+//    former criterion, printed beside it: on scan 2 the ground falls away
+//    7.5-11 deg ahead and the one plane passes 0.13-0.16 m above parts of it.
+// The criterion itself is checked against the simulator's labels at the end.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <limits>
+#include <utility>
 #include <vector>
 
 #include "engine/analysis/analyse_scan.hpp"
 #include "io/uos/uos.hpp"
+#include "sim_truth.hpp"
 #include "tests/support/data.hpp"
 
 namespace vantage {
@@ -60,14 +70,136 @@ Plane ground_plane_fit(const PointBuffer& p) {
   return Plane{n / len, -abc.z() / len};
 }
 
+// The local lowest surface, from the points alone (no F, no mesh normals): a
+// morphological opening of the lowest returns, as progressive morphological
+// ground filters do. Every parameter has a physical reason, none is fitted:
+//  - cell 0.1 m: finer than the ring spacing out to 3 m (0.05-0.23 m at the
+//    0.25-0.37 m sensor height), coarse enough to hold returns;
+//  - window radius 1 m, the robot's footprint (planner footprint_m): erosion
+//    (lowest return within 1 m) then dilation (highest eroded value within
+//    1 m) removes every object narrower than 2 m (bushes, trunks, posts, a
+//    wall's face) and leaves ground of any tilt that is a plane unchanged;
+//  - tolerance 0.125 m above that surface: half the 0.25 m ledge the base
+//    climbs, ten times the laser's ~1 cm range noise;
+//  - the surface no steeper than theta (20 deg, Table I): the least-squares
+//    plane through the surface cells within the window that the robot could
+//    reach from the point at theta (rise <= d tan theta + tolerance); a step
+//    beyond that is an obstacle or a drop, not the slope under the point.
+// Heights are along the sensor's z axis: the 3-7 deg mount tilt changes them
+// by under 1 %, and the opening is exact on a plane of any tilt.
+struct LocalGroundParams {
+  double cell_m = 0.1;
+  double window_m = 1.0;
+  double tolerance_m = 0.125;
+  double max_slope_rad = 20.0 * 3.14159265358979323846 / 180.0;
+  double max_range_m = 6.0;  // points judged; the raster reaches two windows further
+};
+
+struct LocalGround {
+  std::vector<std::uint8_t> judged;  // per point: valid, within max_range_m
+  std::vector<std::uint8_t> ground;  // per point: within tolerance of the surface, not too steep
+  std::size_t steep = 0;             // judged points within tolerance on a too steep surface
+};
+
+LocalGround local_ground(const PointBuffer& p, const LocalGroundParams& lp = {}) {
+  const double reach = lp.max_range_m + 2.0 * lp.window_m;
+  const int half = static_cast<int>(std::ceil(reach / lp.cell_m)), side = 2 * half + 1;
+  const double inf = std::numeric_limits<double>::infinity();
+  auto cell = [&](std::size_t i) {
+    auto at = [&](float v) { return static_cast<int>(std::floor(v / lp.cell_m + 0.5)) + half; };
+    return std::size_t(at(p.y[i])) * std::size_t(side) + std::size_t(at(p.x[i]));
+  };
+  // The lowest return per cell (the reader already dropped the robot's body).
+  std::vector<double> lowest(std::size_t(side) * side, inf);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (is_valid(p.flags[i]) && std::hypot(p.x[i], p.y[i]) <= reach)
+      lowest[cell(i)] = std::min(lowest[cell(i)], double(p.z[i]));
+  const int w = static_cast<int>(std::lround(lp.window_m / lp.cell_m));
+  std::vector<std::pair<int, int>> disk;
+  for (int dy = -w; dy <= w; ++dy)
+    for (int dx = -w; dx <= w; ++dx)
+      if (dx * dx + dy * dy <= w * w) disk.emplace_back(dx, dy);
+  // Calls f(neighbour cell) for every cell of the disk around k on the raster.
+  auto around = [&](std::size_t k, auto&& f) {
+    const int r = int(k / std::size_t(side)), c = int(k % std::size_t(side));
+    for (auto [dx, dy] : disk) {
+      const int rr = r + dy, cc = c + dx;
+      if (rr >= 0 && cc >= 0 && rr < side && cc < side) f(std::size_t(rr) * side + std::size_t(cc), dx, dy);
+    }
+  };
+  // Erosion (min) then dilation (max) over the disk; empty cells stay empty.
+  auto pass = [&](const std::vector<double>& in, bool erode) {
+    std::vector<double> out(in.size(), inf);
+    for (std::size_t k = 0; k < in.size(); ++k) {
+      double best = erode ? inf : -inf;
+      around(k, [&](std::size_t n, int, int) {
+        if (in[n] != inf) best = erode ? std::min(best, in[n]) : std::max(best, in[n]);
+      });
+      if (std::isfinite(best)) out[k] = best;
+    }
+    return out;
+  };
+  const std::vector<double> surface = pass(pass(lowest, true), false);
+  const double rise = std::tan(lp.max_slope_rad);
+  auto slope_at = [&](std::size_t k) {
+    Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+    around(k, [&](std::size_t n, int dx, int dy) {
+      const double dist = lp.cell_m * std::hypot(dx, dy);
+      if (lowest[n] == inf || std::fabs(surface[n] - surface[k]) > rise * dist + lp.tolerance_m) return;
+      const Eigen::Vector3d row(dx * lp.cell_m, dy * lp.cell_m, 1.0);
+      ata += row * row.transpose();
+      atb += row * surface[n];
+    });
+    const Eigen::Vector3d abc = ata.ldlt().solve(atb);
+    const double s = std::atan(std::hypot(abc.x(), abc.y()));
+    return std::isfinite(s) ? s : 2.0 * lp.max_slope_rad;  // no plane through the cells: not judged flat
+  };
+  LocalGround g;
+  g.judged.assign(p.size(), 0);
+  g.ground.assign(p.size(), 0);
+  std::vector<double> slope(surface.size(), -1.0);  // per cell, computed once
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!is_valid(p.flags[i]) || std::hypot(p.x[i], p.y[i]) > lp.max_range_m) continue;
+    g.judged[i] = 1;
+    const std::size_t k = cell(i);
+    if (!(p.z[i] - surface[k] <= lp.tolerance_m)) continue;  // never below: the opening is under every return
+    if (slope[k] < 0.0) slope[k] = slope_at(k);
+    if (slope[k] > lp.max_slope_rad) {
+      ++g.steep;
+      continue;
+    }
+    g.ground[i] = 1;
+  }
+  return g;
+}
+
 enum class Mount {
-  level,      // sensor z = the base's up, sensor height from the test's plane (former setting)
-  from_test,  // robot_up and sensor height from the test's own plane
-  estimated,  // AnalysisConfig::estimate_ground_plane: the engine's own plane, no input from the test
+  level,       // sensor z = the base's up, sensor height from the test's plane (former setting)
+  from_test,   // robot_up and sensor height from the test's own plane (not independent)
+  estimated,   // AnalysisConfig::estimate_ground_plane: the engine's own plane, no input from the test
   registered,  // robot_up = world up seen through the registered pose (.frames), sensor height as level
 };
 
-void check_scan(unsigned index, double min_agreement, Mount mount) {
+struct Expected {
+  double local;  // share of F >= eps_f within 6 m on the local lowest surface
+  double plane;  // ... within 0.125 m of the test's plane
+};
+
+// Share of the points a criterion accepts among F's ground, and of its
+// points F finds.
+struct Agreement {
+  std::size_t points = 0, extracted = 0, on = 0, found = 0;
+  void add(bool criterion, bool f) {
+    points += criterion ? 1 : 0;
+    extracted += f ? 1 : 0;
+    on += criterion && f ? 1 : 0;
+  }
+  double of_f() const { return double(on) / double(std::max<std::size_t>(extracted, 1)); }
+  double of_criterion() const { return double(on) / double(std::max<std::size_t>(points, 1)); }
+};
+
+void check_scan(unsigned index, Mount mount, Expected expected) {
   VANTAGE_REQUIRE_DATA(path, "scans/3dtk_ordered/scan00" + std::to_string(index) + ".3d");
   io::UosScan uos = io::read_uos_scan(path);
   Scan& scan = uos.scan;
@@ -96,38 +228,42 @@ void check_scan(unsigned index, double min_agreement, Mount mount) {
   std::size_t kept = 0;
   for (auto k : scan.triangles.kept) kept += k;
   const auto& p = scan.points;
-  std::size_t extracted = 0, on_plane = 0, on_tight = 0, plane_points = 0, plane_found = 0;
+  const LocalGround local = local_ground(p);
+  Agreement on_local, on_plane, on_tight;  // tight: within 0.1 m of the plane
+  std::size_t judged = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (!is_valid(p.flags[i])) continue;
-    const Eigen::Vector3d q(p.x[i], p.y[i], p.z[i]);
-    const double d = std::hypot(q.x(), q.y());
-    if (d > 6.0) continue;  // where the plane was fitted
-    const bool near_plane = std::fabs(plane.distance(q)) < kOnPlane;
-    const bool tight = std::fabs(plane.distance(q)) < 0.1;
-    if (p.ground[i] >= 0.65f) {
-      ++extracted;
-      on_plane += near_plane ? 1 : 0;
-      on_tight += tight ? 1 : 0;
-    }
-    if (near_plane && d > 0.8) {
-      ++plane_points;
-      plane_found += p.ground[i] >= 0.65f ? 1 : 0;
-    }
+    if (!local.judged[i]) continue;
+    ++judged;
+    const double off = std::fabs(plane.distance(Eigen::Vector3d(p.x[i], p.y[i], p.z[i])));
+    const bool f = p.ground[i] >= 0.65f;
+    on_local.add(local.ground[i] != 0, f);
+    on_plane.add(off < kOnPlane, f);
+    on_tight.add(off < 0.1, f);
   }
-  const double agreement = double(on_plane) / double(std::max<std::size_t>(extracted, 1));
-  const double found = double(plane_found) / double(std::max<std::size_t>(plane_points, 1));
-  std::printf("scan%03u%s: %zu triangles (%zu kept), %zu zones; plane n=(%.3f %.3f %.3f), sensor %.3f m above it;"
-              " F>=eps_f within 6 m: %zu, on the plane %.4f (%.4f within 0.1 m); plane points found by F %.4f\n",
-              index, mount == Mount::level ? "" : mount == Mount::from_test ? " (robot up from the test's plane)" : mount == Mount::registered ? " (robot up from the registered pose)" : " (plane estimated)", scan.triangles.size(), kept, scan.interest_zones.size(), plane.normal.x(), plane.normal.y(),
-              plane.normal.z(), plane.offset, extracted, agreement,
-              double(on_tight) / double(std::max<std::size_t>(extracted, 1)), found);
+  static const char* const kMount[] = {"level", "robot up from the test's plane", "plane estimated",
+                                       "robot up from the registered pose"};
+  std::printf("scan%03u (%s): %zu triangles (%zu kept), %zu zones; robot up %.3f %.3f %.3f, %.2f deg from the"
+              " test's plane, sensor %.3f m above the ground\n",
+              index, kMount[static_cast<int>(mount)], scan.triangles.size(), kept, scan.interest_zones.size(),
+              frame.robot_up[0], frame.robot_up[1], frame.robot_up[2], angle * 180.0 / 3.14159265358979,
+              frame.sensor_height_m);
+  std::printf("  F>=eps_f within 6 m: %zu of %zu points\n", on_local.extracted, judged);
+  std::printf("  local surface: %zu points (%.3f of all, %zu more too steep); F's ground on it %.4f; its points"
+              " found by F %.4f\n",
+              on_local.points, double(on_local.points) / double(std::max<std::size_t>(judged, 1)), local.steep,
+              on_local.of_f(), on_local.of_criterion());
+  std::printf("  plane n=(%.3f %.3f %.3f), sensor %.3f m above it: %zu points; F's ground on it %.4f (%.4f within"
+              " 0.1 m); its points found by F %.4f\n",
+              plane.normal.x(), plane.normal.y(), plane.normal.z(), plane.offset, on_plane.points, on_plane.of_f(),
+              on_tight.of_f(), on_plane.of_criterion());
   EXPECT_GT(kept, 50000u);                     // a real mesh, not a few scraps
   EXPECT_GT(scan.interest_zones.size(), 100u);  // depth jumps exist in a real scene
   EXPECT_GT(plane.normal.z(), 0.95);            // the robot stands on near-level ground
-  std::printf("  robot up %.3f %.3f %.3f, %.2f deg from the test's plane; sensor %.3f m above the ground\n",
-              frame.robot_up[0], frame.robot_up[1], frame.robot_up[2], angle * 180.0 / 3.14159265358979, frame.sensor_height_m);
-  EXPECT_GT(extracted, mount == Mount::registered ? 500u : 1000u);  // registered scan 2: 907
-  EXPECT_GE(agreement, min_agreement);
+  EXPECT_GT(on_local.extracted, 500u);          // least: registered scan 2, 907
+  // A criterion that took everything would agree with any F: it takes 0.28-0.30.
+  EXPECT_LT(on_local.points, judged / 2);
+  EXPECT_GE(on_local.of_f(), expected.local);
+  EXPECT_GE(on_plane.of_f(), expected.plane);
   for (std::size_t i = 0; i < p.size(); ++i) {
     ASSERT_TRUE(p.ground[i] >= 0.0f && p.ground[i] <= 1.0f);
     ASSERT_TRUE(p.obstacle[i] >= 0.0f && p.obstacle[i] <= 1.0f);
@@ -135,33 +271,64 @@ void check_scan(unsigned index, double min_agreement, Mount mount) {
   }
 }
 
-TEST(Real3dtk, Scan000GroundAgreesWithPlane) { check_scan(0, 0.90, Mount::level); }
-TEST(Real3dtk, Scan001GroundAgreesWithPlane) { check_scan(1, 0.90, Mount::level); }
-// Not the issue's 90 % with defaults: the ground within 6 m of scan 2 is
-// inclined 6.7 deg to the sensor's z axis, and (2) measures h from the plane
-// across that axis, so F_pl ~ 1 - tan(6.7)/sin(20) = 0.65 sits at eps_f: only
-// 9 % of the plane is extracted, 86 % of it on the plane. With the base's up
-// axis calibrated (robot_up from the plane) it is 91 % (docs/analysis.md).
-TEST(Real3dtk, Scan002GroundAgreesWithPlane) { check_scan(2, 0.80, Mount::level); }
-TEST(Real3dtk, Scan000WithMountCalibration) { check_scan(0, 0.90, Mount::from_test); }
-TEST(Real3dtk, Scan001WithMountCalibration) { check_scan(1, 0.90, Mount::from_test); }
-TEST(Real3dtk, Scan002WithMountCalibration) { check_scan(2, 0.90, Mount::from_test); }
-// The engine's own plane (ground_plane.hpp): nothing from the test's criterion.
-TEST(Real3dtk, Scan000WithEstimatedPlane) { check_scan(0, 0.90, Mount::estimated); }
-TEST(Real3dtk, Scan001WithEstimatedPlane) { check_scan(1, 0.90, Mount::estimated); }
-// Not 90 %: scan 2's near field is no plane (the lowest returns drop from
-// -0.45 m at 1-2 m to -0.6 m at 3-4 m ahead and rise to -0.1 m on the left),
-// and the two planes differ by 4 deg and 0.11 m. Measured 0.855, with 10x the
-// ground of the level mount (docs/analysis.md).
-TEST(Real3dtk, Scan002WithEstimatedPlane) { check_scan(2, 0.84, Mount::estimated); }
+// The engine's own plane (ground_plane.hpp), what `vantage analyse --scan`
+// uses for a scan without a mount calibration: nothing from the test.
+TEST(Real3dtk, Scan000WithEstimatedPlane) { check_scan(0, Mount::estimated, {0.90, 0.90}); }
+TEST(Real3dtk, Scan001WithEstimatedPlane) { check_scan(1, Mount::estimated, {0.90, 0.90}); }
+// The plane criterion misses 0.90 here (0.855): scan 2's near field is no
+// plane, and the test's plane and the engine's differ by 4 deg and 0.12 m.
+TEST(Real3dtk, Scan002WithEstimatedPlane) { check_scan(2, Mount::estimated, {0.90, 0.84}); }
+
+// Sensor z taken as the base's up.
+TEST(Real3dtk, Scan000Level) { check_scan(0, Mount::level, {0.90, 0.90}); }
+TEST(Real3dtk, Scan001Level) { check_scan(1, Mount::level, {0.90, 0.90}); }
+// Not 90 %: scan 2's ground is 6.7 deg off the sensor's z axis, so (2) measures
+// h from a tilted plane: where the terrain rises towards that plane, points
+// 0.2-0.5 m above the ground get h ~ 0 (38 % of F's 1,351 points are off the
+// local surface, above it or on one steeper than theta), while the true
+// ground falls off (F ~ 1 - tan 6.7 / sin 20 = 0.65 at eps_f). A scan the
+// engine cannot level from a calibration needs the estimated plane.
+TEST(Real3dtk, Scan002Level) { check_scan(2, Mount::level, {0.60, 0.80}); }
+
+// Robot up and sensor height from the test's own plane.
+TEST(Real3dtk, Scan000WithTheTestsPlane) { check_scan(0, Mount::from_test, {0.90, 0.90}); }
+TEST(Real3dtk, Scan001WithTheTestsPlane) { check_scan(1, Mount::from_test, {0.90, 0.90}); }
+TEST(Real3dtk, Scan002WithTheTestsPlane) { check_scan(2, Mount::from_test, {0.90, 0.90}); }
+
 // The registered pose does not level scan 2: 3DTK's world frame is scan 0's
 // sensor frame (its .frames line is the identity), whose own ground is 3.8 deg
 // off its z axis, and scan 2's registered z is 0.45 deg from it, so world up
 // through the registration is 7.2 deg from scan 2's plane (level: 6.7).
-// Measured 0.991 / 0.982 / 0.792 (docs/analysis.md).
-TEST(Real3dtk, Scan000WithRegisteredPose) { check_scan(0, 0.90, Mount::registered); }
-TEST(Real3dtk, Scan001WithRegisteredPose) { check_scan(1, 0.90, Mount::registered); }
-TEST(Real3dtk, Scan002WithRegisteredPose) { check_scan(2, 0.75, Mount::registered); }
+TEST(Real3dtk, Scan000WithRegisteredPose) { check_scan(0, Mount::registered, {0.90, 0.90}); }
+TEST(Real3dtk, Scan001WithRegisteredPose) { check_scan(1, Mount::registered, {0.90, 0.90}); }
+TEST(Real3dtk, Scan002WithRegisteredPose) { check_scan(2, Mount::registered, {0.40, 0.75}); }
+
+// The test's criterion against the simulator's truth (terrain and deck tops no
+// steeper than theta), on the same 0-6 m points, beside F's own confusion.
+void check_local_ground_on_sim(const char* name, double x, double y, double yaw) {
+  const sim::World world = sim::make_builtin_world(name, 1);
+  Scan scan = test::simulate(world, x, y, yaw, 100);
+  const AnalysisConfig cfg;
+  analyse_scan(scan, cfg);
+  const LocalGround local = local_ground(scan.points);
+  Scan judged = scan;
+  for (std::size_t i = 0; i < judged.points.size(); ++i)
+    if (!local.judged[i]) judged.points.flags[i] = 0;
+  const test::Confusion f = test::score(world, judged, cfg).ground;
+  for (std::size_t i = 0; i < judged.points.size(); ++i) judged.points.ground[i] = local.ground[i] ? 1.0f : 0.0f;
+  const test::Confusion c = test::score(world, judged, cfg).ground;
+  std::printf("%s at (%.1f, %.1f, %.1f), 0-6 m: local surface %s\n  F>=eps_f %s\n", name, x, y, yaw, c.str().c_str(),
+              f.str().c_str());
+  EXPECT_GE(c.precision(), 0.95);
+  EXPECT_GE(c.recall(), 0.90);
+}
+
+TEST(Real3dtkCriterion, AgreesWithSimulatedLabels) {
+  check_local_ground_on_sim("simple", 0, 0, 0);
+  check_local_ground_on_sim("simple", 6, -4, 1.0);
+  check_local_ground_on_sim("cluttered", 0, 0, 0);
+  check_local_ground_on_sim("cluttered", -8, 0, 3.14);
+}
 
 }  // namespace
 }  // namespace vantage
