@@ -99,8 +99,9 @@ void BM_Obstacle(benchmark::State& state) {
   const GroundFrame frame = ground_frame(f.scan, f.config);
   two_threads(state, [&] {
     const std::size_t side = local_ground_side(p.view(), frame, f.config.obstacle);
-    obstacle_probability(p.view(), p.normals(), p.area, f.scan.triangles.view(), f.grid(), frame, f.config.obstacle, side,
-                         f.ws.ground_cells, f.ws.local, p.obstacle);
+    const FacesView faces{f.ws.face_x, f.ws.face_y, f.ws.face_z};
+    obstacle_probability(p.view(), p.normals(), p.area, f.scan.triangles.view(), faces, f.grid(), frame,
+                         f.config.obstacle, side, f.ws.ground_cells, f.ws.local, p.obstacle);
     benchmark::ClobberMemory();
   });
 }

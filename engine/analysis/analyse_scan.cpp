@@ -99,7 +99,8 @@ void analyse_scan(Scan& scan, const AnalysisConfig& config, AnalysisWorkspace& w
   ground_probability(points, normals, tri, grid, frame, config.ground, ws.local, p.ground);
   const std::size_t side = local_ground_side(points, frame, config.obstacle);
   ws.ground_cells.resize(side * side);
-  obstacle_probability(points, normals, p.area, tri, grid, frame, config.obstacle, side, ws.ground_cells,
+  const FacesView faces{ws.face_x, ws.face_y, ws.face_z};
+  obstacle_probability(points, normals, p.area, tri, faces, grid, frame, config.obstacle, side, ws.ground_cells,
                        ws.local, p.obstacle);
 
   // 5. Quality (8)-(10).

@@ -33,20 +33,47 @@ struct CellIndex {
   float e1[3], e2[3];
   float inv_cell;
   std::int64_t half;  // cells from the centre to an edge
-  // Cell of point i, or -1 outside the grid.
-  std::int64_t cell(const PointsView& p, std::size_t i, std::int64_t di = 0, std::int64_t dj = 0) const {
+  // Cell coordinates (column u, row v) of point i; false outside the grid.
+  bool coords(const PointsView& p, std::size_t i, std::int64_t& cu, std::int64_t& cv) const {
     const float u = p.x[i] * e1[0] + p.y[i] * e1[1] + p.z[i] * e1[2];
     const float v = p.x[i] * e2[0] + p.y[i] * e2[1] + p.z[i] * e2[2];
     const float fu = std::floor(u * inv_cell), fv = std::floor(v * inv_cell);
     if (!(std::fabs(fu) <= static_cast<float>(half)) || !(std::fabs(fv) <= static_cast<float>(half)))
-      return -1;
-    const std::int64_t cu = static_cast<std::int64_t>(fu) + di + half;
-    const std::int64_t cv = static_cast<std::int64_t>(fv) + dj + half;
-    const std::int64_t side = 2 * half + 1;
-    if (cu < 0 || cv < 0 || cu >= side || cv >= side) return -1;
-    return cv * side + cu;
+      return false;
+    cu = static_cast<std::int64_t>(fu) + half;
+    cv = static_cast<std::int64_t>(fv) + half;
+    return true;
+  }
+  std::int64_t side() const { return 2 * half + 1; }
+  // Cell of point i, or -1 outside the grid.
+  std::int64_t cell(const PointsView& p, std::size_t i) const {
+    std::int64_t cu = 0, cv = 0;
+    return coords(p, i, cu, cv) ? cv * side() + cu : -1;
   }
 };
+
+// Local ground of point i (mm along up): the lowest flat point of its cell.
+// When the cell holds none, or its lowest lies more than gap_mm above the
+// lowest of the 3 x 3 cells around it (higher than climbable ground rises
+// there: the cell holds only the flat top of something whose foot hides the
+// ground, a crown over a trunk or a rock's top), the lowest of the 3 x 3
+// cells. empty_cell when none of them holds one.
+std::int32_t local_ground_mm(const CellIndex& ix, std::span<const std::int32_t> cells, const PointsView& p,
+                             std::size_t i, std::int64_t gap_mm) {
+  std::int64_t cu = 0, cv = 0;
+  if (!ix.coords(p, i, cu, cv)) return empty_cell;
+  const std::int64_t side = ix.side();
+  const std::int32_t own = cells[static_cast<std::size_t>(cv * side + cu)];
+  std::int32_t block = own;
+  for (std::int64_t v = cv - 1; v <= cv + 1; ++v)
+    for (std::int64_t u = cu - 1; u <= cu + 1; ++u) {
+      if (u < 0 || v < 0 || u >= side || v >= side) continue;
+      const std::int32_t h = cells[static_cast<std::size_t>(v * side + u)];
+      if (h < block) block = h;
+    }
+  if (own == empty_cell) return block;
+  return static_cast<std::int64_t>(own) - block > gap_mm ? block : own;
+}
 
 CellIndex make_index(const GroundFrame& frame, const ObstacleParams& params, std::size_t side) {
   CellIndex ix{};
@@ -85,6 +112,40 @@ inline float local_term(ObstacleReading reading, float nxy, const PointsView& po
   return clamp01(nxy);
 }
 
+// The steep side of a crease (ObstacleParams::read_creases): the sum of the
+// cross products of a point's kept faces that are steeper than theta and at
+// least min_face on a side; its |N_xy|, or -1 when the point has no such face.
+struct Crease {
+  float cos2_flat;   // cos^2 theta
+  float min_twice2;  // (2 * min face area)^2, compared with |cross|^2
+};
+
+Crease crease_test(const ObstacleParams& params) {
+  const double c = std::cos(params.flat_angle_rad);
+  const double a = params.crease_min_face_m * params.crease_min_face_m;
+  return {static_cast<float>(c * c), static_cast<float>(4.0 * a * a)};
+}
+
+inline float steep_side_nxy(const FacesView& faces, const TrianglesView& triangles, const GridMeshView& mesh,
+                            const GroundFrame& frame, const Crease& crease, std::int64_t r, std::int64_t c) {
+  float sx = 0.0f, sy = 0.0f, sz = 0.0f;
+  bool any = false;
+  for_each_kept_triangle(mesh, triangles, r, c, [&](std::uint32_t t) {
+    const float fx = faces.x[t], fy = faces.y[t], fz = faces.z[t];
+    const float len2 = fx * fx + fy * fy + fz * fz;
+    if (!(len2 >= crease.min_twice2)) return;  // the size of the range noise
+    const float v = fx * frame.up[0] + fy * frame.up[1] + fz * frame.up[2];
+    if (v * v >= crease.cos2_flat * len2) return;  // climbable
+    sx += fx, sy += fy, sz += fz;
+    any = true;
+  });
+  const float len2 = sx * sx + sy * sy + sz * sz;
+  if (!any || !(len2 > 0.0f)) return -1.0f;
+  const float v = sx * frame.up[0] + sy * frame.up[1] + sz * frame.up[2];
+  const float h2 = 1.0f - v * v / len2;
+  return h2 > 0.0f ? std::sqrt(h2) : 0.0f;
+}
+
 }  // namespace
 
 std::size_t local_ground_side(const PointsView& points, const GroundFrame& frame,
@@ -109,8 +170,8 @@ std::size_t local_ground_side(const PointsView& points, const GroundFrame& frame
 
 void obstacle_probability(const PointsView& points, const NormalsView& normals,
                           std::span<const float> point_area, const TrianglesView& triangles,
-                          const GridMeshView& mesh, const GroundFrame& frame, const ObstacleParams& params,
-                          std::size_t side, std::span<std::int32_t> cells,
+                          const FacesView& faces, const GridMeshView& mesh, const GroundFrame& frame,
+                          const ObstacleParams& params, std::size_t side, std::span<std::int32_t> cells,
                           std::span<float> local, std::span<float> obstacle) {
   const std::size_t n = points.size();
   if (cells.size() < side * side || local.size() < n || obstacle.size() < n || point_area.size() < n) {
@@ -139,40 +200,49 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
   const float top = static_cast<float>(params.robot_height_m + params.band_margin_m);
   const float bottom = -static_cast<float>(params.below_ground_m);
   const SteepRamp steep = steep_ramp(params);
-  par::for_each(n, 4096, [&](std::size_t i) {
-    if (!is_valid(points.flags[i])) {
-      local[i] = out_of_band;
-      return;
+  const Crease crease = crease_test(params);
+  const bool crease_on = params.read_creases && params.reading == ObstacleReading::too_steep;
+  // Across the 3 x 3 cells two points lie at most 2 sqrt(2) cells apart: the
+  // most climbable ground can rise between them.
+  const std::int64_t gap_mm =
+      params.skip_raised_cells
+          ? static_cast<std::int64_t>(std::llround(2.0 * std::sqrt(2.0) * params.ground_cell_m *
+                                                   std::tan(params.flat_angle_rad) * 1000.0))
+          : std::numeric_limits<std::int64_t>::max();
+  const std::uint32_t cols = points.cols;
+  par::for_each(points.rows, 4, [&](std::size_t r) {
+    for (std::uint32_t c = 0; c < cols; ++c) {
+      const std::size_t i = r * cols + c;
+      if (!is_valid(points.flags[i])) {
+        local[i] = out_of_band;
+        continue;
+      }
+      const std::int32_t lowest = local_ground_mm(ix, cells, points, i, gap_mm);
+      // Height above the local ground along world up; without one, above the
+      // ground under the robot.
+      const float above = lowest == empty_cell
+                              ? frame.height(points, i)
+                              : frame.vertical_offset(points, i) - static_cast<float>(lowest) * 0.001f;
+      if (!(above >= bottom && above <= top)) {
+        local[i] = out_of_band;
+        continue;
+      }
+      const float nv = frame.vertical(normals, i);
+      const float nxy2 = normals.nx[i] * normals.nx[i] + normals.ny[i] * normals.ny[i] +
+                         normals.nz[i] * normals.nz[i] - nv * nv;
+      const float nxy = nxy2 > 0.0f ? std::sqrt(nxy2) : 0.0f;
+      float bl = local_term(params.reading, nxy, points, normals, i, point_area[i], steep);
+      if (crease_on && bl < 1.0f) {
+        // At a crease the mean normal leans towards the flat side: read the steep one too.
+        const float s = steep_side_nxy(faces, triangles, mesh, frame, crease, static_cast<std::int64_t>(r), c);
+        if (s >= 0.0f) bl = std::fmax(bl, clamp01((s - steep.start) * steep.gain));
+      }
+      local[i] = bl;
     }
-    // The point's own cell; if it holds no flat point, the lowest of the 8 around.
-    const std::int64_t own = ix.cell(points, i);
-    std::int32_t lowest = own >= 0 ? cells[static_cast<std::size_t>(own)] : empty_cell;
-    if (lowest == empty_cell) {
-      for (std::int64_t dj = -1; dj <= 1; ++dj)
-        for (std::int64_t di = -1; di <= 1; ++di) {
-          const std::int64_t k = ix.cell(points, i, di, dj);
-          if (k >= 0 && cells[static_cast<std::size_t>(k)] < lowest) lowest = cells[static_cast<std::size_t>(k)];
-        }
-    }
-    // Height above the local ground along world up; without one, above the
-    // ground under the robot.
-    const float above = lowest == empty_cell
-                            ? frame.height(points, i)
-                            : frame.vertical_offset(points, i) - static_cast<float>(lowest) * 0.001f;
-    if (!(above >= bottom && above <= top)) {
-      local[i] = out_of_band;
-      return;
-    }
-    const float nv = frame.vertical(normals, i);
-    const float nxy2 = normals.nx[i] * normals.nx[i] + normals.ny[i] * normals.ny[i] +
-                       normals.nz[i] * normals.nz[i] - nv * nv;
-    const float nxy = nxy2 > 0.0f ? std::sqrt(nxy2) : 0.0f;
-    local[i] = local_term(params.reading, nxy, points, normals, i, point_area[i], steep);
   });
   // (6) and (7). Out-of-band neighbours are left out of the mean (default) or
   // count with B_l = 0.
   const float wl = static_cast<float>(params.w_local), wg = static_cast<float>(params.w_global);
-  const std::uint32_t cols = points.cols;
   par::for_each(points.rows, 4, [&](std::size_t r) {
     for (std::uint32_t c = 0; c < cols; ++c) {
       const std::size_t i = r * cols + c;

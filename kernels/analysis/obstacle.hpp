@@ -3,7 +3,9 @@
 //       readings (ObstacleReading): by default a surface steeper than the
 //       climbable angle theta is an obstacle for this robot (too_steep);
 //       |N_xy| alone (upright) and DESIGN's literal |N_xy| |P^.N|
-//       (upright_facing) stay selectable.
+//       (upright_facing) stay selectable. At a crease (the foot of a rock,
+//       trunk or wall) too_steep also reads the point's steep faces, whose
+//       slope the mean normal averages away with the ground's.
 //   (6) B_g = mean of B_l over the point's in-band mesh neighbours.
 //   (7) B = w_bl B_l + w_bg B_g.
 // Only points between the local ground and the robot's height (plus a margin
@@ -11,7 +13,8 @@
 // obstacles (DESIGN "Reading the equations"): a bridge deck or a crown above the
 // robot is not one, the robot drives under it. The local ground is the lowest
 // flat point (normal within the climbable angle of up) in the point's horizontal
-// cell, else in the 8 cells around it, else the ground under the robot.
+// cell, else (none there, or one higher than climbable ground rises across the
+// 3 x 3 cells) the lowest in the 3 x 3 cells, else the ground under the robot.
 // Points outside the band, invalid points and points without a kept triangle
 // get B = 0.
 #pragma once
@@ -21,6 +24,7 @@
 
 #include "kernels/analysis/grid_mesh.hpp"
 #include "kernels/analysis/ground_frame.hpp"
+#include "kernels/analysis/triangulate.hpp"
 #include "kernels/core/scan_view.hpp"
 
 namespace vantage {
@@ -64,6 +68,19 @@ struct ObstacleParams {
   // (6) over the in-band neighbours only (true) or with out-of-band ones as
   // B_l = 0 (false): a wall point at the band's edge is not less of a wall.
   bool in_band_neighbours_only = true;
+  // too_steep at a crease (the foot of a rock, trunk or wall): the mean normal
+  // of the point's faces averages in the ground and leans up, so B_l is also
+  // read from its faces steeper than theta, summed, and the larger B_l kept.
+  // Only faces at least crease_min_face_m on a side (sqrt of the face's area)
+  // count: on smaller ones the 12 mm range noise alone tilts flat ground past
+  // theta.
+  bool read_creases = true;
+  double crease_min_face_m = 0.04;
+  // The local ground skips a cell whose lowest flat point lies higher above the
+  // lowest of its 3 x 3 cells than climbable ground can rise across them
+  // (2 sqrt(2) ground_cell_m tan theta, 0.51 m): that cell sees only the flat
+  // top of something whose foot hides the ground (a crown above a trunk).
+  bool skip_raised_cells = true;
 };
 
 // Side (in cells) of the square local-ground grid centred on the sensor that
@@ -72,11 +89,12 @@ std::size_t local_ground_side(const PointsView& points, const GroundFrame& frame
                               const ObstacleParams& params);
 
 // point_area: P_Ar of (8) (normals_area.hpp), the mesh spacing too_steep needs;
+// faces: the per-triangle cross products triangulate() wrote (for creases);
 // cells: side*side scratch; local: points.size() scratch; obstacle receives B.
 void obstacle_probability(const PointsView& points, const NormalsView& normals,
                           std::span<const float> point_area, const TrianglesView& triangles,
-                          const GridMeshView& mesh, const GroundFrame& frame, const ObstacleParams& params,
-                          std::size_t side, std::span<std::int32_t> cells,
+                          const FacesView& faces, const GridMeshView& mesh, const GroundFrame& frame,
+                          const ObstacleParams& params, std::size_t side, std::span<std::int32_t> cells,
                           std::span<float> local, std::span<float> obstacle);
 
 }  // namespace vantage

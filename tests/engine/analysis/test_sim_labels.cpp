@@ -20,14 +20,16 @@ struct Stop {
 };
 
 // Obstacle readings scored side by side (ObstacleParams, docs/analysis.md).
-enum Variant { kDefault, kUpright, kLiteral, kNoMargin, kZeroNeighbours, kFormer, kVariants };
+enum Variant { kDefault, kUpright, kLiteral, kNoMargin, kZeroNeighbours, kNoCreases, kOwnCell, kFormer, kVariants };
 constexpr const char* kVariantNames[kVariants] = {
-    "default (too steep for theta, band margin, in-band mean)",
+    "default (too steep for theta, creases, raised cells skipped, band margin, in-band mean)",
     "upright (5) |N_xy|, otherwise default",
     "literal (5) |N_xy||P^.N| (DESIGN), otherwise default",
     "no band margin",
     "out-of-band neighbours as B_l = 0",
-    "first default (literal, no margin, zeros)"};
+    "creases not read (mean normal only)",
+    "local ground from the own cell even when raised",
+    "first default (literal, no margin, zeros, own cell)"};
 
 AnalysisConfig variant(Variant v) {
   AnalysisConfig c;
@@ -36,6 +38,8 @@ AnalysisConfig variant(Variant v) {
   if (v == kLiteral || v == kFormer) o.reading = ObstacleReading::upright_facing;
   if (v == kNoMargin || v == kFormer) o.band_margin_m = 0.0;
   if (v == kZeroNeighbours || v == kFormer) o.in_band_neighbours_only = false;
+  if (v == kNoCreases) o.read_creases = false;
+  if (v == kOwnCell || v == kFormer) o.skip_raised_cells = false;
   return c;
 }
 
@@ -97,15 +101,19 @@ TEST(SimLabels, SimpleWorldSecondSeed) {
   EXPECT_LT(s.obstacle[kLiteral].recall(), s.obstacle[kDefault].recall());
 }
 
+// Cluttered: rocks (many half-buried, their shoulders 25-55 degrees), trunks
+// under crowns, a bridge. Measured with the defaults (seeds 1 / 2 / 3):
+// 0.916 / 0.970 / 0.985; without reading creases 0.838 / 0.880 / 0.948, from
+// the own cell only 0.916 / 0.910 / 0.923, with neither (the former default)
+// 0.838 / 0.826 / 0.886; upright 0.580 / 0.642 / 0.58 (docs/analysis.md).
 TEST(SimLabels, ClutteredWorld) {
   const auto s = run_world("cluttered", 1, {{0, 0, 0}, {-8, 0, 3.14}, {6, 0.5, 0.0}});
   EXPECT_GE(s.ground.precision(), 0.95);
   EXPECT_GE(s.ground.recall(), 0.90);
-  // Not the 0.90: measured 0.838 (upright 0.580). Rock shoulders at
-  // 25-55 degrees are now obstacles, but at the foot of a rock the normal
-  // averages in the ground (estimated 15-30 degrees where the truth is 30-60),
-  // and thin trunks keep few kept triangles (docs/analysis.md).
-  EXPECT_GE(s.obstacle[kDefault].recall(), 0.80);
+  // The 0.90. At the foot of a rock or trunk the mean normal averages
+  // in the ground; the steep side of the crease is read too (creases).
+  EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kNoCreases].recall() + 0.05);  // 0.916 against 0.838
   EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall() + 0.15);
   EXPECT_GT(s.obstacle[kUpright].recall(), s.obstacle[kFormer].recall());
 }
@@ -114,7 +122,23 @@ TEST(SimLabels, ClutteredWorldSecondSeed) {
   const auto s = run_world("cluttered", 2, {{0, 0, 0}, {-6, 4, 2.0}, {5, -5, -0.5}});
   EXPECT_GE(s.ground.precision(), 0.95);
   EXPECT_GE(s.ground.recall(), 0.90);
-  EXPECT_GE(s.obstacle[kDefault].recall(), 0.80);  // measured 0.826 (upright 0.589)
+  EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
+  // A trunk 14 m away whose cell holds only its crown's underside: measured
+  // from it, the trunk lay below the band (0.970 against 0.910).
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kOwnCell].recall() + 0.03);
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kNoCreases].recall() + 0.05);  // 0.970 against 0.880
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall() + 0.15);
+}
+
+TEST(SimLabels, ClutteredWorldThirdSeed) {
+  const auto s = run_world("cluttered", 3, {{0, 0, 0}, {-4, -5, 1.0}, {4, 5, -2.5}});
+  // Ground recall is not asserted here: the second stop puts the base on a
+  // rock, tilted 42 degrees (no robot stands there), so the plane under the
+  // robot that (2) measures from is not the ground around it (recall 0.15 at
+  // that stop, 0.98 and 0.87 at the others, 0.67 in all).
+  EXPECT_GE(s.ground.precision(), 0.95);
+  EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kOwnCell].recall() + 0.03);  // 0.985 against 0.923
   EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall() + 0.15);
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "helpers.hpp"
 #include "scene.hpp"
@@ -260,6 +261,104 @@ TEST(Obstacle, BridgeDeckOverheadIsNoObstacle) {
     EXPECT_GT(deck_points, 100);
     EXPECT_GT(pier_points, 20);
   }
+}
+
+AnalysisConfig without(bool creases, bool raised_cells) {
+  AnalysisConfig c;
+  c.obstacle.read_creases = creases;
+  c.obstacle.skip_raised_cells = raised_cells;
+  return c;
+}
+
+// The foot of a wall 8 m ahead: its lowest returns share faces with the ground,
+// so their mean normal leans up and too_steep scores them low. Their wall-side
+// faces (8 m: 7 cm spacing, sqrt of a face's area about 5 cm, above
+// crease_min_face_m) are vertical, so reading the steep side gives B_l = 1.
+TEST(Obstacle, WallFootReadsTheSteepSideOfTheCrease) {
+  Scan scan = front_scan({test::ground_plane(), Plane{{1, 0, 0}, 8.0}});
+  analyse_scan(scan, without(false, true));
+  const std::vector<float> mean_only(scan.points.obstacle.begin(), scan.points.obstacle.end());
+  analyse_scan(scan);
+  const auto& p = scan.points;
+  const AnalysisConfig cfg;
+  int foot = 0, missed_before = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!is_valid(p.flags[i]) || std::fabs(p.x[i] - 8.0f) > 1e-3f || std::fabs(p.y[i]) > 2.0f) continue;
+    const float h = p.z[i] + 1.0f;
+    if (h > 0.1f) continue;  // the foot: the wall's lowest returns
+    ++foot;
+    EXPECT_GE(p.obstacle[i], 0.83f) << "foot point " << i << " at h " << h;
+    if (mean_only[i] < 0.83f) {
+      // The lowest return: mean normal within theta of up (B_l was 0), two of
+      // its six neighbours on the ground; now B_l = 1 and 4 of 6 neighbours
+      // score 1, so B = 0.55 + 0.45 * 4 / 6.
+      ++missed_before;
+      EXPECT_NEAR(mean_only[i], 0.45f / 3.0f, 1e-3f) << "foot point " << i;
+      EXPECT_NEAR(p.obstacle[i], 0.55f + 0.45f * 4.0f / 6.0f, 1e-3f) << "foot point " << i;
+    }
+  }
+  EXPECT_GT(foot, 40);
+  EXPECT_GT(missed_before, 20);
+}
+
+// A trunk 12 m ahead under a crown 2.5 m above the ground: the ground there is
+// sampled about every metre, so the trunk's 0.5 m cell can hold only the crown's
+// flat underside. A lowest flat point 2.5 m above the lowest of its 3 x 3 cells
+// is higher than climbable ground rises (0.51 m), so the trunk is measured from
+// the ground around it and lies in the robot's band.
+TEST(Obstacle, TrunkUnderACrownIsMeasuredFromTheGroundAroundIt) {
+  const Plane trunk{{1, 0, 0}, 12.1, {-1e9, -0.15, -1e9}, {1e9, 0.15, 1.5}};
+  const Plane crown{{0, 0, 1}, 1.5, {11.0, -1.5, -1e9}, {14.0, 1.5, 1e9}};
+  Scan scan = front_scan({test::ground_plane(), trunk, crown});
+  analyse_scan(scan, without(true, false));
+  const std::vector<float> own_cell(scan.points.obstacle.begin(), scan.points.obstacle.end());
+  analyse_scan(scan);
+  const auto& p = scan.points;
+  int in_band = 0, out_before = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!is_valid(p.flags[i]) || std::fabs(p.x[i] - 12.1f) > 1e-3f) continue;
+    const float h = p.z[i] + 1.0f;
+    if (h < 0.1f || h > 1.1f) continue;
+    ++in_band;
+    out_before += own_cell[i] == 0.0f;
+    // Every face and neighbour is vertical: B_l = B_g = 1.
+    EXPECT_NEAR(p.obstacle[i], 1.0f, 1e-4) << "trunk point " << i << " at h " << h;
+  }
+  EXPECT_GT(in_band, 20);
+  EXPECT_GT(out_before, 5);  // measured from the crown, the trunk lay below the band
+}
+
+// Flat ground with the LMS-111's 12 mm range noise (Box-Muller on a fixed
+// seed), the full 270 degree fan over 60 degrees of turret: a noise-sized face
+// tilts past theta, so the crease reading counts only faces of at least
+// crease_min_face_m; then it marks no more noisy ground than the mean normal.
+TEST(Obstacle, NoisyFlatGroundGainsNoObstaclesFromCreases) {
+  Scan scan = test::cast_scan({test::ground_plane()}, 121, 541, deg(-30), step);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(1e-12, 1.0);
+  auto& p = scan.points;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!is_valid(p.flags[i])) continue;
+    const double noise = 0.012 * std::sqrt(-2.0 * std::log(u(rng))) * std::cos(2.0 * 3.14159265358979323846 * u(rng));
+    const float scale = static_cast<float>((p.range[i] + noise) / p.range[i]);
+    p.x[i] *= scale, p.y[i] *= scale, p.z[i] *= scale;
+    p.range[i] = static_cast<float>(p.range[i] + noise);
+  }
+  auto marked = [&](const AnalysisConfig& cfg) {
+    analyse_scan(scan, cfg);
+    int n = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) n += is_valid(p.flags[i]) && p.obstacle[i] >= 0.83f;
+    return n;
+  };
+  const int mean_only = marked(without(false, true));
+  const int creases = marked(AnalysisConfig{});
+  AnalysisConfig small_faces;
+  small_faces.obstacle.crease_min_face_m = 0.02;
+  const int noise_sized = marked(small_faces);
+  // Measured: 13, 13 and 465.
+  EXPECT_LT(mean_only, 50);
+  EXPECT_LE(creases, mean_only + 5);
+  EXPECT_GT(noise_sized, 10 * (mean_only + 5));  // the face size is what holds it
 }
 
 TEST(Quality, AreaScoreFollowsEquations8And24) {
