@@ -49,6 +49,11 @@ struct UosFrame {
 
 struct UosScan {
   // Points in the sensor frame; T_world_scan = final frame, else the prior.
+  // Neither levels the scan: 3DTK's world frame is scan 0's sensor frame, and
+  // nothing records the scanner's tilt on the base (3.9-4.9 deg on the 3DTK
+  // scans) or an IMU's up. Analyse such a scan with the ground plane
+  // estimated from it (AnalysisConfig::estimate_ground_plane, on for
+  // `vantage analyse --scan`).
   // scan.profile_step_rad is the angle between neighbouring profiles measured
   // on the data (median over the middle beams; 0 when fewer than two valid
   // neighbours), for the shape test alongside fan.beam_step_rad.

@@ -4,6 +4,11 @@
 // .pose and .frames keep it level). It gives robot_up and sensor_height_m of
 // the ground frame of (2) (ground_frame.hpp).
 //
+// Only the ground the wheels stand on counts: natural ground bends (3DTK
+// scan 2 falls away 7.5 deg at 0.8-2 m and 11 deg at 3-4 m ahead), and a plane
+// through 8 m of it is a mean slope, not the one under the robot. So the near
+// field ends at 2 m, twice the robot's 1 m footprint radius.
+//
 // 1. Coarse: around the sensor, a polar grid across the sensor's z axis
 //    (sectors x rings between min_range_m and max_range_m); in each cell the
 //    lowest valid return. Walls and bushes leave cells whose lowest point is
@@ -22,10 +27,10 @@
 namespace vantage {
 
 struct GroundPlaneParams {
-  double min_range_m = 1.0;   // closer returns are the robot itself
-  double max_range_m = 8.0;   // the near field, where the plane holds
+  double min_range_m = 0.5;   // closer returns are the robot itself
+  double max_range_m = 2.0;   // the near field: the ground under the footprint
   int sectors = 36;           // 10 degree sectors
-  int rings = 7;              // 1 m rings
+  int rings = 3;              // 0.5 m rings
   double tukey_m = 0.15;      // biweight scale: samples farther off get no weight
   int iterations = 8;
   int min_inliers = 24;       // samples within tukey_m of the final plane

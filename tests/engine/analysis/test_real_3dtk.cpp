@@ -272,12 +272,43 @@ void check_scan(unsigned index, Mount mount, Expected expected) {
 }
 
 // The engine's own plane (ground_plane.hpp), what `vantage analyse --scan`
-// uses for a scan without a mount calibration: nothing from the test.
+// uses for a scan without a mount calibration: nothing from the test. The
+// same robot took all three, and the estimates agree: sensor 0.340-0.345 m
+// above the ground, its z axis 3.9-4.9 deg off the ground's normal (at most
+// 1.0 deg apart; a fit out to 8 m: 0.362-0.382 m, 2.1-3.9 deg, 1.7 apart).
 TEST(Real3dtk, Scan000WithEstimatedPlane) { check_scan(0, Mount::estimated, {0.90, 0.90}); }
 TEST(Real3dtk, Scan001WithEstimatedPlane) { check_scan(1, Mount::estimated, {0.90, 0.90}); }
-// The plane criterion misses 0.90 here (0.855): scan 2's near field is no
-// plane, and the test's plane and the engine's differ by 4 deg and 0.12 m.
+// The plane criterion misses 0.90 here (0.857): scan 2's 6 m is no plane; the
+// test's plane (lowest 30 % out to 6 m) and the engine's (the 2 m under the
+// robot) differ by 3.9 deg and 0.10 m. The local surface: 0.998.
 TEST(Real3dtk, Scan002WithEstimatedPlane) { check_scan(2, Mount::estimated, {0.90, 0.84}); }
+
+// The same robot and mount took all three scans, so the plane under it, seen
+// from the sensor, must come out the same at every stop: a check of the
+// estimate that needs no ground criterion at all.
+TEST(Real3dtk, EstimatedMountIsTheSameAtEveryStop) {
+  GroundFrame frames[3];
+  for (unsigned index = 0; index < 3; ++index) {
+    VANTAGE_REQUIRE_DATA(path, "scans/3dtk_ordered/scan00" + std::to_string(index) + ".3d");
+    Scan scan = io::read_uos_scan(path).scan;
+    AnalysisConfig cfg;
+    cfg.estimate_ground_plane = true;
+    cfg.sensor_height_m = 0.0;  // a fallback would show as 0 m
+    analyse_scan(scan, cfg);
+    frames[index] = ground_frame(scan, cfg);
+  }
+  for (unsigned a = 0; a < 3; ++a)
+    for (unsigned b = a + 1; b < 3; ++b) {
+      const GroundFrame &fa = frames[a], &fb = frames[b];
+      const double dot = double(fa.robot_up[0]) * fb.robot_up[0] + double(fa.robot_up[1]) * fb.robot_up[1] +
+                         double(fa.robot_up[2]) * fb.robot_up[2];
+      const double angle = std::acos(std::min(1.0, dot)) * 180.0 / 3.14159265358979;
+      std::printf("scans %u and %u: sensor %.3f and %.3f m above the ground, robot up %.2f deg apart\n", a, b,
+                  fa.sensor_height_m, fb.sensor_height_m, angle);
+      EXPECT_NEAR(fa.sensor_height_m, fb.sensor_height_m, 0.01);  // measured <= 0.005; out to 8 m: 0.020
+      EXPECT_LT(angle, 1.2);                                      // measured <= 0.97; out to 8 m: 1.75
+    }
+}
 
 // Sensor z taken as the base's up.
 TEST(Real3dtk, Scan000Level) { check_scan(0, Mount::level, {0.90, 0.90}); }

@@ -2,7 +2,12 @@
 // mount is recovered from an analytic scene; no ground gives no plane.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <vector>
 
 #include "engine/analysis/analyse_scan.hpp"
 #include "scene.hpp"
@@ -47,6 +52,48 @@ TEST(GroundPlane, RecoversATiltedMountBesideAWall) {
   }
   EXPECT_GT(near, 1000);
   EXPECT_GT(ground, near * 9 / 10);
+}
+
+// Ground that bends over a crest ahead, as 3DTK scan 2's does: level under
+// the robot out to 1.8 m, then falling away at 4 deg, and at 10 deg past
+// 3.5 m; behind the robot level; the mount tilted 5 deg. The plane under the
+// wheels comes from the 2 m near field, where a fit out to 8 m takes in the
+// crest (printed beside it).
+TEST(GroundPlane, FollowsTheGroundUnderTheRobotWhereTheGroundBends) {
+  const double t = deg(5.0), h = 0.8;
+  // A ground piece z_g = z0 - slope (x_g - x0) for x_g in [x0, x1], in the
+  // ground's frame, turned into the sensor's (about y by the mount tilt t).
+  std::vector<Plane> ground;
+  double z0 = -h;
+  for (const auto& [x0, x1, slope_deg] : {std::array<double, 3>{-1e9, 1.8, 0.0}, {1.8, 3.5, 4.0}, {3.5, 1e9, 10.0}}) {
+    const double s = std::tan(deg(slope_deg)), l = std::sqrt(1.0 + s * s);
+    const double ng[3] = {-s / l, 0.0, -1.0 / l};  // points down, away from the sensor
+    Plane p{{ng[0] * std::cos(t) + ng[2] * std::sin(t), 0.0, -ng[0] * std::sin(t) + ng[2] * std::cos(t)},
+            ng[0] * std::max(x0, 0.0) + ng[2] * z0};
+    p.lo[0] = x0 * std::cos(t);
+    p.hi[0] = x1 * std::cos(t);
+    ground.push_back(p);
+    if (x1 < 1e8) z0 -= s * (x1 - std::max(x0, 0.0));
+  }
+  Scan scan = test::cast_scan(ground, 361, 541, deg(-90), deg(0.5));
+  analyse_scan(scan);
+  const double up[3] = {std::sin(t), 0.0, std::cos(t)};
+  auto error_deg = [&](const GroundPlane& g) {
+    const double dot = g.up[0] * up[0] + g.up[1] * up[1] + g.up[2] * up[2];
+    return std::acos(std::min(1.0, dot)) * 180.0 / std::numbers::pi;
+  };
+  const auto plane = estimate_ground_plane(scan.points.view(), scan.points.normals());
+  ASSERT_TRUE(plane.has_value());
+  GroundPlaneParams wide;
+  wide.min_range_m = 1.0;
+  wide.max_range_m = 8.0;
+  wide.rings = 7;
+  const auto wide_plane = estimate_ground_plane(scan.points.view(), scan.points.normals(), wide);
+  ASSERT_TRUE(wide_plane.has_value());
+  std::printf("near field 0.5-2 m: %.2f deg, %.3f m; 1-8 m: %.2f deg, %.3f m\n", error_deg(*plane),
+              plane->sensor_height_m, error_deg(*wide_plane), wide_plane->sensor_height_m);
+  EXPECT_LT(error_deg(*plane), 0.1);  // measured 0.02; 1-8 m: 0.17
+  EXPECT_NEAR(plane->sensor_height_m, h, 0.003);
 }
 
 TEST(GroundPlane, NoGroundNoPlane) {
