@@ -80,7 +80,7 @@ TEST(SimLabels, SimpleWorld) {
   EXPECT_GE(s.ground.precision(), 0.95);
   EXPECT_GE(s.ground.recall(), 0.90);
   // The issue: obstacles by B >= eps_o catch >= 0.90 of the building and trunk
-  // points in the height band (measured 0.910 with the defaults).
+  // points in the height band (measured 0.913 with the defaults).
   EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
   EXPECT_GE(s.obstacle[kDefault].precision(), 0.95);
   EXPECT_GE(s.obstacle[kUpright].recall(), 0.90);
@@ -97,8 +97,16 @@ TEST(SimLabels, SimpleWorldSecondSeed) {
   EXPECT_GE(s.ground.recall(), 0.90);
   EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
   EXPECT_GE(s.obstacle[kDefault].precision(), 0.95);
-  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall());  // 0.941 against 0.927
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall());  // 0.988 against 0.930
   EXPECT_LT(s.obstacle[kLiteral].recall(), s.obstacle[kDefault].recall());
+}
+
+TEST(SimLabels, SimpleWorldThirdSeed) {
+  const auto s = run_world("simple", 3, {{0, 0, 0}, {-4, 4, 0.7}, {5, 3, -2.0}});
+  EXPECT_GE(s.ground.precision(), 0.95);
+  EXPECT_GE(s.ground.recall(), 0.90);
+  EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
+  EXPECT_GE(s.obstacle[kDefault].precision(), 0.95);
 }
 
 // Cluttered: rocks (many half-buried, their shoulders 25-55 degrees), trunks
