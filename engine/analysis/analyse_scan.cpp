@@ -98,7 +98,7 @@ void analyse_scan(Scan& scan, const AnalysisConfig& config, AnalysisWorkspace& w
   ws.local.resize(p.size());
   ground_probability(points, normals, tri, grid, frame, config.ground, ws.local, p.ground);
   const std::size_t side = local_ground_side(points, frame, config.obstacle);
-  ws.ground_cells.resize(side * side);
+  ws.ground_cells.resize(local_ground_cells(side));
   const FacesView faces{ws.face_x, ws.face_y, ws.face_z};
   obstacle_probability(points, normals, p.area, tri, faces, grid, frame, config.obstacle, side, ws.ground_cells,
                        ws.local, p.obstacle);

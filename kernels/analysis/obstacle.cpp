@@ -33,42 +33,32 @@ struct CellIndex {
   float e1[3], e2[3];
   float inv_cell;
   std::int64_t half;  // cells from the centre to an edge
-  // Cell coordinates (column u, row v) of point i; false outside the grid.
-  bool coords(const PointsView& p, std::size_t i, std::int64_t& cu, std::int64_t& cv) const {
+  // Cell of point i, or -1 outside the grid.
+  std::int64_t cell(const PointsView& p, std::size_t i) const {
     const float u = p.x[i] * e1[0] + p.y[i] * e1[1] + p.z[i] * e1[2];
     const float v = p.x[i] * e2[0] + p.y[i] * e2[1] + p.z[i] * e2[2];
     const float fu = std::floor(u * inv_cell), fv = std::floor(v * inv_cell);
     if (!(std::fabs(fu) <= static_cast<float>(half)) || !(std::fabs(fv) <= static_cast<float>(half)))
-      return false;
-    cu = static_cast<std::int64_t>(fu) + half;
-    cv = static_cast<std::int64_t>(fv) + half;
-    return true;
-  }
-  std::int64_t side() const { return 2 * half + 1; }
-  // Cell of point i, or -1 outside the grid.
-  std::int64_t cell(const PointsView& p, std::size_t i) const {
-    std::int64_t cu = 0, cv = 0;
-    return coords(p, i, cu, cv) ? cv * side() + cu : -1;
+      return -1;
+    const std::int64_t side = 2 * half + 1;
+    return (static_cast<std::int64_t>(fv) + half) * side + static_cast<std::int64_t>(fu) + half;
   }
 };
 
-// Local ground of point i (mm along up): the lowest flat point of its cell.
-// When the cell holds none, or its lowest lies more than gap_mm above the
-// lowest of the 3 x 3 cells around it (higher than climbable ground rises
-// there: the cell holds only the flat top of something whose foot hides the
-// ground, a crown over a trunk or a rock's top), the lowest of the 3 x 3
-// cells. empty_cell when none of them holds one.
-std::int32_t local_ground_mm(const CellIndex& ix, std::span<const std::int32_t> cells, const PointsView& p,
-                             std::size_t i, std::int64_t gap_mm) {
-  std::int64_t cu = 0, cv = 0;
-  if (!ix.coords(p, i, cu, cv)) return empty_cell;
-  const std::int64_t side = ix.side();
-  const std::int32_t own = cells[static_cast<std::size_t>(cv * side + cu)];
+// Local ground of cell (u, v) (mm along up): its lowest flat point. When it
+// holds none, or its lowest lies more than gap_mm above the lowest of the
+// 3 x 3 cells around it (higher than climbable ground rises there: the cell
+// holds only the flat top of something whose foot hides the ground, a crown
+// over a trunk or a rock's top), the lowest of the 3 x 3 cells. empty_cell
+// when none of them holds one.
+std::int32_t local_ground_mm(std::span<const std::int32_t> lowest, std::int64_t side, std::int64_t u,
+                             std::int64_t v, std::int64_t gap_mm) {
+  const std::int32_t own = lowest[static_cast<std::size_t>(v * side + u)];
   std::int32_t block = own;
-  for (std::int64_t v = cv - 1; v <= cv + 1; ++v)
-    for (std::int64_t u = cu - 1; u <= cu + 1; ++u) {
-      if (u < 0 || v < 0 || u >= side || v >= side) continue;
-      const std::int32_t h = cells[static_cast<std::size_t>(v * side + u)];
+  for (std::int64_t j = v - 1; j <= v + 1; ++j)
+    for (std::int64_t k = u - 1; k <= u + 1; ++k) {
+      if (k < 0 || j < 0 || k >= side || j >= side) continue;
+      const std::int32_t h = lowest[static_cast<std::size_t>(j * side + k)];
       if (h < block) block = h;
     }
   if (own == empty_cell) return block;
@@ -174,14 +164,15 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
                           const ObstacleParams& params, std::size_t side, std::span<std::int32_t> cells,
                           std::span<float> local, std::span<float> obstacle) {
   const std::size_t n = points.size();
-  if (cells.size() < side * side || local.size() < n || obstacle.size() < n || point_area.size() < n) {
+  if (cells.size() < local_ground_cells(side) || local.size() < n || obstacle.size() < n || point_area.size() < n) {
     throw std::invalid_argument("obstacle_probability: buffers too small (cells " + std::to_string(cells.size()) +
-                                " for side " + std::to_string(side) + ", point_area " +
+                                " for side " + std::to_string(side) + " needs " + std::to_string(local_ground_cells(side)) + ", point_area " +
                                 std::to_string(point_area.size()) + " for " + std::to_string(n) + " points)");
   }
   const CellIndex ix = make_index(frame, params, side);
   const float cos_flat = static_cast<float>(std::cos(params.flat_angle_rad));
-  par::for_each(cells.size(), 65536, [&](std::size_t k) { cells[k] = empty_cell; });
+  const std::span<std::int32_t> lowest = cells.first(side * side), ground = cells.subspan(side * side, side * side);
+  par::for_each(lowest.size(), 65536, [&](std::size_t k) { lowest[k] = empty_cell; });
   // Local ground: lowest flat point per cell, in millimetres. A minimum does not
   // depend on the order of updates, so the grid is the same at any thread count.
   par::for_each(n, 4096, [&](std::size_t i) {
@@ -191,17 +182,11 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
     const float h = frame.vertical_offset(points, i);
     if (k < 0 || !(std::fabs(h) < 1e6f)) return;
     const auto mm = static_cast<std::int32_t>(std::lround(h * 1000.0f));
-    std::atomic_ref<std::int32_t> cell(cells[static_cast<std::size_t>(k)]);
+    std::atomic_ref<std::int32_t> cell(lowest[static_cast<std::size_t>(k)]);
     std::int32_t seen = cell.load(std::memory_order_relaxed);
     while (mm < seen && !cell.compare_exchange_weak(seen, mm, std::memory_order_relaxed)) {
     }
   });
-  // (5), local term, gated by the height band.
-  const float top = static_cast<float>(params.robot_height_m + params.band_margin_m);
-  const float bottom = -static_cast<float>(params.below_ground_m);
-  const SteepRamp steep = steep_ramp(params);
-  const Crease crease = crease_test(params);
-  const bool crease_on = params.read_creases && params.reading == ObstacleReading::too_steep;
   // Across the 3 x 3 cells two points lie at most 2 sqrt(2) cells apart: the
   // most climbable ground can rise between them.
   const std::int64_t gap_mm =
@@ -209,6 +194,18 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
           ? static_cast<std::int64_t>(std::llround(2.0 * std::sqrt(2.0) * params.ground_cell_m *
                                                    std::tan(params.flat_angle_rad) * 1000.0))
           : std::numeric_limits<std::int64_t>::max();
+  const auto cells_side = static_cast<std::int64_t>(side);
+  par::for_each(side, 16, [&](std::size_t v) {
+    for (std::int64_t u = 0; u < cells_side; ++u)
+      ground[v * side + static_cast<std::size_t>(u)] =
+          local_ground_mm(lowest, cells_side, u, static_cast<std::int64_t>(v), gap_mm);
+  });
+  // (5), local term, gated by the height band.
+  const float top = static_cast<float>(params.robot_height_m + params.band_margin_m);
+  const float bottom = -static_cast<float>(params.below_ground_m);
+  const SteepRamp steep = steep_ramp(params);
+  const Crease crease = crease_test(params);
+  const bool crease_on = params.read_creases && params.reading == ObstacleReading::too_steep;
   const std::uint32_t cols = points.cols;
   par::for_each(points.rows, 4, [&](std::size_t r) {
     for (std::uint32_t c = 0; c < cols; ++c) {
@@ -217,12 +214,13 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
         local[i] = out_of_band;
         continue;
       }
-      const std::int32_t lowest = local_ground_mm(ix, cells, points, i, gap_mm);
+      const std::int64_t k = ix.cell(points, i);
+      const std::int32_t below = k >= 0 ? ground[static_cast<std::size_t>(k)] : empty_cell;
       // Height above the local ground along world up; without one, above the
       // ground under the robot.
-      const float above = lowest == empty_cell
+      const float above = below == empty_cell
                               ? frame.height(points, i)
-                              : frame.vertical_offset(points, i) - static_cast<float>(lowest) * 0.001f;
+                              : frame.vertical_offset(points, i) - static_cast<float>(below) * 0.001f;
       if (!(above >= bottom && above <= top)) {
         local[i] = out_of_band;
         continue;

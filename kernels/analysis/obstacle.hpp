@@ -84,13 +84,16 @@ struct ObstacleParams {
 };
 
 // Side (in cells) of the square local-ground grid centred on the sensor that
-// obstacle_probability() needs as scratch (side * side int32 cells).
+// obstacle_probability() needs as scratch (local_ground_cells(side) int32).
 std::size_t local_ground_side(const PointsView& points, const GroundFrame& frame,
                               const ObstacleParams& params);
+// Two grids: the lowest flat point per cell, then the local ground per cell.
+inline std::size_t local_ground_cells(std::size_t side) { return 2 * side * side; }
 
 // point_area: P_Ar of (8) (normals_area.hpp), the mesh spacing too_steep needs;
 // faces: the per-triangle cross products triangulate() wrote (for creases);
-// cells: side*side scratch; local: points.size() scratch; obstacle receives B.
+// cells: local_ground_cells(side) scratch; local: points.size() scratch;
+// obstacle receives B.
 void obstacle_probability(const PointsView& points, const NormalsView& normals,
                           std::span<const float> point_area, const TrianglesView& triangles,
                           const FacesView& faces, const GridMeshView& mesh, const GroundFrame& frame,
