@@ -301,9 +301,9 @@ TEST(Obstacle, WallFootReadsTheSteepSideOfTheCrease) {
   EXPECT_GT(missed_before, 20);
 }
 
-// A trunk 12 m ahead under a crown 2.5 m above the ground: the ground there is
-// sampled about every metre, so the trunk's 0.5 m cell can hold only the crown's
-// flat underside. A lowest flat point 2.5 m above the lowest of its 3 x 3 cells
+// A trunk 12.1 m ahead (just past a cell edge) under a crown 2.5 m above the
+// ground: the ground there is sampled about every metre, so the trunk's 0.5 m
+// cell can hold only the crown's flat underside. A lowest flat point 2.5 m above the lowest of its 3 x 3 cells
 // is higher than climbable ground rises (0.51 m), so the trunk is measured from
 // the ground around it and lies in the robot's band.
 TEST(Obstacle, TrunkUnderACrownIsMeasuredFromTheGroundAroundIt) {
