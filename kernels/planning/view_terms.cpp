@@ -219,6 +219,10 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
   const double wa2 = p.omega_a * p.omega_a, wn2 = p.omega_n * p.omega_n, w_norm = wa2 + wn2;
   const double tan_fan_min = std::tan(p.fan_min_elevation_rad);  // fan_min in (-90, 0] degrees
   const bool fan_down = p.fan_min_elevation_rad > -std::numbers::pi / 2;  // straight down is blind
+  // beam_spacing: the share of a cell at horizontal distance d the beams
+  // reach, min(1, mean width / (r^2 res_t / h)), r^2 = d^2 + h^2.
+  const double reach_k = 4.0 / std::numbers::pi * geo.cell_m * p.sensor_height_m / p.res_t_rad;
+  auto beam_share = [&](double d2) { return std::min(1.0, reach_k / (d2 + p.sensor_height_m * p.sensor_height_m)); };
 
   // Pack the cells the sensors can reach: window [wc0, wc1) x [wr0, wr1).
   int wc0 = static_cast<int>(geo.cols), wr0 = static_cast<int>(geo.rows), wc1 = 0, wr1 = 0;
@@ -322,7 +326,8 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
             v.occluded += 3;
             continue;
           }
-          Item it{cell, static_cast<std::uint32_t>(jobs.size()), 0, kind_unexplored, 0.0};
+          // An unexplored item's `gain` holds its beam share (beam_spacing).
+          Item it{cell, static_cast<std::uint32_t>(jobs.size()), 0, kind_unexplored, p.beam_spacing ? beam_share(d2) : 1.0};
           const double zs[3] = {z_lo, 0.5 * (z_lo + z_hi), z_hi};
           for (int k = 0; k < 3; ++k) {
             const double z = zs[k];
@@ -353,13 +358,15 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
       cast(occluders, field_used, s, jobs, rays, v);
 
       // Sums in the fixed bearing order.
+      double reached = 0.0;  // beam_spacing: sum of share * seen points / 3 over unexplored cells
       for (const Item& it : items) {
-        bool seen = false;
+        std::uint32_t seen = 0;
         for (std::uint32_t k = it.first; k < it.first + it.n; ++k) {
-          if (!jobs[k].occluded) seen = true;
+          if (!jobs[k].occluded) ++seen;
           else if (it.kind == kind_unexplored) ++v.occluded;  // n_il (17)
         }
-        if (!seen) continue;
+        if (it.kind == kind_unexplored) reached += it.gain * seen / 3.0;
+        if (seen == 0) continue;
         if (it.kind == kind_explored) {
           v.Q += it.gain;  // (22)
           ++v.visible;
@@ -373,7 +380,9 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
         }
       }
       const double a_c = geo.cell_area();
-      if (p.want_A) v.A = std::max(0.0, (a_c * v.unexplored - v.occluded * a_c / 3.0) / disk);  // (16)-(18)
+      if (p.want_A)  // (16)-(18)
+        v.A = p.beam_spacing ? a_c * reached / disk
+                             : std::max(0.0, (a_c * v.unexplored - v.occluded * a_c / 3.0) / disk);
       out[t] = v;
     }
   });

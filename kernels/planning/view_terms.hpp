@@ -37,6 +37,15 @@ struct ViewParams {
   // Off by default: since the rays go as incoherent streams, Embree answers
   // them faster than the test costs (planner.md, Benchmark).
   bool column_shortcut = false;
+  // (16)-(17) count a visible unexplored cell as scanned. The fan's beams
+  // reach the ground at a radial spacing of about r^2 res_t / h (height h
+  // over locally planar ground: the same geometry as (19) at grazing
+  // incidence), so beyond a few metres most cells fall between two beams.
+  // On: each unexplored cell counts with the share of it the beams reach,
+  // min(1, w / spacing), w = 4 A_c^(1/2) / pi the cell's mean width
+  // (planner.md, "Expected information gain"). Off: the literal count.
+  bool beam_spacing = false;
+  double sensor_height_m = 1.0;  // h above the ground, for beam_spacing
 };
 
 struct SensorAt {

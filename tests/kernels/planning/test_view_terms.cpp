@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "embree_scene.hpp"
@@ -38,6 +39,48 @@ TEST(InformationGain, HandComputedSmallDisk) {
   EXPECT_NEAR(out[0].A, 0.7045922, 1e-6);
   EXPECT_EQ(out[0].Q, 0.0);
   EXPECT_EQ(out[0].O, 0.0);
+}
+
+// beam_spacing by hand: the fan 1 m up steps 0.5 deg, so flat ground d m
+// away is reached every (d^2 + 1) * 0.0087266 m radially; a 0.5 m cell (mean
+// width 4 * 0.5 / pi = 0.63662 m) counts with min(1, 72.9513 / (d^2 + 1)):
+// 1 at 5 m, 0.722290 at 10 m, 0.322793 at 15 m. Only the one cell in
+// `explorable` counts; all three of its points are seen (nothing occludes).
+TEST(InformationGain, BeamSpacingCountsTheShareOfACellTheBeamsReach) {
+  test::HandGrid h(-0.25, -0.25, 41, 1);  // cell centres x = 0, 0.5, ..., 20 on y = 0
+  const CellsView g = h.view();
+  const std::vector<float> ground = flat_unknown(g);
+  const std::vector<SensorAt> s{{0.0, 0.0, 1.0}};
+  const double one_cell = 0.25 / (std::numbers::pi * 400.0);  // A of one fully seen cell, (16)
+  for (const auto& [x, share] : {std::pair{5.0, 1.0}, {10.0, 0.7222897}, {15.0, 0.3227935}}) {
+    std::vector<std::uint8_t> only(g.size(), 0);
+    only[h.at(x, 0.0)] = 1;
+    ViewParams p;
+    p.explorable = only;
+    std::vector<ViewTerms> literal(1), spaced(1);
+    view_terms(g, nullptr, ground, s, p, literal);
+    p.beam_spacing = true;
+    view_terms(g, nullptr, ground, s, p, spaced);
+    EXPECT_EQ(literal[0].unexplored, 1u) << x;
+    EXPECT_EQ(literal[0].occluded, 0u) << x;
+    EXPECT_NEAR(literal[0].A, one_cell, 1e-12) << x;
+    EXPECT_NEAR(spaced[0].A / one_cell, share, 1e-6) << x;
+    EXPECT_EQ(spaced[0].unexplored, literal[0].unexplored);  // C_se and n_il are still the literal counts
+  }
+  // A cell whose ground point is not seen counts with two thirds of its
+  // share: 0.5 m from a sensor 1 m up, the ground lies 63 deg down, below the fan.
+  test::HandGrid near(-0.25, -0.25, 3, 1);
+  const CellsView gn = near.view();
+  const std::vector<float> ground_n = flat_unknown(gn);
+  std::vector<std::uint8_t> only(gn.size(), 0);
+  only[near.at(0.5, 0.0)] = 1;
+  ViewParams p;
+  p.explorable = only;
+  p.beam_spacing = true;
+  std::vector<ViewTerms> out(1);
+  view_terms(gn, nullptr, ground_n, std::vector<SensorAt>{{0.0, 0.0, 1.0}}, p, out);
+  EXPECT_EQ(out[0].occluded, 1u);  // the ground point, 63 deg down
+  EXPECT_NEAR(out[0].A / one_cell, 2.0 / 3.0, 1e-9);
 }
 
 // (19)-(22) by hand for one explored cell 10.25 m east: r_e = 10.3017,
