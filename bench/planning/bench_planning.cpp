@@ -123,6 +123,7 @@ void plan_bench(benchmark::State& state, bool column_shortcut) {
   for (const auto c : s.grid->view().count) explored += c > 0 ? 1 : 0;
   state.counters["explored_cells"] = static_cast<double>(explored);
   state.counters["winner"] = p.winner;
+  state.counters["widened"] = p.widened ? 1.0 : 0.0;  // a second, wider draw was evaluated
   state.counters["fingerprint"] = plan_fingerprint(p);
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);

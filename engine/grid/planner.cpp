@@ -15,6 +15,9 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
+// The random stream of a plan's widened draw: apart from every plan's first.
+std::uint64_t widened_stream(std::uint64_t plan_index) { return plan_index | (std::uint64_t{1} << 63); }
+
 }  // namespace
 
 ExplorationArea ExplorationArea::rectangle(double min_x, double min_y, double max_x, double max_y) {
@@ -100,41 +103,73 @@ Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const 
     if (frontier_found)
       out.candidates.push_back(planning::Candidate{best, geo.centre_x(best), geo.centre_y(best)});
   }
-  const std::size_t n = out.candidates.size();
-  out.C.assign(n, inf);
-  out.reachable.assign(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    out.C[i] = field.cell_cost(out.candidates[i].cell);
-    out.reachable[i] = std::isfinite(out.C[i]) ? 1 : 0;
-  }
 
-  // Step 8: A, Q, O from every reachable candidate's sensor position.
+  // Step 8: A, Q, O from the sensor position of every reachable candidate in [from, size).
   auto sensor_z = [&](std::uint32_t cell) {
     return (g.count[cell] > 0 ? static_cast<double>(g.h_min[cell]) : robot.ground_z) + cfg.sensor_height_m;
   };
-  std::vector<planning::SensorAt> sensors;
-  std::vector<std::size_t> which;
-  double reach = cfg.candidate_radius_m;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!out.reachable[i]) continue;
-    const auto& c = out.candidates[i];
-    sensors.push_back({c.x, c.y, sensor_z(c.cell)});
-    which.push_back(i);
-    reach = std::max(reach, std::hypot(c.x - robot.x, c.y - robot.y));
-  }
-  std::vector<float> ground(geo.size(), std::numeric_limits<float>::quiet_NaN());
-  const GridWindow fw = window_around(geo, robot.x, robot.y, reach + cfg.scanner_range_m + geo.cell_m);
-  planning::fill_unknown_ground(g, robot.x, robot.y, robot.ground_z, fw.c0, fw.r0, fw.c1, fw.r1, ground);
-  std::vector<planning::ViewTerms> terms(sensors.size());
   planning::ViewParams vp = view_params(cfg);
   vp.explorable = limits.explorable;
-  planning::view_terms(g, grid.occluders(), ground, sensors, vp, terms);
-  out.raw.assign(n, planning::ViewTerms{});
-  for (std::size_t k = 0; k < which.size(); ++k) {
-    out.raw[which[k]] = terms[k];
-    out.rays_cast += terms[k].rays;
-    out.rays_embree += terms[k].rays_embree;
+  std::vector<float> ground(geo.size(), std::numeric_limits<float>::quiet_NaN());
+  double ground_reach = -1.0;  // half side of the window `ground` is filled for
+  auto evaluate = [&](std::size_t from) {
+    const std::size_t n = out.candidates.size();
+    out.C.resize(n, inf);
+    out.reachable.resize(n, 0);
+    out.raw.resize(n, planning::ViewTerms{});
+    std::vector<planning::SensorAt> sensors;
+    std::vector<std::size_t> which;
+    double reach = cfg.candidate_radius_m;
+    for (std::size_t i = from; i < n; ++i) {
+      out.C[i] = field.cell_cost(out.candidates[i].cell);
+      out.reachable[i] = std::isfinite(out.C[i]) ? 1 : 0;
+      if (!out.reachable[i]) continue;
+      const auto& c = out.candidates[i];
+      sensors.push_back({c.x, c.y, sensor_z(c.cell)});
+      which.push_back(i);
+      reach = std::max(reach, std::hypot(c.x - robot.x, c.y - robot.y));
+    }
+    if (reach > ground_reach) {
+      const GridWindow fw = window_around(geo, robot.x, robot.y, reach + cfg.scanner_range_m + geo.cell_m);
+      planning::fill_unknown_ground(g, robot.x, robot.y, robot.ground_z, fw.c0, fw.r0, fw.c1, fw.r1, ground);
+      ground_reach = reach;
+    }
+    std::vector<planning::ViewTerms> terms(sensors.size());
+    planning::view_terms(g, grid.occluders(), ground, sensors, vp, terms);
+    for (std::size_t k = 0; k < which.size(); ++k) {
+      out.raw[which[k]] = terms[k];
+      out.rays_cast += terms[k].rays;
+      out.rays_embree += terms[k].rays_embree;
+    }
+  };
+  evaluate(0);
+
+  // Nothing in the disk gains candidate_widen_gain: the area left lies
+  // farther off. Draw as many candidates again out to the cost search's
+  // window and evaluate them too (planner.md, "Candidates").
+  const double widen_gain = cfg.candidate_widen_gain;
+  if (cfg.kind != PlannerKind::frontier && widen_gain > 0.0 &&
+      cfg.search_window_m > cfg.candidate_radius_m) {
+    double best_A = 0.0;
+    for (std::size_t i = 0; i < out.candidates.size(); ++i)
+      if (out.reachable[i]) best_A = std::max(best_A, out.raw[i].A);
+    if (best_A < widen_gain) {
+      planning::CandidateParams wide = candidate_params(cfg);
+      wide.min_radius_m = cfg.candidate_radius_m;
+      wide.radius_m = cfg.search_window_m;
+      std::vector<planning::Candidate> more;
+      planning::sample_candidates(g, robot.x, robot.y, seed, widened_stream(plan_index), wide, more);
+      const std::size_t first = out.candidates.size();
+      out.candidates.insert(out.candidates.end(), more.begin(), more.end());
+      goals.clear();
+      for (const auto& c : out.candidates) goals.push_back(c.cell);
+      planning::trajectory_costs(g, robot, path_params, goals, field);
+      out.states_settled += field.settled;
+      evaluate(first);
+      out.widened = true;
+    }
   }
+  const std::size_t n = out.candidates.size();
 
   // Utility (1) over normalised terms.
   std::vector<double> a(n), q(n), o(n);
@@ -172,6 +207,10 @@ Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const 
     const double z = g.count[cell] > 0 ? static_cast<double>(g.h_min[cell]) : robot.ground_z;
     out.path.emplace_back(geo.centre_x(cell), geo.centre_y(cell), z);
   }
+  // The path starts where the robot is, not at its cell's centre: from a
+  // robot standing by a wall the centre can lie towards the wall, and a base
+  // that turns to it first stops there for every path (docs/planner.md).
+  if (!out.path.empty()) out.path.front() = Eigen::Vector3d(robot.x, robot.y, out.path.front().z());
   if (!out.path.empty()) out.path.back() = Eigen::Vector3d(t.x, t.y, out.path.back().z());
   const int h = field.arrival_heading(t.cell);
   const double yaw = h < 0 ? robot.yaw : h * std::numbers::pi / 4.0;

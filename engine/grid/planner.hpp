@@ -59,6 +59,9 @@ struct Plan {
   // The winner's utility on absolute scales (A as a disk fraction, Q and O
   // per cell of the disk), for the stop test "best u < 0.001".
   double winner_absolute_utility = 0.0;
+  // The first draw gained less than candidate_widen_gain: a second one, out
+  // to the search window, was added (candidates after the first draw's).
+  bool widened = false;
 
   std::uint64_t rays_cast = 0;       // occlusion rays over all candidates
   std::uint64_t rays_embree = 0;     // of those, cast with Embree (the column walk decided the rest)

@@ -25,6 +25,10 @@ struct NbvPlannerConfig {
   std::uint32_t candidates = 300;
   double candidate_radius_m = 15.0;
   double candidate_min_radius_m = 1.0;
+  // When no reachable candidate of the draw gains this much A (a fraction of
+  // the scanner's disk), draw `candidates` more between candidate_radius_m
+  // and search_window_m. 0: never.
+  double candidate_widen_gain = 0.05;
   double min_navigability = 0.6;         // candidates and paths only where C_nc > this
   // Trajectory cost (23).
   double theta_max_deg = 20.0;
@@ -38,6 +42,9 @@ struct NbvPlannerConfig {
   double a_max_m2 = 0.0025;
   double omega_a = 0.93, omega_n = 0.07;
   double fan_min_elevation_deg = -45.0;
+  // A(t) counts each unexplored cell with the share of it the fan's beams
+  // reach from sensor_height_m (view_terms.hpp; planner.md). false: (16)-(17) literally.
+  bool gain_beam_spacing = true;
   // Rays with one end inside a column skip Embree (same answers); off: with
   // incoherent streams Embree is the faster of the two (planner.md).
   bool visibility_column_shortcut = false;
@@ -80,6 +87,8 @@ inline planning::ViewParams view_params(const NbvPlannerConfig& c) {
   p.omega_n = c.omega_n;
   p.fan_min_elevation_rad = c.fan_min_elevation_deg * deg;
   p.column_shortcut = c.visibility_column_shortcut;
+  p.beam_spacing = c.gain_beam_spacing;
+  p.sensor_height_m = c.sensor_height_m;
   return p;
 }
 

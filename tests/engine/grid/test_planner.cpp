@@ -164,7 +164,9 @@ TEST(Planner, LimitsRefusedCellsAndTheExplorationArea) {
   const std::vector<std::uint8_t> square = area_mask(geo, ExplorationArea::rectangle(-15, -15, 15, 15));
   const Plan inside = plan(site.grid, site.robot, cfg, 7, 0, PlanLimits{square, {}});
   double gain_free = 0.0;
-  for (std::size_t i = 0; i < inside.raw.size(); ++i) {
+  EXPECT_TRUE(inside.widened);  // nothing to gain in the disk: a second draw (next test)
+  ASSERT_GT(inside.raw.size(), free.raw.size());
+  for (std::size_t i = 0; i < free.raw.size(); ++i) {
     EXPECT_EQ(inside.raw[i].A, 0.0) << i;
     EXPECT_EQ(inside.raw[i].Q, free.raw[i].Q) << i;  // Q and O do not depend on the area
     gain_free += free.raw[i].A;
@@ -176,6 +178,56 @@ TEST(Planner, LimitsRefusedCellsAndTheExplorationArea) {
   ASSERT_TRUE(nearest.found);
   EXPECT_EQ(nearest.candidates.size(), 1u);  // only the frontier cell is evaluated
   EXPECT_FALSE(plan(site.grid, site.robot, frontier, 7, 0, PlanLimits{square, {}}).found);
+}
+
+// The ground is explored up to x = 36, the unknown space lies beyond: no
+// candidate of the 14 m disk reaches it (20 m range), so the planner draws
+// again out to the search window (40 m) and goes east.
+TEST(Planner, ADrawThatGainsNothingIsWidenedToTheSearchWindow) {
+  InformationGrid grid{grid_covering(-15, -15, 50, 15)};
+  test::SyntheticScan s;
+  s.ground(-15, 36, -15, 15, 0.0, 0.9f);
+  grid.project(s.make(1, test::pose(0, 0, 1.0)));
+  const Eigen::Isometry3d robot = test::pose(0, 0, 1.0);
+  NbvPlannerConfig cfg = weights(0.65, 0.25, 0.10);
+  const Plan wide = plan(grid, robot, cfg, 4);
+  cfg.candidate_widen_gain = 0.0;
+  const Plan disk = plan(grid, robot, cfg, 4);
+  ASSERT_TRUE(wide.found && disk.found);
+  EXPECT_FALSE(disk.widened);
+  for (std::size_t i = 0; i < disk.raw.size(); ++i) EXPECT_EQ(disk.raw[i].A, 0.0) << i;
+  EXPECT_TRUE(wide.widened);
+  ASSERT_GT(wide.candidates.size(), disk.candidates.size());
+  for (std::size_t i = 0; i < disk.candidates.size(); ++i) {  // the first draw is unchanged
+    EXPECT_EQ(wide.candidates[i].cell, disk.candidates[i].cell) << i;
+    EXPECT_EQ(wide.C[i], disk.C[i]) << i;
+  }
+  for (std::size_t i = disk.candidates.size(); i < wide.candidates.size(); ++i) {
+    const double d = std::hypot(wide.candidates[i].x, wide.candidates[i].y);
+    EXPECT_GE(d, cfg.candidate_radius_m) << i;
+    EXPECT_LE(d, cfg.search_window_m) << i;
+  }
+  EXPECT_LT(winner(disk).x, 14.0);
+  EXPECT_GT(winner(wide).x, 15.0) << "towards the unknown space";
+  EXPECT_GT(wide.raw[static_cast<std::size_t>(wide.winner)].A, 0.0);
+}
+
+// The path begins at the robot's position, not at its cell's centre; the
+// second waypoint is a neighbour cell's centre.
+TEST(Planner, ThePathStartsWhereTheRobotIs) {
+  Site site;
+  const Eigen::Isometry3d robot = test::pose(0.2, -0.15, 1.0);
+  const Plan p = plan(site.grid, robot, weights(0.65, 0.25, 0.10), 9);
+  ASSERT_TRUE(p.found);
+  ASSERT_GE(p.path.size(), 3u);
+  EXPECT_EQ(p.path.front().x(), 0.2);
+  EXPECT_EQ(p.path.front().y(), -0.15);
+  const planning::GridGeometry& geo = site.grid.view().geometry;
+  const std::uint32_t second = geo.cell_at(p.path[1].x(), p.path[1].y());
+  EXPECT_EQ(p.path[1].x(), geo.centre_x(second));
+  EXPECT_EQ(p.path[1].y(), geo.centre_y(second));
+  EXPECT_LE(std::abs(static_cast<int>(geo.col_of(second)) - static_cast<int>(geo.col_of(geo.cell_at(0.2, -0.15)))), 1);
+  EXPECT_LE(std::abs(static_cast<int>(geo.row_of(second)) - static_cast<int>(geo.row_of(geo.cell_at(0.2, -0.15)))), 1);
 }
 
 TEST(Planner, StopCriteria) {
