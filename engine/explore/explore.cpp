@@ -114,7 +114,10 @@ RunRecord explore(Session& session, Robot robot, const ExploreHooks& hooks, std:
         rec.drive = {true, moved.reached, moved.distance_m, moved.stop_reason};
         // The base refused the path or stopped short: the map says drivable,
         // the base says not. Later plans leave that target alone.
-        if (!moved.reached) session.refuse_target({rec.plan.target_x, rec.plan.target_y});
+        if (!moved.reached) {
+          session.refuse_target({rec.plan.target_x, rec.plan.target_y});
+          session.refuse_path(waypoints);
+        }
       }
     }
     run.scans.push_back(rec);

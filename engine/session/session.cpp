@@ -51,6 +51,37 @@ Eigen::Isometry3d on_map_ground(const Eigen::Isometry3d& T_world_sensor, const p
   return T;
 }
 
+// The cells of `path` (x, y polyline) from its point closest to `here` to
+// `ahead_m` further along it, in order, the cell under `here` left out.
+std::vector<std::uint32_t> cells_ahead(const planning::GridGeometry& geo, const std::vector<Eigen::Vector2d>& path,
+                                       const Eigen::Vector2d& here, double ahead_m) {
+  std::vector<std::uint32_t> out;
+  if (path.empty() || !(ahead_m > 0.0)) return out;
+  // The closest point: segment k, fraction t.
+  std::size_t seg = 0;
+  double frac = 0.0, best = (path.front() - here).squaredNorm();
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    const Eigen::Vector2d d = path[k + 1] - path[k];
+    const double len2 = d.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((here - path[k]).dot(d) / len2, 0.0, 1.0) : 0.0;
+    const double e = (path[k] + t * d - here).squaredNorm();
+    if (e < best) best = e, seg = k, frac = t;
+  }
+  const std::uint32_t own = geo.cell_at(here.x(), here.y());
+  const double step = 0.25 * geo.cell_m;
+  double left = ahead_m;
+  for (std::size_t k = seg; k + 1 < path.size() && left > 0.0; ++k, frac = 0.0) {
+    const Eigen::Vector2d d = path[k + 1] - path[k];
+    const double len = d.norm();
+    for (double s = frac * len; s <= len && left > 0.0; s += step, left -= step) {
+      const Eigen::Vector2d p = path[k] + (len > 0.0 ? s / len : 0.0) * d;
+      const std::uint32_t c = geo.cell_at(p.x(), p.y());
+      if (c != planning::no_cell && c != own && std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
+    }
+  }
+  return out;
+}
+
 const Config& validated(const Config& c) {
   validate(c, "session configuration");
   return c;
@@ -146,9 +177,26 @@ Plan Session::plan() {
   const Eigen::Vector2d here = T_world_sensor.translation().head<2>();
   for (const auto& t : refused_)
     if ((t - here).norm() > params_.refused_radius_m + grid_.geometry().cell_m) away.push_back(t);
-  const std::vector<std::uint8_t> blocked =
+  std::vector<std::uint8_t> blocked =
       away.empty() ? std::vector<std::uint8_t>{} : disk_mask(grid_.geometry(), away, params_.refused_radius_m);
+  if (!stopped_path_.empty()) {
+    for (const std::uint32_t c : cells_ahead(grid_.geometry(), stopped_path_, here, params_.refused_step_m))
+      if (std::find(refused_steps_.begin(), refused_steps_.end(), c) == refused_steps_.end()) refused_steps_.push_back(c);
+    stopped_path_.clear();
+  }
+  const std::uint32_t own = grid_.geometry().cell_at(here.x(), here.y());
+  for (const std::uint32_t c : refused_steps_) {
+    if (c == own) continue;  // the robot stands there
+    if (blocked.empty()) blocked.assign(grid_.geometry().size(), 0);
+    blocked[c] = 1;
+  }
   Plan p = vantage::plan(grid_, T_world_sensor, planner_, config_.seed, plans_, PlanLimits{explorable_, blocked});
+  if (!p.found && !refused_steps_.empty()) {
+    // The refused steps wall the robot in: forget them and try every way again.
+    refused_steps_.clear();
+    blocked = away.empty() ? std::vector<std::uint8_t>{} : disk_mask(grid_.geometry(), away, params_.refused_radius_m);
+    p = vantage::plan(grid_, T_world_sensor, planner_, config_.seed, plans_, PlanLimits{explorable_, blocked});
+  }
   ++plans_;
   return p;
 }
@@ -156,6 +204,12 @@ Plan Session::plan() {
 void Session::refuse_target(const Eigen::Vector2d& target_xy) {
   if (!target_xy.allFinite()) throw std::invalid_argument("Session::refuse_target: target is not finite");
   refused_.push_back(target_xy);
+}
+
+void Session::refuse_path(std::span<const Eigen::Vector2d> waypoints) {
+  for (const auto& w : waypoints)
+    if (!w.allFinite()) throw std::invalid_argument("Session::refuse_path: a waypoint is not finite");
+  if (params_.refused_step_m > 0.0) stopped_path_.assign(waypoints.begin(), waypoints.end());
 }
 
 SessionState Session::state() const {

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,11 @@ struct SessionParams {
   // short of) are blocked for later plans (PlanLimits::blocked): no
   // candidate there, no path through; 0 switches the feedback off.
   double refused_radius_m = 2.5;
+  // The path cells within this distance ahead of where the base stopped on
+  // a refused path (the robot's own cell excepted) are blocked for later
+  // plans too: a base that cannot take the first metre of a path, e.g. into
+  // a rise inside the robot's blind disk, is sent another way. 0: off.
+  double refused_step_m = 1.0;
 };
 
 class Session {
@@ -76,6 +82,11 @@ class Session {
   // plans neither choose nor cross the cells within refused_radius_m of it.
   void refuse_target(const Eigen::Vector2d& target_xy);
   const std::vector<Eigen::Vector2d>& refused_targets() const { return refused_; }
+  // The base stopped on this path (world x, y, robot first). The next plan,
+  // from the scan taken where it stopped, blocks the path cells within
+  // refused_step_m ahead of that point for every later plan.
+  void refuse_path(std::span<const Eigen::Vector2d> waypoints);
+  const std::vector<std::uint32_t>& refused_step_cells() const { return refused_steps_; }
 
   SessionState state() const;
   const Config& config() const { return config_; }
@@ -101,6 +112,8 @@ class Session {
   ScanRegistrar registrar_;
   std::vector<Scan> scans_;
   std::vector<Eigen::Vector2d> refused_;  // targets the base could not reach
+  std::vector<Eigen::Vector2d> stopped_path_;  // the last refused path, until the next plan places the stop
+  std::vector<std::uint32_t> refused_steps_;   // cells the base could not enter from where it stood
   std::string failure_;  // set when an ingest failed half-way
   std::size_t plans_ = 0;
 };

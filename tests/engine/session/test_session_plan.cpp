@@ -3,6 +3,10 @@
 // and targets the base refused blocked for later plans.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "drivers/sim/builtin_worlds.hpp"
 #include "drivers/sim/sim_base.hpp"
 #include "drivers/sim/sim_laser.hpp"
@@ -87,8 +91,10 @@ class RefusingBase final : public Base {
   int refusals_ = 0;
 };
 
-// Three scans; the first drive is refused, so the robot scans again where it stood.
-RunRecord refused_once(double refused_radius_m) {
+// Three scans; the first drive is refused, so the robot scans again where it
+// stood. `steps` receives the path cells the session then blocks.
+RunRecord refused_once(double refused_radius_m, double refused_step_m = 1.0,
+                       std::vector<Eigen::Vector2d>* steps = nullptr) {
   const sim::World world = sim::make_simple_world(1);
   sim::SimBase sim_base(world, sim::BaseParams{}, 31);
   RefusingBase base(sim_base);
@@ -99,8 +105,13 @@ RunRecord refused_once(double refused_radius_m) {
   c.stop.max_scans = 3;
   SessionParams sp;
   sp.refused_radius_m = refused_radius_m;
+  sp.refused_step_m = refused_step_m;
   Session session(c, ExplorationArea{world.area().polygon}, {}, sp);
-  return explore(session, Robot{laser, turret, base});
+  RunRecord run = explore(session, Robot{laser, turret, base});
+  const planning::GridGeometry& geo = session.grid().geometry();
+  if (steps != nullptr)
+    for (const std::uint32_t cell : session.refused_step_cells()) steps->emplace_back(geo.centre_x(cell), geo.centre_y(cell));
+  return run;
 }
 
 double target_gap(const RunRecord& run) {
@@ -133,6 +144,34 @@ TEST(SessionPlan, ARefusedTargetIsNotChosenAgain) {
   for (const auto& w : path)
     EXPECT_GE(std::hypot(w[0] - with.scans[0].plan.target_x, w[1] - with.scans[0].plan.target_y), 2.5)
         << w[0] << ", " << w[1];
+}
+
+// The base refused the first path where it stood: the path cells within
+// 1 m ahead of that spot (not the robot's own) are blocked, and the next path
+// leaves another way.
+TEST(SessionPlan, AStepTheBaseRefusedIsNotTakenAgain) {
+  std::vector<Eigen::Vector2d> none, steps;
+  refused_once(2.5, 0.0, &none);
+  EXPECT_TRUE(none.empty());  // switched off
+  const RunRecord with = refused_once(2.5, 1.0, &steps);
+  ASSERT_EQ(with.scans.size(), 3u);
+  EXPECT_FALSE(with.scans[0].drive.reached);
+  ASSERT_FALSE(steps.empty());
+  EXPECT_LE(steps.size(), 4u);  // 1 m of path: two or three cells
+  const Eigen::Vector2d stood = with.scans[1].T_world_scan.translation().head<2>();
+  const auto& refused = with.scans[0].plan.path;
+  for (const auto& c : steps) {
+    EXPECT_LE((c - stood).norm(), 1.0 + 0.75) << c.transpose();  // ahead by at most 1 m (and half a cell diagonal)
+    double to_path = 1e9;  // on the refused path
+    for (const auto& w : refused) to_path = std::min(to_path, std::hypot(w[0] - c.x(), w[1] - c.y()));
+    EXPECT_LE(to_path, 0.36) << c.transpose();
+  }
+  const auto& next = with.scans[1].plan.path;
+  ASSERT_GE(next.size(), 2u);
+  for (std::size_t k = 1; k < next.size(); ++k)
+    for (const auto& c : steps)
+      EXPECT_GT(std::max(std::abs(next[k][0] - c.x()), std::abs(next[k][1] - c.y())), 0.24)
+          << "waypoint " << k << " enters a refused step " << c.transpose();
 }
 
 }  // namespace
