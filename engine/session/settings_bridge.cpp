@@ -63,6 +63,7 @@ NbvPlannerConfig planner_config(const Config& c) {
   p.turn_gain = c.planner.turn_gain;
   p.search_window_m = c.planner.search_window_m;
   p.footprint_m = c.planner.footprint_m;
+  p.gain_beam_spacing = c.planner.gain_beam_spacing;
   p.sensor_height_m = c.sensor.height_m;
   p.scanner_range_m = c.sensor.max_range_m;
   p.res_p_deg = c.sensor.res_p_deg;
