@@ -106,12 +106,9 @@ class Explore : public ::testing::Test {
 };
 Result Explore::nbv_, Explore::nbv1_, Explore::greedy_;
 
-// The two acceptance targets of the main job that do not hold yet (measured
-// with seed 3: 22 scans to pass 90 %; quality 0.2605 against greedy's 0.2906).
-// They stay here, disabled, so the gap is visible in every run (gtest lists
-// disabled tests) and they are enabled again once the planner meets them; see
-// docs/session.md.
-TEST_F(Explore, DISABLED_ExpIIWeightsCoverTheAreaWithFewScans) {
+// Acceptance: >= 90 % of the area in <= 15 scans (seed 3: 14 scans, 93.0 %;
+// docs/session.md).
+TEST_F(Explore, ExpIIWeightsCoverTheAreaWithFewScans) {
   ASSERT_EQ(nbv_.code, 0) << nbv_.err;
   const auto j = report((runs() / "nbv"));
   const auto& s = j["summary"];
@@ -121,6 +118,10 @@ TEST_F(Explore, DISABLED_ExpIIWeightsCoverTheAreaWithFewScans) {
   EXPECT_GT(s["distance_m"].get<double>(), 0.0);
 }
 
+// The acceptance target that does not hold: quality >= 1.2 x greedy's
+// (seed 3: 0.2584 in 14 scans against greedy's 0.2615 in 13, 0.99 x). It
+// stays here, disabled, so the gap is visible in every run (gtest lists
+// disabled tests); see docs/session.md, "Quality score against greedy".
 TEST_F(Explore, DISABLED_QualityBeatsTheGreedyBaseline) {
   ASSERT_EQ(nbv_.code, 0) << nbv_.err;
   ASSERT_EQ(greedy_.code, 0) << greedy_.err;
