@@ -72,6 +72,7 @@ struct PlannerSettings {
   double search_window_m = 40.0;  // (23) the cost search covers this x/y distance
   double footprint_m = 1.0;       // unknown cells this close are the ground under the robot
   double term_floor = 1e-3;       // epsilon: normalised A, Q, O live in [term_floor, 1]
+  bool gain_beam_spacing = true;  // (16) an unexplored cell counts with the share of it the fan's beams reach
 };
 
 // Registration and pose graph (6D SLAM, paper 3.1.1).

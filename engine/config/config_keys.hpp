@@ -84,6 +84,7 @@ void visit_keys(C& c, V&& v) {
   v("planner", "search_window_m", p.search_window_m, Range{0.0, 1000.0, true}, "(23) the path cost search covers cells within this distance, metres");
   v("planner", "footprint_m", p.footprint_m, Range{0.0, 10.0}, "unknown cells this close to the robot are the ground it stands on, metres");
   v("planner", "term_floor", p.term_floor, Range{0.0, 1.0, true, true}, "normalised A, Q, O are floored at this so one empty term cannot zero a target");
+  v("planner", "gain_beam_spacing", p.gain_beam_spacing, Range{}, "(16) an unexplored cell counts with the share of it the fan's beams reach (false: every cell in range counts whole)");
 
   auto& m = c.slam;
   v("slam", "enabled", m.enabled, Range{}, "register every scan by ICP (false: trust the localization prior)");
