@@ -106,9 +106,13 @@ void trajectory_costs(const CellsView& g, const RobotOnGrid& robot, const PathCo
       // stopped a little off its target), it is driven ground at the robot's
       // height, or a robot parked on a poorly scanned cell could never leave.
       // The pose and the newest scan's points share one frame, so the robot's
-      // height agrees with the cells it has just scanned around it. Unknown
-      // cells of the footprint are driven ground too (the blind cone).
-      if (cell == start || (g.count[cell] == 0 && std::hypot(dx, dy) <= p.footprint_m)) {
+      // height agrees with the cells it has just scanned around it. Cells of
+      // the footprint that say nothing, unknown or holding only points that
+      // are neither ground nor obstacle (C_nc 0.5: a few stray returns through
+      // the blind cone), are driven ground too; a cell with obstacle or
+      // ground points keeps its C_nc.
+      const bool silent = g.count[cell] == 0 || (g.n_pf[cell] == 0 && g.n_po[cell] == 0);
+      if (cell == start || (silent && std::hypot(dx, dy) <= p.footprint_m)) {
         nav[w] = 1.0f;
         hmin[w] = static_cast<float>(robot.ground_z);
       }

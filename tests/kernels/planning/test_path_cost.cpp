@@ -146,5 +146,35 @@ TEST(TrajectoryCost, RobotCanLeaveAPoorlyScannedCellItStandsOn) {
   EXPECT_EQ(f.path_to(target).front(), start);
 }
 
+// The blind disk round a robot that stopped on a slope: its neighbours hold
+// two or three stray points, neither ground nor obstacle (C_nc 0.5), so the
+// map alone walls the robot in. Inside the footprint such cells are driven
+// ground; a neighbour with obstacle points stays impassable.
+TEST(TrajectoryCost, SilentCellsOfTheFootprintAreDrivenGround) {
+  test::HandGrid h(0.0, 0.0, 9, 9);
+  for (std::uint32_t c = 0; c < 81; ++c) h.ground(c);
+  const std::uint32_t start = h.at(2.25, 2.25);
+  for (int dr = -1; dr <= 1; ++dr)
+    for (int dc = -1; dc <= 1; ++dc)
+      if (dr != 0 || dc != 0) h.set(start + dr * 9 + dc, 0.0f, 0.01f, 2, 0.3f, 0.3f, 0.1f);  // F, B below eps_f, eps_o
+  ASSERT_EQ(h.nav[start + 1], 0.5f);
+  const std::uint32_t target = h.at(3.75, 2.25);  // 1.5 m east, past the ring
+  std::vector<std::uint32_t> goals{target};
+  CostField f;
+  PathCostParams p;
+  p.footprint_m = 0.0;  // only the robot's own cell: walled in
+  trajectory_costs(h.view(), RobotOnGrid{2.25, 2.25, 0.0, 0.0}, p, goals, f);
+  EXPECT_FALSE(std::isfinite(f.cell_cost(target)));
+  p.footprint_m = 1.0;
+  trajectory_costs(h.view(), RobotOnGrid{2.25, 2.25, 0.0, 0.0}, p, goals, f);
+  EXPECT_NEAR(f.cell_cost(target), 1.5, 1e-9);
+  // An obstacle east of the robot: the path goes round it, never through it.
+  h.wall(start + 1, 1.0f);
+  trajectory_costs(h.view(), RobotOnGrid{2.25, 2.25, 0.0, 0.0}, p, goals, f);
+  ASSERT_TRUE(std::isfinite(f.cell_cost(target)));
+  EXPECT_GT(f.cell_cost(target), 1.5);
+  for (const std::uint32_t c : f.path_to(target)) EXPECT_NE(c, start + 1);
+}
+
 }  // namespace
 }  // namespace vantage::planning
