@@ -89,9 +89,9 @@ const Config& validated(const Config& c) {
 
 }  // namespace
 
-Session::Session(const Config& config, ExplorationArea area, Clock clock, SessionParams params)
+Session::Session(const Config& config, ExplorationArea area, Clock clock, std::optional<SessionParams> params)
     : config_(validated(config)),
-      params_(params),
+      params_(params ? *params : session_params(config)),
       area_(std::move(area)),
       clock_(std::move(clock)),
       analysis_(analysis_config(config)),

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@
 #include "engine/registration/scan_registration.hpp"
 #include "engine/scan.hpp"
 #include "engine/session/clock.hpp"
+#include "engine/session/session_params.hpp"
 
 namespace vantage {
 
@@ -44,27 +46,13 @@ struct SessionState {
   planning::CellsView grid;              // valid until the next ingest()
 };
 
-// Session-side choices that have no configuration key yet.
-struct SessionParams {
-  // The robot's ground for planning is the median h_min of the explored cells
-  // within this distance of it, not the pose's height (see plan()).
-  double ground_radius_m = 1.25;
-  // Cells within this distance of a target the base refused (or stopped
-  // short of) are blocked for later plans (PlanLimits::blocked): no
-  // candidate there, no path through; 0 switches the feedback off.
-  double refused_radius_m = 2.5;
-  // The path cells within this distance ahead of where the base stopped on
-  // a refused path (the robot's own cell excepted) are blocked for later
-  // plans too: a base that cannot take the first metre of a path, e.g. into
-  // a rise inside the robot's blind disk, is sent another way. 0: off.
-  double refused_step_m = 1.0;
-};
-
 class Session {
  public:
   // `area` is the part of the world to cover; the grid spans it plus the
   // scanner's range on every side. Throws ConfigError on a bad configuration.
-  Session(const Config& config, ExplorationArea area, Clock clock = {}, SessionParams params = {});
+  // Without `params` they come from the configuration (session_params).
+  Session(const Config& config, ExplorationArea area, Clock clock = {},
+          std::optional<SessionParams> params = std::nullopt);
 
   // Steps 1-6: points, registration against the previous scans (with loop
   // closure: earlier scans may move and are re-projected), analysis,

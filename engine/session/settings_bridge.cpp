@@ -64,6 +64,7 @@ NbvPlannerConfig planner_config(const Config& c) {
   p.search_window_m = c.planner.search_window_m;
   p.footprint_m = c.planner.footprint_m;
   p.gain_beam_spacing = c.planner.gain_beam_spacing;
+  p.candidate_widen_gain = c.planner.candidate_widen_gain;
   p.sensor_height_m = c.sensor.height_m;
   p.scanner_range_m = c.sensor.max_range_m;
   p.res_p_deg = c.sensor.res_p_deg;
@@ -98,6 +99,13 @@ RegistrationParams registration_params(const Config& c) {
   p.prior_roll_pitch_sigma_rad = c.slam.prior_roll_pitch_sigma_rad;
   p.graph.factorisation = c.slam.factorisation == "simplicial" ? slam::CholmodFactorisation::simplicial
                                                                : slam::CholmodFactorisation::supernodal;
+  return p;
+}
+
+SessionParams session_params(const Config& c) {
+  SessionParams p;
+  p.refused_radius_m = c.planner.refused_radius_m;
+  p.refused_step_m = c.planner.refused_step_m;
   return p;
 }
 

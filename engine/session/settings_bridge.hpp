@@ -6,6 +6,7 @@
 #include "engine/config/config.hpp"
 #include "engine/grid/planner_config.hpp"
 #include "engine/registration/scan_registration.hpp"
+#include "engine/session/session_params.hpp"
 #include "kernels/planning/projection.hpp"
 
 namespace vantage {
@@ -14,5 +15,6 @@ AnalysisConfig analysis_config(const Config& c);
 planning::ProjectionParams projection_params(const Config& c);
 NbvPlannerConfig planner_config(const Config& c);
 RegistrationParams registration_params(const Config& c);
+SessionParams session_params(const Config& c);
 
 }  // namespace vantage
