@@ -87,23 +87,32 @@ void BM_Ground(benchmark::State& state) {
   auto& p = f.scan.points;
   const GroundFrame frame = ground_frame(f.scan, f.config);
   two_threads(state, [&] {
-    ground_probability(p.view(), p.normals(), f.scan.triangles.view(), f.grid(), frame, f.config.ground, f.ws.local,
+    ground_probability(p.view(), p.normals(), p.area, f.scan.triangles.view(), f.grid(), frame, f.config.ground, f.ws.local,
                        p.ground);
     benchmark::ClobberMemory();
   });
 }
 
-void BM_Obstacle(benchmark::State& state) {
+void obstacle_with(benchmark::State& state, const ObstacleParams& params) {
   auto& f = fixture();
   auto& p = f.scan.points;
   const GroundFrame frame = ground_frame(f.scan, f.config);
   two_threads(state, [&] {
-    const std::size_t side = local_ground_side(p.view(), frame, f.config.obstacle);
+    const std::size_t side = local_ground_side(p.view(), frame, params);
     const FacesView faces{f.ws.face_x, f.ws.face_y, f.ws.face_z};
-    obstacle_probability(p.view(), p.normals(), p.area, f.scan.triangles.view(), faces, f.grid(), frame,
-                         f.config.obstacle, side, f.ws.ground_cells, f.ws.local, p.obstacle);
+    obstacle_probability(p.view(), p.normals(), p.area, f.scan.triangles.view(), faces, f.grid(), frame, params,
+                         side, f.ws.ground_cells, f.ws.local, p.obstacle);
     benchmark::ClobberMemory();
   });
+}
+
+void BM_Obstacle(benchmark::State& state) { obstacle_with(state, fixture().config.obstacle); }
+
+// The same without the ledge test (ObstacleParams::read_ledges), for its cost.
+void BM_ObstacleWithoutLedges(benchmark::State& state) {
+  ObstacleParams params = fixture().config.obstacle;
+  params.read_ledges = false;
+  obstacle_with(state, params);
 }
 
 void BM_Quality(benchmark::State& state) {
@@ -175,6 +184,7 @@ BENCHMARK(BM_Triangulate)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime(
 BENCHMARK(BM_NormalsArea)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_Ground)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_Obstacle)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_ObstacleWithoutLedges)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_Quality)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_InterestZones)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_GroundPlane)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();

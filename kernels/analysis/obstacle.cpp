@@ -1,5 +1,6 @@
 #include "kernels/analysis/obstacle.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -33,10 +34,12 @@ struct CellIndex {
   float e1[3], e2[3];
   float inv_cell;
   std::int64_t half;  // cells from the centre to an edge
+  static float along(const PointsView& p, std::size_t i, const float e[3]) {
+    return p.x[i] * e[0] + p.y[i] * e[1] + p.z[i] * e[2];
+  }
   // Cell of point i, or -1 outside the grid.
   std::int64_t cell(const PointsView& p, std::size_t i) const {
-    const float u = p.x[i] * e1[0] + p.y[i] * e1[1] + p.z[i] * e1[2];
-    const float v = p.x[i] * e2[0] + p.y[i] * e2[1] + p.z[i] * e2[2];
+    const float u = along(p, i, e1), v = along(p, i, e2);
     const float fu = std::floor(u * inv_cell), fv = std::floor(v * inv_cell);
     if (!(std::fabs(fu) <= static_cast<float>(half)) || !(std::fabs(fv) <= static_cast<float>(half)))
       return -1;
@@ -136,6 +139,52 @@ inline float steep_side_nxy(const FacesView& faces, const TrianglesView& triangl
   return h2 > 0.0f ? std::sqrt(h2) : 0.0f;
 }
 
+// A ledge (ObstacleParams::read_ledges): how far point i rises above what the
+// base reaches from the lowest flat point q of each of the (2 reach + 1)^2
+// cells around its cell k by climbable ground and a step,
+// max_q (h_i - h_q - tan theta |i - q|_xy); -inf when none holds a flat point.
+struct Ledge {
+  bool on;
+  float tan_flat, step, gain;
+  std::int64_t reach;  // cells each side
+};
+
+Ledge ledge_test(const ObstacleParams& params) {
+  const double gain = params.ledge_ramp_m > 1e-6 ? 1.0 / params.ledge_ramp_m : 1e6;
+  return {params.read_ledges, static_cast<float>(std::tan(params.flat_angle_rad)),
+          static_cast<float>(params.ledge_step_m), static_cast<float>(gain), params.ledge_cells};
+}
+
+// The lowest of the (2 reach + 1)^2 cells around (u, v), empty_cell if none holds a flat point.
+std::int32_t block_lowest(std::span<const std::int32_t> lowest, std::int64_t side, std::int64_t u, std::int64_t v,
+                          std::int64_t reach) {
+  std::int32_t m = empty_cell;
+  for (std::int64_t j = std::max<std::int64_t>(v - reach, 0); j <= std::min(v + reach, side - 1); ++j)
+    for (std::int64_t k = std::max<std::int64_t>(u - reach, 0); k <= std::min(u + reach, side - 1); ++k)
+      m = std::min(m, lowest[static_cast<std::size_t>(j * side + k)]);
+  return m;
+}
+
+inline float ledge_height(const PointsView& points, const GroundFrame& frame, const CellIndex& ix,
+                          std::span<const std::int32_t> lowest_point, std::int64_t side, std::int64_t k,
+                          std::size_t i, float tan_flat, std::int64_t reach) {
+  const std::int64_t u = k % side, v = k / side;
+  const float h = frame.vertical_offset(points, i);
+  const float a = ix.along(points, i, ix.e1), b = ix.along(points, i, ix.e2);
+  float ledge = -std::numeric_limits<float>::infinity();
+  for (std::int64_t j = v - reach; j <= v + reach; ++j)
+    for (std::int64_t m = u - reach; m <= u + reach; ++m) {
+      if (m < 0 || j < 0 || m >= side || j >= side) continue;
+      const std::int32_t q = lowest_point[static_cast<std::size_t>(j * side + m)];
+      if (q == empty_cell) continue;
+      const auto qi = static_cast<std::size_t>(q);
+      const float da = ix.along(points, qi, ix.e1) - a, db = ix.along(points, qi, ix.e2) - b;
+      const float rise = h - frame.vertical_offset(points, qi) - tan_flat * std::sqrt(da * da + db * db);
+      if (rise > ledge) ledge = rise;
+    }
+  return ledge;
+}
+
 }  // namespace
 
 std::size_t local_ground_side(const PointsView& points, const GroundFrame& frame,
@@ -171,8 +220,10 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
   }
   const CellIndex ix = make_index(frame, params, side);
   const float cos_flat = static_cast<float>(std::cos(params.flat_angle_rad));
-  const std::span<std::int32_t> lowest = cells.first(side * side), ground = cells.subspan(side * side, side * side);
-  par::for_each(lowest.size(), 65536, [&](std::size_t k) { lowest[k] = empty_cell; });
+  const std::size_t area = side * side;
+  const std::span<std::int32_t> lowest = cells.first(area), ground = cells.subspan(area, area),
+                                lowest_point = cells.subspan(2 * area, area), reach_lowest = cells.subspan(3 * area, area);
+  par::for_each(lowest.size(), 65536, [&](std::size_t k) { lowest[k] = lowest_point[k] = empty_cell; });
   // Local ground: lowest flat point per cell, in millimetres. A minimum does not
   // depend on the order of updates, so the grid is the same at any thread count.
   par::for_each(n, 4096, [&](std::size_t i) {
@@ -187,6 +238,24 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
     while (mm < seen && !cell.compare_exchange_weak(seen, mm, std::memory_order_relaxed)) {
     }
   });
+  // Which point is the lowest: the smallest index among those at the lowest
+  // millimetre, again independent of the order of updates.
+  const Ledge ledge = ledge_test(params);
+  if (ledge.on) {
+    par::for_each(n, 4096, [&](std::size_t i) {
+      if (!is_valid(points.flags[i])) return;
+      if (std::fabs(frame.vertical(normals, i)) < cos_flat) return;
+      const std::int64_t k = ix.cell(points, i);
+      if (k < 0) return;
+      const float h = frame.vertical_offset(points, i);
+      if (!(std::fabs(h) < 1e6f) || std::lround(h * 1000.0f) != lowest[static_cast<std::size_t>(k)]) return;
+      const auto me = static_cast<std::int32_t>(i);
+      std::atomic_ref<std::int32_t> cell(lowest_point[static_cast<std::size_t>(k)]);
+      std::int32_t seen = cell.load(std::memory_order_relaxed);
+      while (me < seen && !cell.compare_exchange_weak(seen, me, std::memory_order_relaxed)) {
+      }
+    });
+  }
   // Across the 3 x 3 cells two points lie at most 2 sqrt(2) cells apart: the
   // most climbable ground can rise between them.
   const std::int64_t gap_mm =
@@ -196,9 +265,13 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
           : std::numeric_limits<std::int64_t>::max();
   const auto cells_side = static_cast<std::int64_t>(side);
   par::for_each(side, 16, [&](std::size_t v) {
-    for (std::int64_t u = 0; u < cells_side; ++u)
-      ground[v * side + static_cast<std::size_t>(u)] =
-          local_ground_mm(lowest, cells_side, u, static_cast<std::int64_t>(v), gap_mm);
+    for (std::int64_t u = 0; u < cells_side; ++u) {
+      const std::size_t k = v * side + static_cast<std::size_t>(u);
+      ground[k] = local_ground_mm(lowest, cells_side, u, static_cast<std::int64_t>(v), gap_mm);
+      // The lowest flat point a ledge can be measured from: a point no higher
+      // than a step above it is no ledge, and skips the search.
+      if (ledge.on) reach_lowest[k] = block_lowest(lowest, cells_side, u, static_cast<std::int64_t>(v), ledge.reach);
+    }
   });
   // (5), local term, gated by the height band.
   const float top = static_cast<float>(params.robot_height_m + params.band_margin_m);
@@ -234,6 +307,13 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
         // At a crease the mean normal leans towards the flat side: read the steep one too.
         const float s = steep_side_nxy(faces, triangles, mesh, frame, crease, static_cast<std::int64_t>(r), c);
         if (s >= 0.0f) bl = std::fmax(bl, clamp01((s - steep.start) * steep.gain));
+      }
+      if (ledge.on && bl < 1.0f && k >= 0 && reach_lowest[static_cast<std::size_t>(k)] != empty_cell &&
+          frame.vertical_offset(points, i) - static_cast<float>(reach_lowest[static_cast<std::size_t>(k)]) * 0.001f >
+              ledge.step) {
+        // Out of the base's reach from the flat ground around it.
+        const float rise = ledge_height(points, frame, ix, lowest_point, cells_side, k, i, ledge.tan_flat, ledge.reach);
+        bl = std::fmax(bl, clamp01((rise - ledge.step) * ledge.gain));
       }
       local[i] = bl;
     }

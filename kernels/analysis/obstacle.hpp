@@ -5,7 +5,9 @@
 //       |N_xy| alone (upright) and DESIGN's literal |N_xy| |P^.N|
 //       (upright_facing) stay selectable. At a crease (the foot of a rock,
 //       trunk or wall) too_steep also reads the point's steep faces, whose
-//       slope the mean normal averages away with the ground's.
+//       slope the mean normal averages away with the ground's. A point higher
+//       above its local ground than a cell of climbable ground plus a step is
+//       a ledge, an obstacle however flat (read_ledges).
 //   (6) B_g = mean of B_l over the point's in-band mesh neighbours.
 //   (7) B = w_bl B_l + w_bg B_g.
 // Only points between the local ground and the robot's height (plus a margin
@@ -81,14 +83,25 @@ struct ObstacleParams {
   // (2 sqrt(2) ground_cell_m tan theta, 0.51 m): that cell sees only the flat
   // top of something whose foot hides the ground (a crown above a trunk).
   bool skip_raised_cells = true;
+  // A ledge: a point higher than the base can reach from the flat points
+  // around it, by climbable ground (rising tan theta per metre) plus one step
+  // (max_step_m), is out of reach however flat or round it is (a rock's top
+  // beside the robot). With q the lowest flat point of each of the 3 x 3 cells
+  // around the point p, ledge = max_q (h_p - h_q - tan theta |p - q|_xy), and
+  // B_l is at least (ledge - ledge_step_m) / ledge_ramp_m, clamped to [0, 1].
+  bool read_ledges = true;
+  double ledge_step_m = 0.25;  // the base's max_step_m
+  double ledge_ramp_m = 0.1;   // from B_l = 0 to 1
+  int ledge_cells = 2;         // q from the (2 n + 1)^2 cells around p (5 x 5: 2.5 m)
 };
 
 // Side (in cells) of the square local-ground grid centred on the sensor that
 // obstacle_probability() needs as scratch (local_ground_cells(side) int32).
 std::size_t local_ground_side(const PointsView& points, const GroundFrame& frame,
                               const ObstacleParams& params);
-// Two grids: the lowest flat point per cell, then the local ground per cell.
-inline std::size_t local_ground_cells(std::size_t side) { return 2 * side * side; }
+// Four grids: the lowest flat point per cell (mm, then its point index), the
+// local ground per cell, and the lowest within a ledge's reach.
+inline std::size_t local_ground_cells(std::size_t side) { return 4 * side * side; }
 
 // point_area: P_Ar of (8) (normals_area.hpp), the mesh spacing too_steep needs;
 // faces: the per-triangle cross products triangulate() wrote (for creases);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 
 #include "drivers/sim/builtin_worlds.hpp"
@@ -46,6 +47,11 @@ inline Scan simulate(const sim::World& world, double x, double y, double yaw, st
                      Eigen::Isometry3d* T_world_sensor_out = nullptr) {
   sim::SimBase base(world, sim::BaseParams{}, seed);
   base.place(x, y, yaw);
+  // A test stop must be one the robot can stand on, or (2)'s ground under the robot is no ground.
+  const double tilt_deg = sim::tilt_rad(base.T_world_base()) * 180.0 / 3.14159265358979323846;
+  if (tilt_deg > base.params().max_slope_deg)
+    throw std::invalid_argument("test stop (" + std::to_string(x) + ", " + std::to_string(y) + ") in world " +
+                                world.name() + ": the base tilts " + std::to_string(tilt_deg) + " deg, beyond max_slope_deg");
   const Eigen::Isometry3d T = base.T_world_sensor();
   const sim::LaserParams laser;
   const auto psi = sim::sweep_angles(sim::TurretParams{});

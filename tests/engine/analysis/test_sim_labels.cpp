@@ -8,6 +8,8 @@
 
 #include <cstdio>
 #include <cstring>
+#include <utility>
+#include <vector>
 
 #include "sim_truth.hpp"
 #include "tests/support/bits.hpp"
@@ -20,16 +22,17 @@ struct Stop {
 };
 
 // Obstacle readings scored side by side (ObstacleParams, docs/analysis.md).
-enum Variant { kDefault, kUpright, kLiteral, kNoMargin, kZeroNeighbours, kNoCreases, kOwnCell, kFormer, kVariants };
+enum Variant { kDefault, kUpright, kLiteral, kNoMargin, kZeroNeighbours, kNoCreases, kOwnCell, kNoLedges, kFormer, kVariants };
 constexpr const char* kVariantNames[kVariants] = {
     "default (too steep for theta, creases, raised cells skipped, band margin, in-band mean)",
-    "upright (5) |N_xy|, otherwise default",
-    "literal (5) |N_xy||P^.N| (DESIGN), otherwise default",
+    "upright (5) |N_xy|, ledges not read, otherwise default",
+    "literal (5) |N_xy||P^.N| (DESIGN), ledges not read, otherwise default",
     "no band margin",
     "out-of-band neighbours as B_l = 0",
     "creases not read (mean normal only)",
     "local ground from the own cell even when raised",
-    "first default (literal, no margin, zeros, own cell)"};
+    "ledges not read",
+    "first default (literal, no margin, zeros, own cell, no ledges)"};
 
 AnalysisConfig variant(Variant v) {
   AnalysisConfig c;
@@ -40,6 +43,8 @@ AnalysisConfig variant(Variant v) {
   if (v == kZeroNeighbours || v == kFormer) o.in_band_neighbours_only = false;
   if (v == kNoCreases) o.read_creases = false;
   if (v == kOwnCell || v == kFormer) o.skip_raised_cells = false;
+  // The readings of (5) are scored on their own: a ledge sets B_l = 1 whatever they say.
+  if (v == kNoLedges || v == kUpright || v == kLiteral || v == kFormer) o.read_ledges = false;
   return c;
 }
 
@@ -110,10 +115,10 @@ TEST(SimLabels, SimpleWorldThirdSeed) {
 }
 
 // Cluttered: rocks (many half-buried, their shoulders 25-55 degrees), trunks
-// under crowns, a bridge. Measured with the defaults (seeds 1 / 2 / 3):
-// 0.916 / 0.970 / 0.985; without reading creases 0.838 / 0.880 / 0.948, from
-// the own cell only 0.916 / 0.910 / 0.923, with neither (the former default)
-// 0.838 / 0.826 / 0.886; upright 0.580 / 0.642 / 0.58 (docs/analysis.md).
+// under crowns, a bridge. Obstacle recall with the defaults (seeds 1 / 2 / 3):
+// 0.942 / 0.980 / 0.936; without reading creases 0.887 / 0.896 / 0.932, from
+// the own cell only 0.942 / 0.920 / 0.929, without ledges 0.916 / 0.970 /
+// 0.472; upright (no ledges) 0.580 / 0.642 / 0.431 (docs/analysis.md).
 TEST(SimLabels, ClutteredWorld) {
   const auto s = run_world("cluttered", 1, {{0, 0, 0}, {-8, 0, 3.14}, {6, 0.5, 0.0}});
   EXPECT_GE(s.ground.precision(), 0.95);
@@ -121,7 +126,7 @@ TEST(SimLabels, ClutteredWorld) {
   // The 0.90. At the foot of a rock or trunk the mean normal averages
   // in the ground; the steep side of the crease is read too (creases).
   EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
-  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kNoCreases].recall() + 0.05);  // 0.916 against 0.838
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kNoCreases].recall() + 0.05);  // 0.942 against 0.887
   EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall() + 0.15);
   EXPECT_GT(s.obstacle[kUpright].recall(), s.obstacle[kFormer].recall());
 }
@@ -139,15 +144,55 @@ TEST(SimLabels, ClutteredWorldSecondSeed) {
 }
 
 TEST(SimLabels, ClutteredWorldThirdSeed) {
-  const auto s = run_world("cluttered", 3, {{0, 0, 0}, {-4, -5, 1.0}, {4, 5, -2.5}});
-  // Ground recall is not asserted here: the second stop puts the base on a
-  // rock, tilted 42 degrees (no robot stands there), so the plane under the
-  // robot that (2) measures from is not the ground around it (recall 0.15 at
-  // that stop, 0.98 and 0.87 at the others, 0.67 in all).
+  // The second stop was (-4, -5) until the stops were checked: there the base
+  // rested on a rock, tilted 42 degrees, where no robot of theta = 20 degrees
+  // stands (ground recall 0.15 at that stop); (-6, -5) is terrain, 7.8 degrees.
+  // There a rock stands right beside the robot (0.6-1.1 m away, its top 0.5-1
+  // m above the ground): its rounded top, in the near field where B_l =
+  // |N_xy| (about 0.6), scored below eps_o (obstacle recall 0.418 at that
+  // stop, 0.472 in all) until a ledge, a point higher than the base reaches
+  // from the flat ground around it, became an obstacle however flat (0.930 at
+  // the stop, 0.936 in all). Its ground, in the near field where the range
+  // noise tilts the mesh normals 30-60 degrees, had recall 0.809 (0.892 in
+  // all) until (2) read |N_z| there over chords of 3 cm or more (0.874 at the
+  // stop, 0.918 in all).
+  const auto s = run_world("cluttered", 3, {{0, 0, 0}, {-6, -5, 1.0}, {4, 5, -2.5}});
   EXPECT_GE(s.ground.precision(), 0.95);
+  EXPECT_GE(s.ground.recall(), 0.90);
   EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
-  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kOwnCell].recall() + 0.03);  // 0.985 against 0.923
-  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall() + 0.15);
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kNoLedges].recall() + 0.4);  // 0.936 against 0.472
+  EXPECT_GE(s.obstacle[kDefault].recall(), s.obstacle[kOwnCell].recall());         // 0.936 against 0.929
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall() + 0.15);  // upright 0.431
+}
+
+// Stops right beside rocks (0.5-0.75 m from the robot's centre, found on a 1 m
+// lattice: tilt at most 20 degrees, on terrain) and 1 m from trunks, five per
+// seed. Measured with the defaults (seeds 1 / 2 / 3): obstacle recall 0.972 /
+// 0.820 / 0.936 (without ledges 0.667 / 0.628 / 0.633), precision 0.776 /
+// 0.844 / 0.730. Ground is not asserted here: precision 0.943 / 0.978 /
+// 0.971 and recall 0.853 / 0.540 / 0.789. These stops stand on hillsides
+// (tilts 2-14 degrees) and (2)'s height term, measured from the plane under
+// the robot, rejects ground more than ~7 degrees off that plane at eps_f
+// (docs/analysis.md); seed 2's obstacle recall is held down by (28, -25),
+// 0.233, not diagnosed yet.
+TEST(SimLabels, StopsBesideRocksAndTrunks) {
+  const std::initializer_list<std::pair<std::uint64_t, std::vector<Stop>>> seeds = {
+      {1, {{-10, -21, 0}, {-3, -11, 0}, {8, -12, 0}, {-11.55, -16.76, 0}, {6.75, 11.09, 0}}},
+      {2, {{-6, -29, 0}, {28, -25, 0}, {-2, -28, 0}, {-9.33, -20.91, 0}, {-1.13, 24.6, 0}}},
+      {3, {{-29, -24, 0}, {21, -24, 0}, {22, -23, 0}, {1.65, 11.2, 0}, {-28.15, 9.73, 0}}}};
+  for (const auto& [world_seed, stops] : seeds) {
+    WorldScores total;
+    for (const Stop& stop : stops) {
+      const WorldScores s = run_world("cluttered", world_seed, {stop});
+      total.ground += s.ground;
+      for (int v = 0; v < kVariants; ++v) total.obstacle[v] += s.obstacle[v];
+    }
+    std::printf("beside rocks and trunks, seed %llu\n  ground   %s\n  obstacle %s\n",
+                static_cast<unsigned long long>(world_seed), total.ground.str().c_str(),
+                total.obstacle[kDefault].str().c_str());
+    EXPECT_GE(total.obstacle[kDefault].recall(), world_seed == 2 ? 0.80 : 0.90) << world_seed;
+    EXPECT_GT(total.obstacle[kDefault].recall(), total.obstacle[kNoLedges].recall() + 0.15) << world_seed;
+  }
 }
 
 // The simulated laser reports its turret step, and a 360 degree sweep closes

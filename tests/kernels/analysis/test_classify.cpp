@@ -78,6 +78,14 @@ AnalysisConfig with_reading(ObstacleReading reading) {
   return c;
 }
 
+// (5)'s local term alone: a face high above its ground is also a ledge
+// (read_ledges), which would set B_l = 1 whatever the reading says.
+AnalysisConfig reading_only(ObstacleReading reading) {
+  AnalysisConfig c = with_reading(reading);
+  c.obstacle.read_ledges = false;
+  return c;
+}
+
 // (5) read as upright and as DESIGN's literal upright_facing: a wall seen
 // obliquely is an obstacle however it is seen under B_l = |N_xy|; the literal
 // B_l = |N_xy| |P^.N| scores it about cos(incidence), below eps_o = 0.83 past
@@ -86,11 +94,9 @@ TEST(Obstacle, ObliqueWallUnderBothReadingsOf5) {
   const double a = deg(65.0);  // wall normal 65 degrees off the x axis
   const Plane wall{{std::cos(a), std::sin(a), 0.0}, 4.0};
   Scan scan = front_scan({test::ground_plane(), wall});
-  analyse_scan(scan, with_reading(ObstacleReading::upright));
+  analyse_scan(scan, reading_only(ObstacleReading::upright));
   const std::vector<float> issue_reading(scan.points.obstacle.begin(), scan.points.obstacle.end());
-  AnalysisConfig literal;
-  literal.obstacle.reading = ObstacleReading::upright_facing;
-  analyse_scan(scan, literal);
+  analyse_scan(scan, reading_only(ObstacleReading::upright_facing));
   const auto& p = scan.points;
   int checked = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -124,10 +130,12 @@ TEST(Ground, SlopeSteeperThanTheClimbableAngleIsNotGround) {
     const float h = p.z[i] + 1.0f;
     if (h < 0.5f) continue;
     ++checked;
-    // (2) by hand: |N_z| = cos 30 deg, 1 - h / (d_p sin 20 deg) < 0.52 from h = 0.5 m up.
+    // (2) by hand: |N_z| = cos 30 deg (read as min(1, cos 30 / cos 60) = 1
+    // where the mesh is finer than 3 cm), 1 - h / (d_p sin 20 deg) < 0.52 from h = 0.5 m up.
     const float d = std::hypot(p.x[i], p.y[i]);
-    const float hand_local = std::cos(0.5236f) * (1.0f - h / (d * std::sin(0.3491f)));
-    ASSERT_LT(hand_local, 0.45f);
+    const float normal = p.area[i] < 0.03f * 0.03f ? 1.0f : std::cos(0.5236f);
+    const float hand_local = normal * (1.0f - h / (d * std::sin(0.3491f)));
+    ASSERT_LT(hand_local, 0.52f);
     EXPECT_LT(p.ground[i], 0.65f) << "point " << i;  // below epsilon_f
     EXPECT_LE(p.ground[i], 0.99f * std::max(hand_local, 0.0f) + 0.05f) << "point " << i;
   }
@@ -170,10 +178,10 @@ int for_slope_interior(const Scan& scan, double x0, double min_spacing, bool fin
 TEST(Obstacle, FortyDegreeFaceAtRobotHeightIsAnObstacleWhenTooSteep) {
   const double x0 = 5.0;  // spacing there ~0.5 deg * 5.5 m = 4.8 cm
   Scan scan = front_scan(ground_then_slope(deg(40.0), x0));
-  analyse_scan(scan, with_reading(ObstacleReading::upright));
+  analyse_scan(scan, reading_only(ObstacleReading::upright));
   const std::vector<float> upright(scan.points.obstacle.begin(), scan.points.obstacle.end());
-  const AnalysisConfig cfg;  // the default reading
-  ASSERT_EQ(cfg.obstacle.reading, ObstacleReading::too_steep);
+  const AnalysisConfig cfg = reading_only(ObstacleReading::too_steep);  // the default reading
+  ASSERT_EQ(AnalysisConfig{}.obstacle.reading, ObstacleReading::too_steep);
   analyse_scan(scan, cfg);
   const auto& p = scan.points;
   const int checked = for_slope_interior(scan, x0, cfg.obstacle.steep_min_spacing_m, false, [&](std::size_t i) {
@@ -185,10 +193,10 @@ TEST(Obstacle, FortyDegreeFaceAtRobotHeightIsAnObstacleWhenTooSteep) {
 }
 
 // Every interior slope point (see for_slope_interior) has B = expected under
-// the default reading.
+// the default reading (without ledges: the slope's top rises past a step).
 void expect_slope_obstacle(double slope_deg, double x0, bool finer, double expected) {
   Scan scan = front_scan(ground_then_slope(deg(slope_deg), x0));
-  const AnalysisConfig cfg;
+  const AnalysisConfig cfg = reading_only(ObstacleReading::too_steep);
   analyse_scan(scan, cfg);
   const auto& p = scan.points;
   const int checked = for_slope_interior(scan, x0, cfg.obstacle.steep_min_spacing_m, finer, [&](std::size_t i) {
@@ -328,6 +336,54 @@ TEST(Obstacle, TrunkUnderACrownIsMeasuredFromTheGroundAroundIt) {
   EXPECT_GT(out_before, 5);  // measured from the crown, the trunk lay below the band
 }
 
+// A rock's flat top beside the robot: a plate H above the ground from x = 1.2
+// to 1.45 m on a front face. Its 0.5 m cell also holds flat ground in front of
+// the face, at most a cell's diagonal away, so the ledge is at least
+// H - tan(20 deg) sqrt(2) 0.5 = H - 0.257 m. At H = 0.7 that is 0.443 m, past
+// the step (0.25 m) by more than the ramp (0.1 m): B_l = 1 on the top and on
+// every neighbour, B = w_bl + w_bg = 1. The top is flat and 1.3 m away (mesh
+// finer than steep_min_spacing_m): without ledges B_l = |N_xy| = 0. At
+// H = 0.2 m (a kerb the base climbs) the ledge is at most 0.2 m: B stays 0.
+Scan plate_scan(double height_m) {
+  const double z = -1.0 + height_m;
+  const Plane top{{0, 0, 1}, z, {1.2, -0.2, -1e9}, {1.45, 0.2, 1e9}};
+  const Plane face{{1, 0, 0}, 1.2, {-1e9, -0.2, -1e9}, {1e9, 0.2, z}};
+  return front_scan({test::ground_plane(), top, face});
+}
+
+// B of the plate's interior top points (all six neighbours on the top).
+std::vector<float> plate_top_obstacle(Scan& scan, double height_m, const AnalysisConfig& cfg) {
+  analyse_scan(scan, cfg);
+  const auto& p = scan.points;
+  const auto kept = test::kept_triangle_counts(scan);
+  std::vector<float> b;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (kept[i] != 6 || std::fabs(p.z[i] - static_cast<float>(height_m - 1.0)) > 1e-3f) continue;
+    if (p.x[i] < 1.25f || p.x[i] > 1.40f || std::fabs(p.y[i]) > 0.15f) continue;
+    b.push_back(p.obstacle[i]);
+  }
+  return b;
+}
+
+TEST(Obstacle, ARockTopBesideTheRobotIsALedgeHoweverFlat) {
+  ASSERT_NEAR(0.7 - std::tan(deg(20.0)) * std::sqrt(2.0) * 0.5, 0.443, 1e-3);
+  AnalysisConfig no_ledges;
+  no_ledges.obstacle.read_ledges = false;
+  Scan rock = plate_scan(0.7);
+  const auto with = plate_top_obstacle(rock, 0.7, AnalysisConfig{});
+  const auto without = plate_top_obstacle(rock, 0.7, no_ledges);
+  ASSERT_GT(with.size(), 50u);
+  ASSERT_EQ(with.size(), without.size());
+  for (std::size_t k = 0; k < with.size(); ++k) {
+    EXPECT_NEAR(with[k], 1.0f, 1e-4f) << "top point " << k;
+    EXPECT_LT(without[k], 0.01f) << "top point " << k;
+  }
+  Scan kerb = plate_scan(0.2);
+  const auto low = plate_top_obstacle(kerb, 0.2, AnalysisConfig{});
+  ASSERT_GT(low.size(), 50u);
+  for (std::size_t k = 0; k < low.size(); ++k) EXPECT_LT(low[k], 1e-3f) << "kerb point " << k;
+}
+
 // Flat ground with the LMS-111's 12 mm range noise (Box-Muller on a fixed
 // seed), the full 270 degree fan over 60 degrees of turret: a noise-sized face
 // tilts past theta, so the crease reading counts only faces of at least
@@ -402,6 +458,49 @@ TEST(Quality, GrazingIncidenceLowersTheScore) {
     ++checked;
   }
   EXPECT_GT(checked, 1000);
+}
+
+// Where the mesh is finer than normal_min_spacing_m (3 cm) (2) reads |N_z|
+// from chords k = ceil(3 cm / spacing) (at most 8) beams and profiles either
+// side. Flat ground 1 m below the sensor with the returns at profile + beam
+// = 1 (mod 4) pushed 12 mm along their rays (range noise): the mesh normals
+// of the near field tilt, but at a point with profile + beam even and k even
+// the point and its four chord points have profile + beam even, so they lie
+// on the plane: by hand N_z = 1, h = 0 and F_pl = 1 * (1 - 0 / (d_p sin
+// theta)) = 1 (F = F_pl with w_l = 1, w_g = 0).
+TEST(Ground, FineMeshReadsTheSlopeOverChords) {
+  Scan scan = front_scan({test::ground_plane()});
+  auto& p = scan.points;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!is_valid(p.flags[i]) || (i / p.cols + i % p.cols) % 4 != 1) continue;
+    const float s = 1.0f + 0.012f / p.range[i];
+    p.x[i] *= s, p.y[i] *= s, p.z[i] *= s, p.range[i] *= s;
+  }
+  AnalysisConfig cfg;
+  cfg.ground.w_local = 1.0;
+  cfg.ground.w_global = 0.0;
+  AnalysisConfig mesh_normal = cfg;
+  mesh_normal.ground.normal_min_spacing_m = 0.0;
+  analyse_scan(scan, mesh_normal);
+  const std::vector<float> before(p.ground.begin(), p.ground.end());
+  analyse_scan(scan, cfg);
+  const auto kept = test::kept_triangle_counts(scan);
+  int checked = 0, tilted = 0;
+  double mean_before = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::size_t r = i / p.cols, c = i % p.cols;
+    if (kept[i] != 6 || (r + c) % 2 != 0 || r < 8 || r + 8 >= p.rows || c < 8 || c + 8 >= p.cols) continue;
+    const float spacing = std::sqrt(p.area[i]);
+    if (!(spacing < 0.03f)) continue;
+    const auto k = static_cast<int>(std::fmin(std::ceil(0.03f / spacing), 8.0f));
+    if (k % 2 != 0) continue;
+    ++checked;
+    EXPECT_NEAR(p.ground[i], 1.0f, 1e-4f) << "point " << i << " k " << k;
+    tilted += before[i] < 0.98f;
+    mean_before += before[i];
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_GT(tilted, checked / 4) << mean_before / checked;  // the mesh normal alone read them as tilted
 }
 
 }  // namespace
