@@ -25,6 +25,7 @@
 #include "drivers/sim/sim_base.hpp"
 #include "drivers/sim/sim_laser.hpp"
 #include "drivers/sim/sim_robot.hpp"
+#include "engine/cli/sim_rig.hpp"
 #include "engine/session/session.hpp"
 
 namespace vantage {
@@ -104,20 +105,10 @@ class Sums {
 
 std::vector<StopScan> scan_candidates(const sim::World& world, const Config& config, const Options& o,
                                       std::size_t& area_cells) {
-  sim::BaseParams bp;
-  bp.sensor_height_m = config.sensor.height_m;
-  bp.max_slope_deg = config.robot.max_slope_deg;
+  const sim::BaseParams bp = SimRig::base_params(config);
   sim::SimBase base(world, bp, 1);
-  sim::LaserParams lp;
-  lp.fan_deg = config.sensor.fan_deg;
-  lp.beam_step_deg = config.sensor.res_t_deg;
-  lp.min_range_m = config.sensor.min_range_m;
-  lp.max_range_m = config.sensor.max_range_m;
-  lp.range_sigma_m = config.sensor.range_sigma_m;
-  sim::MountedLaser laser(world, lp, 2, base);
-  sim::TurretParams tp;
-  tp.step_deg = config.sensor.res_p_deg;
-  tp.full_turn = config.sensor.turret_sweep_deg >= 360.0;
+  sim::MountedLaser laser(world, SimRig::laser_params(config), 2, base);
+  const sim::TurretParams tp = SimRig::turret_params(config);
   ExplorationArea area;
   area.polygon = world.area().polygon;
 

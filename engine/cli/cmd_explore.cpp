@@ -19,6 +19,7 @@
 #include "drivers/sim/sim_robot.hpp"
 #include "engine/cli/command.hpp"
 #include "engine/cli/explore_run.hpp"
+#include "engine/cli/sim_rig.hpp"
 #include "engine/config/config.hpp"
 #include "engine/explore/explore.hpp"
 #include "io/maps/map_figure.hpp"
@@ -176,42 +177,6 @@ ResumeLog read_resume_log(const fs::path& log_path) {
       });
   return r;
 }
-
-// The simulated robot of `config` in `world`.
-struct SimRig {
-  SimRig(const sim::World& world, const Config& config)
-      : base(world, base_params(config), rng::key(config.seed, 0xBA5E, 0)),
-        turret(turret_params(config)),
-        laser(world, laser_params(config), rng::key(config.seed, 0x1A5E, 0), base) {}
-  static sim::BaseParams base_params(const Config& config) {
-    sim::BaseParams bp;
-    bp.sensor_height_m = config.sensor.height_m;
-    bp.max_slope_deg = config.robot.max_slope_deg;
-    bp.dgps_sigma_xy_m = config.robot.dgps_sigma_xy_m;
-    bp.heading_sigma_deg = config.robot.heading_sigma_deg;
-    bp.drift_xy_per_sqrt_m = config.robot.drift_xy_per_sqrt_m;
-    bp.drift_yaw_deg_per_sqrt_m = config.robot.drift_yaw_deg_per_sqrt_m;
-    return bp;
-  }
-  static sim::LaserParams laser_params(const Config& config) {
-    sim::LaserParams lp;
-    lp.fan_deg = config.sensor.fan_deg;
-    lp.beam_step_deg = config.sensor.res_t_deg;
-    lp.min_range_m = config.sensor.min_range_m;
-    lp.max_range_m = config.sensor.max_range_m;
-    lp.range_sigma_m = config.sensor.range_sigma_m;
-    return lp;
-  }
-  static sim::TurretParams turret_params(const Config& config) {
-    sim::TurretParams tp;
-    tp.step_deg = config.sensor.res_p_deg;
-    tp.full_turn = config.sensor.turret_sweep_deg >= 360.0;
-    return tp;
-  }
-  sim::SimBase base;
-  sim::SimTurret turret;
-  sim::MountedLaser laser;
-};
 
 // A crashed run's robot lost its state with the process; the simulator is
 // deterministic, so it is brought back by driving the logged paths again.
