@@ -28,7 +28,8 @@ struct GroundParams {
   // chords between the points k beams and k profiles either side, k = this /
   // spacing (at most chord_max_steps), a slope over >= 2 x this. The mesh
   // normal stays where a chord point is missing or a chord spans a depth jump
-  // (longer than 8 x this). 0 keeps the mesh normal everywhere.
+  // (longer than 8 x this) or a step (chord_normal.hpp). 0 keeps the mesh
+  // normal everywhere.
   double normal_min_spacing_m = 0.03;
   int chord_max_steps = 8;
 };

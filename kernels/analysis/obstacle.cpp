@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "kernels/analysis/chord_normal.hpp"
 #include "kernels/core/parallel.hpp"
 
 namespace vantage {
@@ -279,6 +280,8 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
   const SteepRamp steep = steep_ramp(params);
   const Crease crease = crease_test(params);
   const bool crease_on = params.read_creases && params.reading == ObstacleReading::too_steep;
+  const bool chord_on = params.steep_chord_m > 0.0 && params.reading == ObstacleReading::too_steep;
+  const auto chord_m = static_cast<float>(params.steep_chord_m);
   const std::uint32_t cols = points.cols;
   par::for_each(points.rows, 4, [&](std::size_t r) {
     for (std::uint32_t c = 0; c < cols; ++c) {
@@ -303,6 +306,12 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
                          normals.nz[i] * normals.nz[i] - nv * nv;
       const float nxy = nxy2 > 0.0f ? std::sqrt(nxy2) : 0.0f;
       float bl = local_term(params.reading, nxy, points, normals, i, point_area[i], steep);
+      if (chord_on && point_area[i] < steep.min_area) {
+        // Finer than the noise: the slope over chords, not the mesh normal.
+        const std::int64_t steps = chord_steps(std::sqrt(point_area[i]), chord_m, 8);
+        const float cz = chord_vertical(points, frame, static_cast<std::int64_t>(r), c, steps, 8.0f * chord_m);
+        if (cz >= 0.0f) bl = clamp01((std::sqrt(std::fmax(0.0f, 1.0f - cz * cz)) - steep.start) * steep.gain);
+      }
       if (crease_on && bl < 1.0f) {
         // At a crease the mean normal leans towards the flat side: read the steep one too.
         const float s = steep_side_nxy(faces, triangles, mesh, frame, crease, static_cast<std::int64_t>(r), c);

@@ -63,6 +63,10 @@ struct ObstacleParams {
   // the sensor at 0.5 deg) the 12 mm range noise tilts the faces 30-60 degrees
   // on flat ground, so the slope says nothing there and B_l = |N_xy|.
   double steep_min_spacing_m = 0.03;
+  // ... unless the slope is read there over chords at least this long either
+  // side (chord_normal.hpp, at most 8 mesh steps; the mesh's |N_xy| where a
+  // chord point is missing or a chord spans a depth jump or a step). 0: |N_xy|.
+  double steep_chord_m = 0.08;
   // The local ground is the lowest flat point of a 0.5 m cell: on a slope it
   // lies up to ~0.1 m below the ground at the point, which pushes the top of a
   // wall out of the band. The band top is raised by this estimation margin.

@@ -116,9 +116,9 @@ TEST(SimLabels, SimpleWorldThirdSeed) {
 
 // Cluttered: rocks (many half-buried, their shoulders 25-55 degrees), trunks
 // under crowns, a bridge. Obstacle recall with the defaults (seeds 1 / 2 / 3):
-// 0.942 / 0.980 / 0.936; without reading creases 0.887 / 0.896 / 0.932, from
-// the own cell only 0.942 / 0.920 / 0.929, without ledges 0.916 / 0.970 /
-// 0.472; upright (no ledges) 0.580 / 0.642 / 0.431 (docs/analysis.md).
+// 0.942 / 0.980 / 0.964; from the own cell only 0.942 / 0.920 / 0.957,
+// without ledges 0.916 / 0.970 / 0.754; upright (no ledges, no chords) 0.580
+// / 0.642 / 0.431 (docs/analysis.md).
 TEST(SimLabels, ClutteredWorld) {
   const auto s = run_world("cluttered", 1, {{0, 0, 0}, {-8, 0, 3.14}, {6, 0.5, 0.0}});
   EXPECT_GE(s.ground.precision(), 0.95);
@@ -148,33 +148,34 @@ TEST(SimLabels, ClutteredWorldThirdSeed) {
   // rested on a rock, tilted 42 degrees, where no robot of theta = 20 degrees
   // stands (ground recall 0.15 at that stop); (-6, -5) is terrain, 7.8 degrees.
   // There a rock stands right beside the robot (0.6-1.1 m away, its top 0.5-1
-  // m above the ground): its rounded top, in the near field where B_l =
+  // m above the ground): its rounded top, in the near field where B_l was
   // |N_xy| (about 0.6), scored below eps_o (obstacle recall 0.418 at that
   // stop, 0.472 in all) until a ledge, a point higher than the base reaches
-  // from the flat ground around it, became an obstacle however flat (0.930 at
-  // the stop, 0.936 in all). Its ground, in the near field where the range
-  // noise tilts the mesh normals 30-60 degrees, had recall 0.809 (0.892 in
-  // all) until (2) read |N_z| there over chords of 3 cm or more (0.874 at the
-  // stop, 0.918 in all).
+  // from the flat ground around it, became an obstacle however flat, and
+  // too_steep read the slope there over 8 cm chords (0.961 at the stop, 0.964
+  // in all; 0.754 without ledges). Its ground, in the near field where the
+  // range noise tilts the mesh normals 30-60 degrees, had recall 0.809 (0.892
+  // in all) until (2) read |N_z| there over chords of 3 cm or more (0.849 at
+  // the stop, 0.908 in all).
   const auto s = run_world("cluttered", 3, {{0, 0, 0}, {-6, -5, 1.0}, {4, 5, -2.5}});
   EXPECT_GE(s.ground.precision(), 0.95);
   EXPECT_GE(s.ground.recall(), 0.90);
   EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
-  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kNoLedges].recall() + 0.4);  // 0.936 against 0.472
-  EXPECT_GE(s.obstacle[kDefault].recall(), s.obstacle[kOwnCell].recall());         // 0.936 against 0.929
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kNoLedges].recall() + 0.15);  // 0.964 against 0.754
+  EXPECT_GE(s.obstacle[kDefault].recall(), s.obstacle[kOwnCell].recall());          // 0.964 against 0.957
   EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall() + 0.15);  // upright 0.431
 }
 
 // Stops right beside rocks (0.5-0.75 m from the robot's centre, found on a 1 m
 // lattice: tilt at most 20 degrees, on terrain) and 1 m from trunks, five per
-// seed. Measured with the defaults (seeds 1 / 2 / 3): obstacle recall 0.972 /
-// 0.820 / 0.936 (without ledges 0.667 / 0.628 / 0.633), precision 0.776 /
-// 0.844 / 0.730. Ground is not asserted here: precision 0.943 / 0.978 /
-// 0.971 and recall 0.853 / 0.540 / 0.789. These stops stand on hillsides
+// seed. Measured with the defaults (seeds 1 / 2 / 3): obstacle recall 0.981 /
+// 0.887 / 0.963 (without ledges 0.879 / 0.786 / 0.806), precision 0.776 /
+// 0.872 / 0.736. Ground is not asserted here: precision 0.943 / 0.978 /
+// 0.971 and recall 0.841 / 0.527 / 0.780. These stops stand on hillsides
 // (tilts 2-14 degrees) and (2)'s height term, measured from the plane under
 // the robot, rejects ground more than ~7 degrees off that plane at eps_f
 // (docs/analysis.md); seed 2's obstacle recall is held down by (28, -25),
-// 0.233, not diagnosed yet.
+// 0.352: a low rock (0.45 m) 1 m away, below a ledge's reach.
 TEST(SimLabels, StopsBesideRocksAndTrunks) {
   const std::initializer_list<std::pair<std::uint64_t, std::vector<Stop>>> seeds = {
       {1, {{-10, -21, 0}, {-3, -11, 0}, {8, -12, 0}, {-11.55, -16.76, 0}, {6.75, 11.09, 0}}},
@@ -191,7 +192,7 @@ TEST(SimLabels, StopsBesideRocksAndTrunks) {
                 static_cast<unsigned long long>(world_seed), total.ground.str().c_str(),
                 total.obstacle[kDefault].str().c_str());
     EXPECT_GE(total.obstacle[kDefault].recall(), world_seed == 2 ? 0.80 : 0.90) << world_seed;
-    EXPECT_GT(total.obstacle[kDefault].recall(), total.obstacle[kNoLedges].recall() + 0.15) << world_seed;
+    EXPECT_GT(total.obstacle[kDefault].recall(), total.obstacle[kNoLedges].recall() + 0.08) << world_seed;
   }
 }
 

@@ -194,9 +194,9 @@ TEST(Obstacle, FortyDegreeFaceAtRobotHeightIsAnObstacleWhenTooSteep) {
 
 // Every interior slope point (see for_slope_interior) has B = expected under
 // the default reading (without ledges: the slope's top rises past a step).
-void expect_slope_obstacle(double slope_deg, double x0, bool finer, double expected) {
+void expect_slope_obstacle(double slope_deg, double x0, bool finer, double expected,
+                           const AnalysisConfig& cfg = reading_only(ObstacleReading::too_steep)) {
   Scan scan = front_scan(ground_then_slope(deg(slope_deg), x0));
-  const AnalysisConfig cfg = reading_only(ObstacleReading::too_steep);
   analyse_scan(scan, cfg);
   const auto& p = scan.points;
   const int checked = for_slope_interior(scan, x0, cfg.obstacle.steep_min_spacing_m, finer, [&](std::size_t i) {
@@ -215,10 +215,28 @@ TEST(Obstacle, TooSteepRampBetweenTheClimbableAngleAndSteep) {
 }
 
 // Where the mesh is finer than steep_min_spacing_m (close to the sensor) the
-// slope is not trusted and B_l = |N_xy|: the same 40 degree face 1.5 m ahead
-// scores sin 40 = 0.643, as under upright.
-TEST(Obstacle, TooSteepFallsBackToUprightWhereTheMeshIsFinerThanTheNoise) {
-  expect_slope_obstacle(40.0, 1.5, true, std::sin(deg(40.0)));
+// mesh normal's slope is not trusted. Without chords (steep_chord_m = 0)
+// B_l = |N_xy|: the same 40 degree face 1.5 m ahead scores sin 40 = 0.643, as
+// under upright. With chords (default, 8 cm either side) the slope is read
+// over them: on a plane the chord normal is the plane's, |N_xy| = sin 40, so
+// by hand B_l = clamp((sin 40 - sin 20) / (sin 30 - sin 20)) = 1; where a
+// chord point is missing (the fan's edge, the foot or the top of the face)
+// B_l stays sin 40, so B lies between the two and is 1 on most points.
+TEST(Obstacle, TooSteepReadsChordsWhereTheMeshIsFinerThanTheNoise) {
+  AnalysisConfig no_chords = reading_only(ObstacleReading::too_steep);
+  no_chords.obstacle.steep_chord_m = 0.0;
+  expect_slope_obstacle(40.0, 1.5, true, std::sin(deg(40.0)), no_chords);
+  Scan scan = front_scan(ground_then_slope(deg(40.0), 1.5));
+  const AnalysisConfig cfg = reading_only(ObstacleReading::too_steep);
+  analyse_scan(scan, cfg);
+  int full = 0;
+  const int checked = for_slope_interior(scan, 1.5, cfg.obstacle.steep_min_spacing_m, true, [&](std::size_t i) {
+    const float b = scan.points.obstacle[i];
+    EXPECT_GE(b, std::sin(deg(40.0)) - 2e-3) << "point " << i;
+    full += b > 1.0f - 2e-3f;
+  });
+  EXPECT_GT(checked, 100);
+  EXPECT_GT(full, checked * 3 / 4) << full << " of " << checked;
 }
 
 // Flat ground scores B = 0 under too_steep near and far: |N_xy| = 0 is below
