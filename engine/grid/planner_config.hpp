@@ -45,6 +45,9 @@ struct NbvPlannerConfig {
   // A(t) counts each unexplored cell with the share of it the fan's beams
   // reach from sensor_height_m (view_terms.hpp; planner.md). false: (16)-(17) literally.
   bool gain_beam_spacing = true;
+  // Q(t)'s expected point area (19) divided by the cosine of incidence on
+  // the cell, as (8) measures it (view_terms.hpp; planner.md).
+  bool quality_incidence = true;
   // Rays with one end inside a column skip Embree (same answers); off: with
   // incoherent streams Embree is the faster of the two (planner.md).
   bool visibility_column_shortcut = false;
@@ -88,6 +91,7 @@ inline planning::ViewParams view_params(const NbvPlannerConfig& c) {
   p.fan_min_elevation_rad = c.fan_min_elevation_deg * deg;
   p.column_shortcut = c.visibility_column_shortcut;
   p.beam_spacing = c.gain_beam_spacing;
+  p.quality_incidence = c.quality_incidence;
   p.sensor_height_m = c.sensor_height_m;
   return p;
 }

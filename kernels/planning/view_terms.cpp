@@ -28,6 +28,11 @@ double expected_point_area(double r_e, const ViewParams& p) {
   return r_e * r_e * std::sin(p.res_p_rad) * std::sin(p.res_t_rad);  // (19)
 }
 
+double expected_point_area(double r_e, double cos_incidence, const ViewParams& p) {
+  const double pa = expected_point_area(r_e, p);
+  return p.quality_incidence ? pa / std::max(cos_incidence, p.min_incidence_cos) : pa;
+}
+
 double expected_area_quality(double r_e, const ViewParams& p) {
   const double pa = expected_point_area(r_e, p);
   return pa >= p.a_max_m2 ? p.a_max_m2 / pa : 1.0;  // (20)
@@ -49,14 +54,18 @@ namespace {
 double gain_at(double dx, double dy, double dz, double mean_ap, const float nn[6], bool has_normals,
                const ViewParams& p, double sin_pt) {
   const double r2 = dx * dx + dy * dy + dz * dz;
-  const double pa = r2 * sin_pt;                                          // (19), sin_pt = sin res_p sin res_t
-  const double eq = pa >= p.a_max_m2 ? p.a_max_m2 / pa : 1.0;            // (20)
   double el = r2 > 0 ? 0.0 : 1.0;
   if (has_normals && r2 > 0) {  // (21): RMS of |R.N| from the second moment
     const double q = dx * dx * nn[0] + 2 * dx * dy * nn[1] + 2 * dx * dz * nn[2] + dy * dy * nn[3] +
                      2 * dy * dz * nn[4] + dz * dz * nn[5];
     el = std::sqrt(std::clamp(q / r2, 0.0, 1.0));
   }
+  double pa = r2 * sin_pt;  // (19), sin_pt = sin res_p sin res_t
+  if (p.quality_incidence) {  // on the surface, as (8): / cos incidence
+    const double cos_i = has_normals ? el : (r2 > 0 ? std::abs(dz) / std::sqrt(r2) : 1.0);
+    pa /= std::max(cos_i, p.min_incidence_cos);
+  }
+  const double eq = pa >= p.a_max_m2 ? p.a_max_m2 / pa : 1.0;            // (20)
   const double ea = p.omega_a * eq, en = p.omega_n * el;
   return std::sqrt((ea * ea + en * en) / (p.omega_a * p.omega_a + p.omega_n * p.omega_n)) - mean_ap;  // (22)
 }
@@ -294,7 +303,8 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
       // already reaches the expected AP with EL_c = 1, i.e. (w_a EQ_AP)^2 + w_n^2
       // <= mean_ap^2 (w_a^2 + w_n^2), here times PA_c^2 (no root, no division)
       // and with a relative margin far above the rounding of either side.
-      // Such a cell's q is 0 without evaluating (20)-(21).
+      // Such a cell's q is 0 without evaluating (20)-(21). With
+      // quality_incidence PA_c only grows, so the head-on bound still holds.
       auto no_gain = [&](double r2, double mean_ap) {
         if (!(mean_ap > 0.0) || !(w_norm > 0.0)) return false;
         const double pa = r2 * sin_pt;  // (19)

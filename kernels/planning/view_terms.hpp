@@ -46,6 +46,14 @@ struct ViewParams {
   // (planner.md, "Expected information gain"). Off: the literal count.
   bool beam_spacing = false;
   double sensor_height_m = 1.0;  // h above the ground, for beam_spacing
+  // (19) predicts the head-on point area r_e^2 sin res_p sin res_t, but (8)
+  // measures it on the surface: at incidence angle i a point covers that
+  // divided by cos i (ground seen from h up: cos i ~ h / r_e). On: PA_c is
+  // divided by the cell's cosine of incidence, the EL_c of (21) from its
+  // mean normals, or |dz| / r_e (level ground) for a cell without normals;
+  // the cosine is floored at min_incidence_cos (planner.md, Q(t)).
+  bool quality_incidence = false;
+  double min_incidence_cos = 0.01;
 };
 
 struct SensorAt {
@@ -66,6 +74,9 @@ struct ViewTerms {
 
 // (19) PA_c: expected area per point at distance r_e.
 double expected_point_area(double r_e, const ViewParams& p);
+// (19) on the surface, as (8) measures it: PA_c / max(cos_incidence,
+// min_incidence_cos) when quality_incidence is on, PA_c otherwise.
+double expected_point_area(double r_e, double cos_incidence, const ViewParams& p);
 // (20) EQ_AP.
 double expected_area_quality(double r_e, const ViewParams& p);
 // (21) EL_c for a cell with normal second moment nn (xx xy xz yy yz zz) over

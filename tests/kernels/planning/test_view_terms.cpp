@@ -109,6 +109,41 @@ TEST(QualityGain, HandComputedSingleCell) {
   EXPECT_EQ(out[0].Q, 0.0);
 }
 
+// quality_incidence by hand: ground 3.25 m east and 1 m below the sensor,
+// r_e = 3.409545. Head-on, PA_c = 0.00088527 < A_max and EQ_AP = 1; on the
+// surface (cos i = EL_c = 1/r_e = 0.293294 for up normals) PA_c = 0.0030184,
+// EQ_AP = 0.828260, expected AP 0.826217: gain 0.726217 against 0.897422
+// head-on. Without normals the level-ground cosine |dz|/r_e is the same and
+// EL_c = 0: gain 0.725924. At 10.25 m (PA_c 0.083255, EQ_AP 0.030028) a cell
+// at AP 0.1 gains nothing, where head-on predicts 0.208555.
+TEST(QualityGain, IncidenceDividesThePointAreaByTheCosine) {
+  test::HandGrid h(-1.0, -1.0, 44, 4);
+  const std::uint32_t c = h.at(3.25, 0.25);
+  const std::uint32_t far_c = h.at(10.25, 0.25);
+  h.set(c, -0.01f, 0.01f, 10, 1.0f, 0.0f, 0.1f);
+  h.set(far_c, -0.01f, 0.01f, 10, 1.0f, 0.0f, 0.1f);
+  ViewParams p;
+  const SensorAt s{0, 0, 1};
+  EXPECT_NEAR(cell_quality_gain(h.view(), c, s, p), 0.8974222, 1e-5);
+  EXPECT_NEAR(expected_point_area(3.409545, 0.293294, p), 0.00088527, 1e-7);  // off: head-on
+  p.quality_incidence = true;
+  EXPECT_NEAR(expected_point_area(3.409545, 0.293294, p), 0.0030184, 1e-6);
+  EXPECT_NEAR(expected_point_area(3.409545, 0.0, p), 0.00088527 / p.min_incidence_cos, 1e-6);
+  EXPECT_NEAR(cell_quality_gain(h.view(), c, s, p), 0.7262173, 1e-5);
+  EXPECT_NEAR(cell_quality_gain(h.view(), far_c, s, p), -0.0691828, 1e-5);
+  // view_terms sums the same gain, and only the positive one.
+  const std::vector<float> ground = flat_unknown(h.view());
+  std::vector<ViewTerms> out(1);
+  p.range_m = 12.0;
+  view_terms(h.view(), nullptr, ground, std::vector<SensorAt>{s}, p, out);
+  EXPECT_NEAR(out[0].Q, 0.7262173, 1e-5);
+  EXPECT_EQ(out[0].visible, 1u);
+  // No normals: the ground is taken as level.
+  h.n_normal[c] = 0;
+  h.nn_zz[c] = 0.0f;
+  EXPECT_NEAR(cell_quality_gain(h.view(), c, s, p), 0.7259240, 1e-5);
+}
+
 // (11) by hand: two zones 5.25 m east, one facing the sensor (|cos| 0.998868),
 // one edge-on (|cos| 0.047565): O = 1.046433.
 TEST(InterestZones, HandComputed) {
