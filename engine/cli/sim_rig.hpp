@@ -21,6 +21,7 @@ struct SimRig {
     sim::BaseParams bp;
     bp.sensor_height_m = config.sensor.height_m;
     bp.max_slope_deg = config.robot.max_slope_deg;
+    bp.max_step_m = config.robot.max_step_m;
     bp.dgps_sigma_xy_m = config.robot.dgps_sigma_xy_m;
     bp.heading_sigma_deg = config.robot.heading_sigma_deg;
     bp.drift_xy_per_sqrt_m = config.robot.drift_xy_per_sqrt_m;

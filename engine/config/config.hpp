@@ -25,6 +25,7 @@ struct SensorSettings {
 struct RobotSettings {
   double max_slope_deg = 20.0;   // theta of (2) and theta_max of (23)
   double height_m = 1.2;         // obstacles only below this height above ground, reading of (5)
+  double max_step_m = 0.25;      // highest ledge a wheel climbs; a higher one is an obstacle
   double dgps_sigma_xy_m = 0.3;  // localization prior noise
   double heading_sigma_deg = 2.0;
   double drift_xy_per_sqrt_m = 0.02;      // odometry random walk: sigma = k sqrt(distance)
@@ -45,7 +46,14 @@ struct AnalysisSettings {
   double obstacle_below_ground_m = 0.25;  // obstacle band starts this far below the local ground
   std::string obstacle_reading = "too_steep";  // (5): too_steep | upright | upright_facing
   double steep_angle_deg = 30.0;          // too_steep: B_l reaches 1 at this slope
-  double steep_min_spacing_m = 0.03;      // too_steep: finer mesh than this uses |N_xy|
+  double steep_min_spacing_m = 0.03;      // too_steep: finer mesh than this reads chords
+  double steep_chord_m = 0.08;            // too_steep: chord length read there
+  bool obstacle_creases = true;           // too_steep also reads a point's steep faces
+  double crease_min_face_m = 0.04;        // ... of at least this size
+  bool skip_raised_cells = true;          // the local ground skips a cell raised above its 3 x 3 block
+  bool obstacle_ledges = true;            // a point higher than robot.max_step_m above the ground near it is an obstacle
+  std::int64_t ledge_cells = 2;           // ... near it: the (2 n + 1)^2 cells around it
+  double ground_chord_spacing_m = 0.03;   // (2): finer mesh than this reads |N_z| from chords
 };
 
 // The 2D information grid and navigation map (12)-(15).

@@ -43,6 +43,7 @@ void visit_keys(C& c, V&& v) {
   auto& r = c.robot;
   v("robot", "max_slope_deg", r.max_slope_deg, Range{1.0, 60.0}, "theta of (2), theta_max of (23): steepest climbable slope, degrees");
   v("robot", "height_m", r.height_m, Range{0.1, 5.0}, "robot height: only points below it above the ground can be obstacles, metres");
+  v("robot", "max_step_m", r.max_step_m, Range{0.0, 2.0}, "highest ledge a wheel climbs; a point higher above the ground near it is an obstacle (analysis.obstacle_ledges), metres");
   v("robot", "dgps_sigma_xy_m", r.dgps_sigma_xy_m, Range{0.0, 10.0}, "localization prior: DGPS error in x and y (1 sigma), metres");
   v("robot", "heading_sigma_deg", r.heading_sigma_deg, Range{0.0, 45.0}, "localization prior: heading error (1 sigma), degrees");
   v("robot", "drift_xy_per_sqrt_m", r.drift_xy_per_sqrt_m, Range{0.0, 10.0}, "localization prior: odometry random walk, metres per sqrt(metre driven)");
@@ -61,7 +62,14 @@ void visit_keys(C& c, V&& v) {
   v("analysis", "obstacle_below_ground_m", a.obstacle_below_ground_m, Range{0.0, 10.0}, "(5) the obstacle band starts this far below the local ground, metres");
   v("analysis", "obstacle_reading", a.obstacle_reading, Choices{"too_steep", "upright", "upright_facing"}, "(5) local obstacle term: steeper than the climbable angle (default), |N_xy|, or DESIGN's literal |N_xy| |P.N| (docs/decisions.md)");
   v("analysis", "steep_angle_deg", a.steep_angle_deg, Range{0.0, 90.0, true}, "too_steep: B_l ramps from 0 at robot.max_slope_deg to 1 at this slope, degrees");
-  v("analysis", "steep_min_spacing_m", a.steep_min_spacing_m, Range{0.0, 1.0}, "too_steep: where the mesh is finer than this (range noise dominates the slope) B_l = |N_xy|, metres");
+  v("analysis", "steep_min_spacing_m", a.steep_min_spacing_m, Range{0.0, 1.0}, "too_steep: where the mesh is finer than this (range noise dominates the slope) the slope is read over chords, metres");
+  v("analysis", "steep_chord_m", a.steep_chord_m, Range{0.0, 1.0}, "too_steep: length of the chords read where the mesh is fine, metres");
+  v("analysis", "obstacle_creases", a.obstacle_creases, Range{}, "too_steep: also read a point's own faces steeper than theta (the steep side of a crease)");
+  v("analysis", "crease_min_face_m", a.crease_min_face_m, Range{0.0, 1.0}, "creases: only faces at least this size on a side, metres");
+  v("analysis", "skip_raised_cells", a.skip_raised_cells, Range{}, "the local ground skips a cell whose lowest flat point lies higher above its 3 x 3 block than climbable ground rises");
+  v("analysis", "obstacle_ledges", a.obstacle_ledges, Range{}, "a point higher than robot.max_step_m above the lowest flat ground near it is an obstacle however flat");
+  v("analysis", "ledge_cells", a.ledge_cells, Range{1.0, 5.0}, "ledges: the ground near a point is the (2 n + 1)^2 grid cells around it");
+  v("analysis", "ground_chord_spacing_m", a.ground_chord_spacing_m, Range{0.0, 1.0}, "(2): where the mesh is finer than this, |N_z| is read over chords, metres");
 
   auto& g = c.grid;
   v("grid", "cell_size_m", g.cell_size_m, Range{0.0, 5.0, true}, "side of a square cell of the 2D information grid, metres");

@@ -28,6 +28,14 @@ AnalysisConfig analysis_config(const Config& c) {
                                                                            : ObstacleReading::too_steep;
   a.obstacle.steep_angle_rad = c.analysis.steep_angle_deg * kDeg;
   a.obstacle.steep_min_spacing_m = c.analysis.steep_min_spacing_m;
+  a.obstacle.steep_chord_m = c.analysis.steep_chord_m;
+  a.obstacle.read_creases = c.analysis.obstacle_creases;
+  a.obstacle.crease_min_face_m = c.analysis.crease_min_face_m;
+  a.obstacle.skip_raised_cells = c.analysis.skip_raised_cells;
+  a.obstacle.read_ledges = c.analysis.obstacle_ledges;
+  a.obstacle.ledge_step_m = c.robot.max_step_m;
+  a.obstacle.ledge_cells = static_cast<int>(c.analysis.ledge_cells);
+  a.ground.normal_min_spacing_m = c.analysis.ground_chord_spacing_m;
   a.quality.w_area = c.analysis.omega_a;         // (10)
   a.quality.w_incidence = c.analysis.omega_n;
   a.quality.max_point_area_m2 = c.analysis.a_max_m2;  // (8)

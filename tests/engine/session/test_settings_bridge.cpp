@@ -28,5 +28,33 @@ TEST(SettingsBridge, RefusalKeysReachTheSession) {
   EXPECT_EQ(d.ground_radius_m, SessionParams{}.ground_radius_m);
 }
 
+TEST(SettingsBridge, AnalysisKeysReachTheKernels) {
+  const Config c = parse_config(
+      "[robot]\nmax_step_m = 0.4\n"
+      "[analysis]\nsteep_chord_m = 0.1\nobstacle_creases = false\ncrease_min_face_m = 0.06\n"
+      "skip_raised_cells = false\nobstacle_ledges = false\nledge_cells = 3\nground_chord_spacing_m = 0.05\n",
+      "bridge.toml");
+  const AnalysisConfig a = analysis_config(c);
+  EXPECT_EQ(a.obstacle.steep_chord_m, 0.1);
+  EXPECT_FALSE(a.obstacle.read_creases);
+  EXPECT_EQ(a.obstacle.crease_min_face_m, 0.06);
+  EXPECT_FALSE(a.obstacle.skip_raised_cells);
+  EXPECT_FALSE(a.obstacle.read_ledges);
+  EXPECT_EQ(a.obstacle.ledge_step_m, 0.4);
+  EXPECT_EQ(a.obstacle.ledge_cells, 3);
+  EXPECT_EQ(a.ground.normal_min_spacing_m, 0.05);
+  // The defaults are the kernels' own.
+  const AnalysisConfig d = analysis_config(Config{});
+  const ObstacleParams o;
+  EXPECT_EQ(d.obstacle.steep_chord_m, o.steep_chord_m);
+  EXPECT_EQ(d.obstacle.read_creases, o.read_creases);
+  EXPECT_EQ(d.obstacle.crease_min_face_m, o.crease_min_face_m);
+  EXPECT_EQ(d.obstacle.skip_raised_cells, o.skip_raised_cells);
+  EXPECT_EQ(d.obstacle.read_ledges, o.read_ledges);
+  EXPECT_EQ(d.obstacle.ledge_step_m, o.ledge_step_m);
+  EXPECT_EQ(d.obstacle.ledge_cells, o.ledge_cells);
+  EXPECT_EQ(d.ground.normal_min_spacing_m, GroundParams{}.normal_min_spacing_m);
+}
+
 }  // namespace
 }  // namespace vantage
