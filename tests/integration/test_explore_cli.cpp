@@ -106,7 +106,7 @@ class Explore : public ::testing::Test {
 };
 Result Explore::nbv_, Explore::nbv1_, Explore::greedy_;
 
-// Acceptance: >= 90 % of the area in <= 15 scans (seed 3: 14 scans, 93.0 %;
+// Acceptance: >= 90 % of the area in <= 15 scans (seed 3: 14 scans, 91.2 %;
 // docs/session.md).
 TEST_F(Explore, ExpIIWeightsCoverTheAreaWithFewScans) {
   ASSERT_EQ(nbv_.code, 0) << nbv_.err;
@@ -119,7 +119,8 @@ TEST_F(Explore, ExpIIWeightsCoverTheAreaWithFewScans) {
 }
 
 // The acceptance target that does not hold: quality >= 1.2 x greedy's
-// (seed 3: 0.2584 in 14 scans against greedy's 0.2615 in 13, 0.99 x). It
+// (seed 3, Q(t) with the incidence-aware (19): 0.2795 in 14 scans against
+// greedy's 0.2615 in 13, 1.07 x; head-on (19): 0.2584, 0.99 x). It
 // stays here, disabled, so the gap is visible in every run (gtest lists
 // disabled tests); see docs/session.md, "Quality score against greedy".
 TEST_F(Explore, DISABLED_QualityBeatsTheGreedyBaseline) {
