@@ -24,10 +24,10 @@ struct AnalysisConfig {
   // under the robot is the plane across it, sensor_height_m below the sensor.
   double robot_up[3] = {0.0, 0.0, 1.0};
   // Without a mount calibration or an IMU, take robot_up and sensor_height_m
-  // from the plane through the lowest near-field returns (ground_plane.hpp);
-  // when no plane is found the two values above are used. Off by default: the
-  // simulated and the engine's robot carry a known, upright mount (on a hill
-  // the near field is not one plane); `vantage analyse --scan` turns it on.
+  // from the plane under the robot (the lowest returns within 2 m,
+  // ground_plane.hpp); when no plane is found the two values above are used.
+  // Off by default: the simulated robot carries a known, upright mount. On for
+  // scans without a mount calibration or IMU: `vantage analyse --scan` turns it on.
   bool estimate_ground_plane = false;
   GroundPlaneParams ground_plane;
   // dtheta of the shape test is max(|fan.beam_step_rad|, the profile step), the
