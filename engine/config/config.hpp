@@ -81,6 +81,7 @@ struct PlannerSettings {
   double footprint_m = 1.0;       // unknown cells this close are the ground under the robot
   double term_floor = 1e-3;       // epsilon: normalised A, Q, O live in [term_floor, 1]
   bool gain_beam_spacing = true;  // (16) an unexplored cell counts with the share of it the fan's beams reach
+  bool quality_incidence = true;  // (19) Q's expected point area on the surface, divided by the cosine of incidence as (8)
   double candidate_widen_gain = 0.05;  // below this best A (disk fraction), a second draw out to search_window_m
   double refused_radius_m = 2.5;       // cells this close to a refused target are blocked for later plans
   double refused_step_m = 1.0;         // path cells this far ahead of where the base stopped are blocked

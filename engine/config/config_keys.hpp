@@ -93,6 +93,7 @@ void visit_keys(C& c, V&& v) {
   v("planner", "footprint_m", p.footprint_m, Range{0.0, 10.0}, "unknown cells this close to the robot are the ground it stands on, metres");
   v("planner", "term_floor", p.term_floor, Range{0.0, 1.0, true, true}, "normalised A, Q, O are floored at this so one empty term cannot zero a target");
   v("planner", "gain_beam_spacing", p.gain_beam_spacing, Range{}, "(16) an unexplored cell counts with the share of it the fan's beams reach (false: every cell in range counts whole)");
+  v("planner", "quality_incidence", p.quality_incidence, Range{}, "(19) Q(t)'s expected point area on the surface: divided by the cell's cosine of incidence, as (8) measures it (false: head-on, as the paper)");
   v("planner", "candidate_widen_gain", p.candidate_widen_gain, Range{0.0, 1.0}, "when no reachable candidate gains this much A (fraction of the scanner disk), as many more are drawn between candidate_radius_m and search_window_m; 0: never");
   v("planner", "refused_radius_m", p.refused_radius_m, Range{0.0, 100.0}, "cells within this distance of a target the base did not reach are blocked for later plans, metres");
   v("planner", "refused_step_m", p.refused_step_m, Range{0.0, 10.0}, "path cells within this distance ahead of where the base stopped on a refused path are blocked for later plans, metres; 0: off");

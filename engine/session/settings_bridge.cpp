@@ -72,6 +72,7 @@ NbvPlannerConfig planner_config(const Config& c) {
   p.search_window_m = c.planner.search_window_m;
   p.footprint_m = c.planner.footprint_m;
   p.gain_beam_spacing = c.planner.gain_beam_spacing;
+  p.quality_incidence = c.planner.quality_incidence;
   p.candidate_widen_gain = c.planner.candidate_widen_gain;
   p.sensor_height_m = c.sensor.height_m;
   p.scanner_range_m = c.sensor.max_range_m;

@@ -103,6 +103,9 @@ RunRecord refused_once(double refused_radius_m, double refused_step_m = 1.0,
   Config c;
   c.planner.candidates = 100;
   c.stop.max_scans = 3;
+  // The case is built so that without feedback the same place wins twice;
+  // it was built with the paper's head-on Q, under which it still does.
+  c.planner.quality_incidence = false;
   SessionParams sp;
   sp.refused_radius_m = refused_radius_m;
   sp.refused_step_m = refused_step_m;

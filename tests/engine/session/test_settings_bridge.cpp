@@ -9,9 +9,11 @@ namespace {
 
 TEST(SettingsBridge, PlannerKeysReachThePlanner) {
   const Config c = parse_config(
-      "[planner]\ngain_beam_spacing = false\ncandidate_widen_gain = 0.2\n", "bridge.toml");
+      "[planner]\ngain_beam_spacing = false\nquality_incidence = false\ncandidate_widen_gain = 0.2\n", "bridge.toml");
   const NbvPlannerConfig p = planner_config(c);
   EXPECT_FALSE(p.gain_beam_spacing);
+  EXPECT_FALSE(p.quality_incidence);
+  EXPECT_TRUE(planner_config(Config{}).quality_incidence);
   EXPECT_EQ(p.candidate_widen_gain, 0.2);
   EXPECT_TRUE(planner_config(Config{}).gain_beam_spacing);
   EXPECT_EQ(planner_config(Config{}).candidate_widen_gain, NbvPlannerConfig{}.candidate_widen_gain);
