@@ -7,6 +7,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
+#include <string>
 #include <vector>
 
 #include "io/session_log/session_log.hpp"
@@ -51,6 +53,17 @@ std::vector<std::pair<RawScan, PosePrior>> read_all(const fs::path& p, SessionLo
   const SessionLogSummary sum = replay_session_log(p, [&](const RawScan& r, const PosePrior& q) { out.emplace_back(r, q); });
   if (s) *s = sum;
   return out;
+}
+
+// Reading the log fails with a SessionLogError whose message holds every part.
+void expect_read_error(const fs::path& p, std::initializer_list<const char*> parts) {
+  try {
+    read_all(p);
+    FAIL() << "no error reading " << p;
+  } catch (const SessionLogError& e) {
+    const std::string m = e.what();
+    for (const char* part : parts) EXPECT_NE(m.find(part), std::string::npos) << m;
+  }
 }
 
 void expect_same(const RawScan& a, const RawScan& b) {
@@ -145,12 +158,7 @@ TEST(SessionLog, NotALogIsRejected) {
     std::ofstream f(t.path, std::ios::binary);
     f << "ply\nformat ascii 1.0\n";
   }
-  try {
-    read_all(t.path);
-    FAIL();
-  } catch (const SessionLogError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad magic at byte 0"), std::string::npos) << e.what();
-  }
+  expect_read_error(t.path, {"bad magic at byte 0"});
   EXPECT_THROW(read_all(t.path.string() + ".absent"), SessionLogError);
 }
 
@@ -162,14 +170,7 @@ TEST(SessionLog, MalformedScanRecordNamesTheField) {
     bad.range_m.pop_back();  // 19 ranges for a 4 x 5 scan
     w.append_scan(bad, make_prior(0));
   }
-  try {
-    read_all(t.path);
-    FAIL();
-  } catch (const SessionLogError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("record 1 (scan), field range_m"), std::string::npos) << m;
-    EXPECT_NE(m.find("count 19"), std::string::npos) << m;
-  }
+  expect_read_error(t.path, {"record 1 (scan), field range_m", "count 19"});
 }
 
 TEST(SessionLog, DriveRecordsRoundTripAndMustFollowTheirScan) {
@@ -199,14 +200,7 @@ TEST(SessionLog, DriveRecordsRoundTripAndMustFollowTheirScan) {
     auto w = SessionLogWriter::resume(t.path);
     w.append_drive(drive);  // names scan 0, but scan 1 is the latest
   }
-  try {
-    read_all(t.path);
-    FAIL();
-  } catch (const SessionLogError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("record 4 (drive), field scan"), std::string::npos) << m;
-    EXPECT_NE(m.find("drive after scan 0 does not follow scan 1"), std::string::npos) << m;
-  }
+  expect_read_error(t.path, {"record 4 (drive), field scan", "drive after scan 0 does not follow scan 1"});
 }
 
 }  // namespace
