@@ -49,6 +49,16 @@ struct CellIndex {
   }
 };
 
+// The lowest of the (2 reach + 1)^2 cells around (u, v), empty_cell if none holds a flat point.
+std::int32_t block_lowest(std::span<const std::int32_t> lowest, std::int64_t side, std::int64_t u, std::int64_t v,
+                          std::int64_t reach) {
+  std::int32_t m = empty_cell;
+  for (std::int64_t j = std::max<std::int64_t>(v - reach, 0); j <= std::min(v + reach, side - 1); ++j)
+    for (std::int64_t k = std::max<std::int64_t>(u - reach, 0); k <= std::min(u + reach, side - 1); ++k)
+      m = std::min(m, lowest[static_cast<std::size_t>(j * side + k)]);
+  return m;
+}
+
 // Local ground of cell (u, v) (mm along up): its lowest flat point. When it
 // holds none, or its lowest lies more than gap_mm above the lowest of the
 // 3 x 3 cells around it (higher than climbable ground rises there: the cell
@@ -58,13 +68,7 @@ struct CellIndex {
 std::int32_t local_ground_mm(std::span<const std::int32_t> lowest, std::int64_t side, std::int64_t u,
                              std::int64_t v, std::int64_t gap_mm) {
   const std::int32_t own = lowest[static_cast<std::size_t>(v * side + u)];
-  std::int32_t block = own;
-  for (std::int64_t j = v - 1; j <= v + 1; ++j)
-    for (std::int64_t k = u - 1; k <= u + 1; ++k) {
-      if (k < 0 || j < 0 || k >= side || j >= side) continue;
-      const std::int32_t h = lowest[static_cast<std::size_t>(j * side + k)];
-      if (h < block) block = h;
-    }
+  const std::int32_t block = block_lowest(lowest, side, u, v, 1);
   if (own == empty_cell) return block;
   return static_cast<std::int64_t>(own) - block > gap_mm ? block : own;
 }
@@ -154,16 +158,6 @@ Ledge ledge_test(const ObstacleParams& params) {
   const double gain = params.ledge_ramp_m > 1e-6 ? 1.0 / params.ledge_ramp_m : 1e6;
   return {params.read_ledges, static_cast<float>(std::tan(params.flat_angle_rad)),
           static_cast<float>(params.ledge_step_m), static_cast<float>(gain), params.ledge_cells};
-}
-
-// The lowest of the (2 reach + 1)^2 cells around (u, v), empty_cell if none holds a flat point.
-std::int32_t block_lowest(std::span<const std::int32_t> lowest, std::int64_t side, std::int64_t u, std::int64_t v,
-                          std::int64_t reach) {
-  std::int32_t m = empty_cell;
-  for (std::int64_t j = std::max<std::int64_t>(v - reach, 0); j <= std::min(v + reach, side - 1); ++j)
-    for (std::int64_t k = std::max<std::int64_t>(u - reach, 0); k <= std::min(u + reach, side - 1); ++k)
-      m = std::min(m, lowest[static_cast<std::size_t>(j * side + k)]);
-  return m;
 }
 
 inline float ledge_height(const PointsView& points, const GroundFrame& frame, const CellIndex& ix,
