@@ -135,11 +135,12 @@ std::vector<StopScan> scan_candidates(const sim::World& world, const Config& con
     sim::SimTurret turret(tp);
     Session session(config, area);
     session.ingest(laser.acquire_sweep(turret, out.size()), prior);
-    const planning::CellsView g = session.state().grid;
+    const planning::CellsView g = session.grid().view();
     if (area_index.empty()) {
       area_index.assign(g.size(), -1);
+      const std::vector<std::uint8_t> inside = area_mask(g.geometry, area);
       for (std::uint32_t c = 0; c < g.size(); ++c)
-        if (area.contains(g.geometry.centre_x(c), g.geometry.centre_y(c))) area_index[c] = area_cells++;
+        if (inside[c]) area_index[c] = area_cells++;
     }
     StopScan s{xy.x(), xy.y(), {}, {}, {}};
     for (std::uint32_t c = 0; c < g.size(); ++c) {

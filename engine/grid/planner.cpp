@@ -220,25 +220,33 @@ Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const 
   return out;
 }
 
-double coverage(const planning::CellsView& g, const ExplorationArea& area) {
+double coverage(const planning::CellsView& g, std::span<const std::uint8_t> area_cells) {
   std::size_t inside = 0, covered = 0;
   for (std::uint32_t c = 0; c < g.size(); ++c) {
-    if (!area.contains(g.geometry.centre_x(c), g.geometry.centre_y(c))) continue;
+    if (!area_cells[c]) continue;
     ++inside;
     covered += g.count[c] > 0 ? 1 : 0;
   }
   return inside == 0 ? 0.0 : static_cast<double>(covered) / static_cast<double>(inside);
 }
 
-double quality_score(const planning::CellsView& g, const ExplorationArea& area) {
+double quality_score(const planning::CellsView& g, std::span<const std::uint8_t> area_cells) {
   double sum = 0.0;
   std::size_t cells = 0;
   for (std::uint32_t c = 0; c < g.size(); ++c) {
-    if (g.count[c] == 0 || !area.contains(g.geometry.centre_x(c), g.geometry.centre_y(c))) continue;
+    if (g.count[c] == 0 || !area_cells[c]) continue;
     sum += g.mean_quality(c);
     ++cells;
   }
   return cells == 0 ? 0.0 : sum / static_cast<double>(cells);
+}
+
+double coverage(const planning::CellsView& g, const ExplorationArea& area) {
+  return coverage(g, area_mask(g.geometry, area));
+}
+
+double quality_score(const planning::CellsView& g, const ExplorationArea& area) {
+  return quality_score(g, area_mask(g.geometry, area));
 }
 
 StopReason stop_reason(const Plan& p, double area_coverage, const NbvPlannerConfig& cfg) {

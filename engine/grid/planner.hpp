@@ -79,6 +79,9 @@ Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const 
 double coverage(const planning::CellsView& grid, const ExplorationArea& area);
 // Mean over explored cells of the area of the cell's mean AP (4.2.1).
 double quality_score(const planning::CellsView& grid, const ExplorationArea& area);
+// The same with the area given as its mask (area_mask), one entry per cell.
+double coverage(const planning::CellsView& grid, std::span<const std::uint8_t> area_cells);
+double quality_score(const planning::CellsView& grid, std::span<const std::uint8_t> area_cells);
 
 enum class StopReason { keep_going, covered, low_utility, no_target };
 // Paper 4: stop above stop_coverage, or when the winner's utility is below

@@ -177,8 +177,9 @@ Plan Session::plan() {
   const Eigen::Vector2d here = T_world_sensor.translation().head<2>();
   for (const auto& t : refused_)
     if ((t - here).norm() > params_.refused_radius_m + grid_.geometry().cell_m) away.push_back(t);
-  std::vector<std::uint8_t> blocked =
+  const std::vector<std::uint8_t> refused_disks =
       away.empty() ? std::vector<std::uint8_t>{} : disk_mask(grid_.geometry(), away, params_.refused_radius_m);
+  std::vector<std::uint8_t> blocked = refused_disks;
   if (!stopped_path_.empty()) {
     for (const std::uint32_t c : cells_ahead(grid_.geometry(), stopped_path_, here, params_.refused_step_m))
       if (std::find(refused_steps_.begin(), refused_steps_.end(), c) == refused_steps_.end()) refused_steps_.push_back(c);
@@ -194,7 +195,7 @@ Plan Session::plan() {
   if (!p.found && !refused_steps_.empty()) {
     // The refused steps wall the robot in: forget them and try every way again.
     refused_steps_.clear();
-    blocked = away.empty() ? std::vector<std::uint8_t>{} : disk_mask(grid_.geometry(), away, params_.refused_radius_m);
+    blocked = refused_disks;
     p = vantage::plan(grid_, T_world_sensor, planner_, config_.seed, plans_, PlanLimits{explorable_, blocked});
   }
   ++plans_;
@@ -217,8 +218,8 @@ SessionState Session::state() const {
   s.scans = scans_.size();
   s.plans = plans_;
   s.grid = grid_.view();
-  s.coverage = coverage(s.grid, area_);
-  s.quality = quality_score(s.grid, area_);
+  s.coverage = coverage(s.grid, explorable_);  // explorable_ = area_mask(grid, area_)
+  s.quality = quality_score(s.grid, explorable_);
   for (const auto& scan : scans_) s.poses.push_back(scan.T_world_scan);
   if (!scans_.empty()) s.T_world_sensor = scans_.back().T_world_scan;
   return s;

@@ -22,6 +22,12 @@ struct RayJob {
   std::uint8_t occluded;
 };
 
+// (19) taken on the surface, as (8) measures it: the head-on area over the
+// cosine of incidence (quality_incidence), else the head-on area.
+double on_surface(double head_on_area, double cos_incidence, const ViewParams& p) {
+  return p.quality_incidence ? head_on_area / std::max(cos_incidence, p.min_incidence_cos) : head_on_area;
+}
+
 }  // namespace
 
 double expected_point_area(double r_e, const ViewParams& p) {
@@ -29,8 +35,7 @@ double expected_point_area(double r_e, const ViewParams& p) {
 }
 
 double expected_point_area(double r_e, double cos_incidence, const ViewParams& p) {
-  const double pa = expected_point_area(r_e, p);
-  return p.quality_incidence ? pa / std::max(cos_incidence, p.min_incidence_cos) : pa;
+  return on_surface(expected_point_area(r_e, p), cos_incidence, p);
 }
 
 double expected_area_quality(double r_e, const ViewParams& p) {
@@ -60,11 +65,9 @@ double gain_at(double dx, double dy, double dz, double mean_ap, const float nn[6
                      2 * dy * dz * nn[4] + dz * dz * nn[5];
     el = std::sqrt(std::clamp(q / r2, 0.0, 1.0));
   }
-  double pa = r2 * sin_pt;  // (19), sin_pt = sin res_p sin res_t
-  if (p.quality_incidence) {  // on the surface, as (8): / cos incidence
-    const double cos_i = has_normals ? el : (r2 > 0 ? std::abs(dz) / std::sqrt(r2) : 1.0);
-    pa /= std::max(cos_i, p.min_incidence_cos);
-  }
+  // (19), sin_pt = sin res_p sin res_t; without normals the ground is taken as level.
+  const double cos_i = has_normals ? el : (r2 > 0 ? std::abs(dz) / std::sqrt(r2) : 1.0);
+  const double pa = on_surface(r2 * sin_pt, cos_i, p);
   const double eq = pa >= p.a_max_m2 ? p.a_max_m2 / pa : 1.0;            // (20)
   const double ea = p.omega_a * eq, en = p.omega_n * el;
   return std::sqrt((ea * ea + en * en) / (p.omega_a * p.omega_a + p.omega_n * p.omega_n)) - mean_ap;  // (22)
