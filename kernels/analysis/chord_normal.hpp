@@ -51,4 +51,13 @@ inline std::int64_t chord_steps(float spacing, float min_length, std::int64_t ma
   return static_cast<std::int64_t>(std::fmin(std::ceil(min_length / spacing), static_cast<float>(max_steps)));
 }
 
+// |N_z| over chords at least min_length long for a point whose mesh spacing
+// is sqrt(point_area) (at most max_steps mesh steps either side, chords at
+// most 8 min_length), or -1 where chord_vertical refuses.
+inline float fine_mesh_vertical(const PointsView& p, const GroundFrame& frame, std::int64_t r, std::int64_t c,
+                                float point_area, float min_length, std::int64_t max_steps) {
+  const std::int64_t k = chord_steps(std::sqrt(point_area), min_length, max_steps);
+  return chord_vertical(p, frame, r, c, k, 8.0f * min_length);
+}
+
 }  // namespace vantage

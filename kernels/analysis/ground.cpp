@@ -25,9 +25,8 @@ void ground_probability(const PointsView& points, const NormalsView& normals, st
     // slope over chords at least normal_min_spacing_m long (GroundParams).
     float nz = std::fabs(frame.vertical(normals, i));
     if (point_area[i] < min_area && max_steps > 0) {
-      const std::int64_t k = chord_steps(std::sqrt(point_area[i]), min_spacing, max_steps);
-      const float chord = chord_vertical(points, frame, static_cast<std::int64_t>(i / cols),
-                                         static_cast<std::int64_t>(i % cols), k, 8.0f * min_spacing);
+      const float chord = fine_mesh_vertical(points, frame, static_cast<std::int64_t>(i / cols),
+                                             static_cast<std::int64_t>(i % cols), point_area[i], min_spacing, max_steps);
       if (chord >= 0.0f) nz = chord;
     }
     const float reach = frame.horizontal_distance(points, i) * sin_theta;

@@ -85,6 +85,8 @@ CellIndex make_index(const GroundFrame& frame, const ObstacleParams& params, std
 // where the mesh spacing (sqrt of P_Ar) is at least min_area's square root.
 struct SteepRamp {
   float start, gain, min_area;
+  // B_l of a surface whose |N_xy| (sine of its slope) is nxy.
+  float operator()(float nxy) const { return clamp01((nxy - start) * gain); }
 };
 
 SteepRamp steep_ramp(const ObstacleParams& params) {
@@ -102,7 +104,7 @@ inline float local_term(ObstacleReading reading, float nxy, const PointsView& po
     case ObstacleReading::upright_facing:
       return clamp01(nxy * incidence_cosine(points, normals, i));
     case ObstacleReading::too_steep:
-      if (point_area >= steep.min_area) return clamp01((nxy - steep.start) * steep.gain);
+      if (point_area >= steep.min_area) return steep(nxy);
       break;  // finer than the range noise: the slope is noise, stand on |N_xy|
     case ObstacleReading::upright:
       break;
@@ -160,11 +162,11 @@ Ledge ledge_test(const ObstacleParams& params) {
           static_cast<float>(params.ledge_step_m), static_cast<float>(gain), params.ledge_cells};
 }
 
+// Highest rise of point i (offset h along up) over the lowest flat points of the cells within reach.
 inline float ledge_height(const PointsView& points, const GroundFrame& frame, const CellIndex& ix,
                           std::span<const std::int32_t> lowest_point, std::int64_t side, std::int64_t k,
-                          std::size_t i, float tan_flat, std::int64_t reach) {
+                          std::size_t i, float h, float tan_flat, std::int64_t reach) {
   const std::int64_t u = k % side, v = k / side;
-  const float h = frame.vertical_offset(points, i);
   const float a = ix.along(points, i, ix.e1), b = ix.along(points, i, ix.e2);
   float ledge = -std::numeric_limits<float>::infinity();
   for (std::int64_t j = v - reach; j <= v + reach; ++j)
@@ -288,9 +290,8 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
       const std::int32_t below = k >= 0 ? ground[static_cast<std::size_t>(k)] : empty_cell;
       // Height above the local ground along world up; without one, above the
       // ground under the robot.
-      const float above = below == empty_cell
-                              ? frame.height(points, i)
-                              : frame.vertical_offset(points, i) - static_cast<float>(below) * 0.001f;
+      const float up = frame.vertical_offset(points, i);  // along world up, from the sensor
+      const float above = below == empty_cell ? frame.height(points, i) : up - static_cast<float>(below) * 0.001f;
       if (!(above >= bottom && above <= top)) {
         local[i] = out_of_band;
         continue;
@@ -302,20 +303,18 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
       float bl = local_term(params.reading, nxy, points, normals, i, point_area[i], steep);
       if (chord_on && point_area[i] < steep.min_area) {
         // Finer than the noise: the slope over chords, not the mesh normal.
-        const std::int64_t steps = chord_steps(std::sqrt(point_area[i]), chord_m, 8);
-        const float cz = chord_vertical(points, frame, static_cast<std::int64_t>(r), c, steps, 8.0f * chord_m);
-        if (cz >= 0.0f) bl = clamp01((std::sqrt(std::fmax(0.0f, 1.0f - cz * cz)) - steep.start) * steep.gain);
+        const float cz = fine_mesh_vertical(points, frame, static_cast<std::int64_t>(r), c, point_area[i], chord_m, 8);
+        if (cz >= 0.0f) bl = steep(std::sqrt(std::fmax(0.0f, 1.0f - cz * cz)));
       }
       if (crease_on && bl < 1.0f) {
         // At a crease the mean normal leans towards the flat side: read the steep one too.
         const float s = steep_side_nxy(faces, triangles, mesh, frame, crease, static_cast<std::int64_t>(r), c);
-        if (s >= 0.0f) bl = std::fmax(bl, clamp01((s - steep.start) * steep.gain));
+        if (s >= 0.0f) bl = std::fmax(bl, steep(s));
       }
       if (ledge.on && bl < 1.0f && k >= 0 && reach_lowest[static_cast<std::size_t>(k)] != empty_cell &&
-          frame.vertical_offset(points, i) - static_cast<float>(reach_lowest[static_cast<std::size_t>(k)]) * 0.001f >
-              ledge.step) {
+          up - static_cast<float>(reach_lowest[static_cast<std::size_t>(k)]) * 0.001f > ledge.step) {
         // Out of the base's reach from the flat ground around it.
-        const float rise = ledge_height(points, frame, ix, lowest_point, cells_side, k, i, ledge.tan_flat, ledge.reach);
+        const float rise = ledge_height(points, frame, ix, lowest_point, cells_side, k, i, up, ledge.tan_flat, ledge.reach);
         bl = std::fmax(bl, clamp01((rise - ledge.step) * ledge.gain));
       }
       local[i] = bl;
