@@ -171,6 +171,25 @@ Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const 
   }
   const std::size_t n = out.candidates.size();
 
+  // View spacing: the nbv winner keeps away from the earlier scan positions
+  // (normalised over the candidates it may choose).
+  std::vector<std::uint8_t> choosable = out.reachable;
+  if (cfg.kind == PlannerKind::nbv && cfg.view_spacing_m > 0.0 && !limits.earlier_views.empty()) {
+    const double s2 = cfg.view_spacing_m * cfg.view_spacing_m;
+    bool any = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!choosable[i]) continue;
+      const Eigen::Vector2d c(out.candidates[i].x, out.candidates[i].y);
+      for (const Eigen::Vector2d& v : limits.earlier_views)
+        if ((c - v).squaredNorm() < s2) {
+          choosable[i] = 0;
+          break;
+        }
+      any = any || choosable[i];
+    }
+    if (!any) choosable = out.reachable;
+  }
+
   // Utility (1) over normalised terms.
   std::vector<double> a(n), q(n), o(n);
   for (std::size_t i = 0; i < n; ++i) a[i] = out.raw[i].A, q[i] = out.raw[i].Q, o[i] = out.raw[i].O;
@@ -178,15 +197,15 @@ Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const 
   out.Q.assign(n, 0);
   out.O.assign(n, 0);
   out.u.assign(n, 0);
-  planning::normalise_terms(a, out.reachable, cfg.term_floor, out.A);
-  planning::normalise_terms(q, out.reachable, cfg.term_floor, out.Q);
-  planning::normalise_terms(o, out.reachable, cfg.term_floor, out.O);
+  planning::normalise_terms(a, choosable, cfg.term_floor, out.A);
+  planning::normalise_terms(q, choosable, cfg.term_floor, out.Q);
+  planning::normalise_terms(o, choosable, cfg.term_floor, out.O);
   const planning::UtilityParams up = utility_params(cfg);
   for (std::size_t i = 0; i < n; ++i)
-    if (out.reachable[i]) out.u[i] = planning::utility(out.A[i], out.Q[i], out.O[i], out.C[i], up);
+    if (choosable[i]) out.u[i] = planning::utility(out.A[i], out.Q[i], out.O[i], out.C[i], up);
 
   switch (cfg.kind) {
-    case PlannerKind::nbv: out.winner = planning::argmax(out.u, out.reachable); break;
+    case PlannerKind::nbv: out.winner = planning::argmax(out.u, choosable); break;
     case PlannerKind::greedy: out.winner = planning::argmax(a, out.reachable); break;
     case PlannerKind::frontier:
       out.winner = frontier_found ? static_cast<int>(n - 1) : -1;  // nearest reachable frontier
@@ -200,8 +219,10 @@ Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const 
   out.found = true;
   const double disk_cells = std::numbers::pi * cfg.scanner_range_m * cfg.scanner_range_m / geo.cell_area();
   constexpr double tiny = 1e-9;
+  // Q per cell of the disk; the score reading's Q is already a change of a mean AP.
+  const double q_cells = cfg.quality_reading == planning::QualityReading::score ? 1.0 : disk_cells;
   out.winner_absolute_utility =
-      planning::utility(std::max(out.raw[w].A, tiny), std::max(out.raw[w].Q / disk_cells, tiny),
+      planning::utility(std::max(out.raw[w].A, tiny), std::max(out.raw[w].Q / q_cells, tiny),
                         std::max(out.raw[w].O / disk_cells, tiny), out.C[w], up);
   for (const std::uint32_t cell : field.path_to(t.cell)) {
     const double z = g.count[cell] > 0 ? static_cast<double>(g.h_min[cell]) : robot.ground_z;

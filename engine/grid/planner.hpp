@@ -33,6 +33,9 @@ struct ExplorationArea {
 struct PlanLimits {
   std::span<const std::uint8_t> explorable;
   std::span<const std::uint8_t> blocked;
+  // World x/y of the scans taken so far: with view_spacing_m > 0 the nbv
+  // planner chooses among the candidates at least that far from all of them.
+  std::span<const Eigen::Vector2d> earlier_views;
 };
 
 // 1 for the cells whose centre lies inside the area.

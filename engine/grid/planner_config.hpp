@@ -48,9 +48,17 @@ struct NbvPlannerConfig {
   // Q(t)'s expected point area (19) divided by the cosine of incidence on
   // the cell, as (8) measures it (view_terms.hpp; planner.md).
   bool quality_incidence = true;
+  // Which cells Q(t) counts: explored ones (DESIGN.md's (22)), also the
+  // cells t would reveal, or the predicted change of the quality score
+  // (view_terms.hpp; planner.md, Q(t), "New cells").
+  planning::QualityReading quality_reading = planning::QualityReading::explored;
   // Rays with one end inside a column skip Embree (same answers); off: with
   // incoherent streams Embree is the faster of the two (planner.md).
   bool visibility_column_shortcut = false;
+  // nbv only: the winner is chosen among the reachable candidates at least
+  // this far (x/y) from every earlier scan position (PlanLimits), or among
+  // all reachable ones when none is. 0: off (planner.md, "View spacing").
+  double view_spacing_m = 0.0;
   // Stop criteria (paper 4).
   double stop_coverage = 0.9;            // stop above this covered fraction of the area
   double stop_min_utility = 0.001;       // stop when the winner's absolute utility is below
@@ -92,6 +100,7 @@ inline planning::ViewParams view_params(const NbvPlannerConfig& c) {
   p.column_shortcut = c.visibility_column_shortcut;
   p.beam_spacing = c.gain_beam_spacing;
   p.quality_incidence = c.quality_incidence;
+  p.quality_reading = c.quality_reading;
   p.sensor_height_m = c.sensor_height_m;
   return p;
 }

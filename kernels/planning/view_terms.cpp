@@ -159,6 +159,7 @@ struct Item {
   std::uint8_t n;
   std::uint8_t kind;
   double gain;
+  double ap;
 };
 
 // Marks the occluded jobs. With the column field, a job that certainly
@@ -235,6 +236,16 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
   // reach, min(1, mean width / (r^2 res_t / h)), r^2 = d^2 + h^2.
   const double reach_k = 4.0 / std::numbers::pi * geo.cell_m * p.sensor_height_m / p.res_t_rad;
   auto beam_share = [&](double d2) { return std::min(1.0, reach_k / (d2 + p.sensor_height_m * p.sensor_height_m)); };
+  // score reading: the current quality score S over the N explored area cells.
+  double score_n = 0.0, score_sum = 0.0;
+  if (p.want_Q && p.quality_reading == QualityReading::score)
+    for (std::uint32_t c = 0; c < geo.size(); ++c)
+      if (g.count[c] > 0 && (p.explorable.empty() || p.explorable[c] != 0)) {
+        score_n += 1.0;
+        score_sum += g.mean_quality(c);
+      }
+  const double score_now = score_n > 0.0 ? score_sum / score_n : 0.0;
+  const bool count_new = p.want_Q && p.quality_reading != QualityReading::explored;
 
   // Pack the cells the sensors can reach: window [wc0, wc1) x [wr0, wr1).
   int wc0 = static_cast<int>(geo.cols), wr0 = static_cast<int>(geo.rows), wc1 = 0, wr1 = 0;
@@ -339,8 +350,10 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
             v.occluded += 3;
             continue;
           }
-          // An unexplored item's `gain` holds its beam share (beam_spacing).
-          Item it{cell, static_cast<std::uint32_t>(jobs.size()), 0, kind_unexplored, p.beam_spacing ? beam_share(d2) : 1.0};
+          // An unexplored item's `gain` holds its beam share (beam_spacing),
+          // `ap` its expected AP at mean AP 0 (new_cells, score).
+          Item it{cell, static_cast<std::uint32_t>(jobs.size()), 0, kind_unexplored, p.beam_spacing ? beam_share(d2) : 1.0,
+                  count_new && ci.explorable ? gain_at(cx - s.x, cy - s.y, z_lo - s.z, 0.0, ci.nn, false, p, sin_pt) : 0.0};
           const double zs[3] = {z_lo, 0.5 * (z_lo + z_hi), z_hi};
           for (int k = 0; k < 3; ++k) {
             const double z = zs[k];
@@ -363,7 +376,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
           }
           if (q <= 0.0 && !zones) continue;  // nothing a ray could add
           if (below_fan(std::sqrt(d2), ci.h_max)) continue;
-          items.push_back({cell, static_cast<std::uint32_t>(jobs.size()), 1, kind_explored, q});
+          items.push_back({cell, static_cast<std::uint32_t>(jobs.size()), 1, kind_explored, q, 0.0});
           jobs.push_back({static_cast<float>(cx), static_cast<float>(cy), ci.h_max, cell_start, cell_end, 0});
         }
       }
@@ -372,13 +385,21 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
 
       // Sums in the fixed bearing order.
       double reached = 0.0;  // beam_spacing: sum of share * seen points / 3 over unexplored cells
+      double revealed = 0.0, revealed_ap = 0.0;  // R and the sum of its expected AP (new_cells, score)
       for (const Item& it : items) {
         std::uint32_t seen = 0;
         for (std::uint32_t k = it.first; k < it.first + it.n; ++k) {
           if (!jobs[k].occluded) ++seen;
           else if (it.kind == kind_unexplored) ++v.occluded;  // n_il (17)
         }
-        if (it.kind == kind_unexplored) reached += it.gain * seen / 3.0;
+        if (it.kind == kind_unexplored) {
+          const double share = it.gain * seen / 3.0;
+          reached += share;
+          if (it.ap > 0.0) {  // an area cell Q counts (its expected AP is positive)
+            revealed += share;
+            revealed_ap += share * it.ap;
+          }
+        }
         if (seen == 0) continue;
         if (it.kind == kind_explored) {
           v.Q += it.gain;  // (22)
@@ -392,6 +413,11 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
           if (len > 0) v.O += std::abs((ex * iz.nx + ey * iz.ny + ez * iz.nz) / len);  // (11)
         }
       }
+      if (p.quality_reading == QualityReading::new_cells) v.Q += revealed_ap;
+      if (p.quality_reading == QualityReading::score && p.want_Q)
+        v.Q = score_n + revealed > 0.0
+                  ? std::max(0.0, (v.Q + revealed_ap - score_now * revealed) / (score_n + revealed))
+                  : 0.0;
       const double a_c = geo.cell_area();
       if (p.want_A)  // (16)-(18)
         v.A = p.beam_spacing ? a_c * reached / disk

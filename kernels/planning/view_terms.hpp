@@ -15,6 +15,13 @@
 
 namespace vantage::planning {
 
+// Which cells Q(t) (22) counts (planner.md, Q(t), "New cells").
+enum class QualityReading {
+  explored,   // DESIGN.md: positive gains of explored cells found visible
+  new_cells,  // those, plus each unexplored area cell t would reveal at its expected AP
+  score,      // the predicted change of the quality score (mean AP over explored area cells), floored at 0
+};
+
 struct ViewParams {
   double range_m = 20.0;                                 // r_e of (16): LMS-111 range
   double res_p_rad = 0.5 * std::numbers::pi / 180.0;     // Table I, (19)
@@ -54,6 +61,12 @@ struct ViewParams {
   // the cosine is floored at min_incidence_cos (planner.md, Q(t)).
   bool quality_incidence = false;
   double min_incidence_cos = 0.01;
+  // new_cells: an unexplored area cell adds its expected AP (20)-(22) with
+  // mean AP 0, at its ground seen as level, times the share A(t) counts it
+  // with (beam share times seen points / 3). score: (gains + that - S R) /
+  // (N + R), S and N the current score and explored area cells, R the
+  // cells t is expected to reveal (planner.md).
+  QualityReading quality_reading = QualityReading::explored;
 };
 
 struct SensorAt {
@@ -62,7 +75,7 @@ struct SensorAt {
 
 struct ViewTerms {
   double A = 0;  // (18), DESIGN.md: (A_c C_se - n_il A_c / 3) / (pi r_e^2), floored at 0
-  double Q = 0;  // (22) over explored visible cells, positive gains only
+  double Q = 0;  // (22) over explored visible cells, positive gains only (quality_reading)
   double O = 0;  // (11) over visible cells
   std::uint32_t unexplored = 0;  // C_se of (16)
   std::uint32_t occluded = 0;    // n_il of (17)

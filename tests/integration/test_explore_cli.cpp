@@ -120,9 +120,11 @@ TEST_F(Explore, ExpIIWeightsCoverTheAreaWithFewScans) {
 
 // The acceptance target that does not hold: quality >= 1.2 x greedy's
 // (seed 3, Q(t) with the incidence-aware (19): 0.2795 in 14 scans against
-// greedy's 0.2615 in 13, 1.07 x; head-on (19): 0.2584, 0.99 x). It
-// stays here, disabled, so the gap is visible in every run (gtest lists
-// disabled tests); see docs/session.md, "Quality score against greedy".
+// greedy's 0.2614 in 12, 1.07 x; head-on (19): 0.2584, 0.99 x). The
+// omniscient oracle's best 14 stops reach 0.3202 (1.22 x), so the target
+// asks for nearly perfect placement. It stays here, disabled, so the gap is
+// visible in every run (gtest lists disabled tests); see docs/session.md,
+// "Quality score against greedy".
 TEST_F(Explore, DISABLED_QualityBeatsTheGreedyBaseline) {
   ASSERT_EQ(nbv_.code, 0) << nbv_.err;
   ASSERT_EQ(greedy_.code, 0) << greedy_.err;

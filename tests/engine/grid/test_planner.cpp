@@ -180,6 +180,40 @@ TEST(Planner, LimitsRefusedCellsAndTheExplorationArea) {
   EXPECT_FALSE(plan(site.grid, site.robot, frontier, 7, 0, PlanLimits{square, {}}).found);
 }
 
+// view_spacing_m: an earlier scan where the free winner is keeps the nbv
+// winner 6 m away (same candidates and terms; u = 0 inside the spacing);
+// when no reachable candidate is that far, the choice is the free one; greedy
+// does not look at it.
+TEST(Planner, ViewSpacingKeepsTheWinnerAwayFromEarlierScans) {
+  Site site;
+  NbvPlannerConfig cfg = weights(1.0, 0.05, 0.05);
+  const Plan free = plan(site.grid, site.robot, cfg, 7);
+  ASSERT_TRUE(free.found);
+  const std::vector<Eigen::Vector2d> views{{winner(free).x, winner(free).y}};
+  EXPECT_EQ(plan(site.grid, site.robot, cfg, 7, 0, PlanLimits{{}, {}, views}).winner, free.winner);  // off
+  cfg.view_spacing_m = 6.0;
+  const Plan spaced = plan(site.grid, site.robot, cfg, 7, 0, PlanLimits{{}, {}, views});
+  ASSERT_TRUE(spaced.found);
+  ASSERT_EQ(spaced.candidates.size(), free.candidates.size());
+  EXPECT_GE(std::hypot(winner(spaced).x - views[0].x(), winner(spaced).y - views[0].y()), 6.0);
+  std::size_t inside = 0;
+  for (std::size_t i = 0; i < spaced.candidates.size(); ++i) {
+    EXPECT_EQ(spaced.raw[i].A, free.raw[i].A) << i;
+    EXPECT_EQ(spaced.reachable[i], free.reachable[i]) << i;
+    if (spaced.reachable[i] && std::hypot(spaced.candidates[i].x - views[0].x(), spaced.candidates[i].y - views[0].y()) < 6.0) {
+      EXPECT_EQ(spaced.u[i], 0.0) << i;
+      ++inside;
+    }
+  }
+  EXPECT_GT(inside, 0u);
+  cfg.view_spacing_m = 100.0;  // every candidate is near an earlier scan
+  EXPECT_EQ(plan(site.grid, site.robot, cfg, 7, 0, PlanLimits{{}, {}, views}).winner, free.winner);
+  cfg.view_spacing_m = 6.0;
+  cfg.kind = PlannerKind::greedy;
+  const Plan greedy = plan(site.grid, site.robot, cfg, 7);
+  EXPECT_EQ(plan(site.grid, site.robot, cfg, 7, 0, PlanLimits{{}, {}, views}).winner, greedy.winner);
+}
+
 // The ground is explored up to x = 36, the unknown space lies beyond: no
 // candidate of the 14 m disk reaches it (20 m range), so the planner draws
 // again out to the search window (40 m) and goes east.

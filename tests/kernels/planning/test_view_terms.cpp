@@ -144,6 +144,43 @@ TEST(QualityGain, IncidenceDividesThePointAreaByTheCosine) {
   EXPECT_NEAR(cell_quality_gain(h.view(), c, s, p), 0.7259240, 1e-5);
 }
 
+// quality_reading by hand (incidence on): an explored cell 3.25 m west at
+// AP 0.1 with up normals gains 0.726217 (as above, mirrored); an unexplored
+// area cell 3.25 m east, ground level 1 m below, all three points seen, is
+// expected at AP 0.825924 (level-ground cosine, EL_c = 0). explored: Q =
+// 0.726217; new_cells: 0.726217 + 0.825924 = 1.552141; score (S = 0.1 over
+// N = 1 cell, R = 1 revealed): (1.552141 - 0.1) / 2 = 0.726071. With the
+// explored cell at AP 0.9 (no gain) and the new one 10.25 m off (expected
+// AP 0.029945) the score would fall: Q = 0.
+TEST(QualityGain, ReadingsCountTheCellsAViewWouldReveal) {
+  test::HandGrid h(-5.0, -1.0, 36, 4);
+  const std::uint32_t seen = h.at(-3.25, 0.25), fresh = h.at(3.25, 0.25), far = h.at(10.25, 0.25);
+  h.set(seen, -0.01f, 0.01f, 10, 1.0f, 0.0f, 0.1f);
+  std::vector<std::uint8_t> area(h.view().size(), 0);
+  area[seen] = area[fresh] = 1;
+  ViewParams p;
+  p.quality_incidence = true;
+  p.explorable = area;
+  const std::vector<SensorAt> s{{0, 0, 1}};
+  auto q_of = [&](QualityReading reading) {
+    p.quality_reading = reading;
+    std::vector<ViewTerms> out(1);
+    view_terms(h.view(), nullptr, flat_unknown(h.view()), s, p, out);
+    return out[0].Q;
+  };
+  EXPECT_NEAR(q_of(QualityReading::explored), 0.7262173, 1e-5);
+  EXPECT_NEAR(q_of(QualityReading::new_cells), 1.5521413, 1e-5);
+  EXPECT_NEAR(q_of(QualityReading::score), 0.7260707, 1e-5);
+  // Cells outside the area are not revealed into the score.
+  area[fresh] = 0;
+  EXPECT_NEAR(q_of(QualityReading::new_cells), 0.7262173, 1e-5);
+  h.set(seen, -0.01f, 0.01f, 10, 1.0f, 0.0f, 0.9f);
+  area[far] = 1;
+  EXPECT_EQ(q_of(QualityReading::explored), 0.0);
+  EXPECT_NEAR(q_of(QualityReading::new_cells), 0.0299435, 1e-6);
+  EXPECT_EQ(q_of(QualityReading::score), 0.0);
+}
+
 // (11) by hand: two zones 5.25 m east, one facing the sensor (|cos| 0.998868),
 // one edge-on (|cos| 0.047565): O = 1.046433.
 TEST(InterestZones, HandComputed) {
