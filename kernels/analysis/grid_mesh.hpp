@@ -55,8 +55,9 @@ struct GridMeshView {
   // Profile r (-1 .. rows) of a neighbour reached through a kept triangle,
   // wrapped into 0 .. rows-1 (only a closed turn has such triangles).
   std::size_t row(std::int64_t r) const {
-    const auto w = static_cast<std::size_t>(r + rows);
-    return w >= rows ? w - rows : w;
+    if (r < 0) return static_cast<std::size_t>(r + rows);
+    if (r >= static_cast<std::int64_t>(rows)) return static_cast<std::size_t>(r - rows);
+    return static_cast<std::size_t>(r);
   }
 };
 

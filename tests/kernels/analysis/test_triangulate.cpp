@@ -1,6 +1,8 @@
 // Triangulation (3.1.1) and interest zones (3.3.1) on hand-built meshes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 
@@ -215,7 +217,8 @@ TEST(Triangulate, FullTurnHasNoSeam) {
   Scan scan = box_scan(720);
   ASSERT_TRUE(scan.full_turn);
   EXPECT_NEAR(scan.profile_step_rad, step, 1e-12);
-  analyse_scan(scan);
+  AnalysisWorkspace ws;
+  analyse_scan(scan, AnalysisConfig{}, ws);
   const std::uint32_t cols = scan.points.cols;
   EXPECT_EQ(triangles_joining(scan, 719, 0), 2 * static_cast<int>(cols - 1));  // every beam returns
   EXPECT_EQ(triangles_joining(scan, 359, 360), 2 * static_cast<int>(cols - 1));
@@ -241,6 +244,25 @@ TEST(Triangulate, FullTurnHasNoSeam) {
     }
   }
   EXPECT_GT(ground, 50);
+  // Across the seam the neighbours of (3) and (6) are on the other profile,
+  // inside the scan: point (719, c) has (0, c) and (0, c - 1), and (0, c) has
+  // (719, c) and (719, c + 1). (Profile 720 was once read past the end.)
+  const GridMeshView mesh{scan.points.rows, cols, ws.slot_triangle};
+  int seam = 0;
+  for (std::uint32_t c = 1; c + 1 < cols; ++c) {
+    std::vector<std::size_t> last, first;
+    for_each_neighbour(mesh, scan.triangles.view(), 719, c, [&](std::size_t j) { last.push_back(j); });
+    for_each_neighbour(mesh, scan.triangles.view(), 0, c, [&](std::size_t j) { first.push_back(j); });
+    for (const std::size_t j : last) ASSERT_LT(j, scan.points.size()) << "beam " << c;
+    for (const std::size_t j : first) ASSERT_LT(j, scan.points.size()) << "beam " << c;
+    if (kept[test::at(scan, 719, c)] != 6) continue;
+    ++seam;
+    EXPECT_NE(std::find(last.begin(), last.end(), test::at(scan, 0, c)), last.end()) << "beam " << c;
+    EXPECT_NE(std::find(last.begin(), last.end(), test::at(scan, 0, c - 1)), last.end()) << "beam " << c;
+    EXPECT_NE(std::find(first.begin(), first.end(), test::at(scan, 719, c)), first.end()) << "beam " << c;
+    EXPECT_NE(std::find(first.begin(), first.end(), test::at(scan, 719, c + 1)), first.end()) << "beam " << c;
+  }
+  EXPECT_GT(seam, 150);
 }
 
 // A partial turn is not wrapped: no triangle joins its last profile to its first.
