@@ -82,15 +82,29 @@ void BM_NormalsArea(benchmark::State& state) {
   });
 }
 
-void BM_Ground(benchmark::State& state) {
+void ground_with(benchmark::State& state, const GroundParams& params) {
   auto& f = fixture();
   auto& p = f.scan.points;
   const GroundFrame frame = ground_frame(f.scan, f.config);
+  f.ws.reachable_cells.resize(reachable_ground_cells(params.reachable));
+  f.ws.point_ring.resize(p.size());
   two_threads(state, [&] {
-    ground_probability(p.view(), p.normals(), p.area, f.scan.triangles.view(), f.grid(), frame, f.config.ground, f.ws.local,
-                       p.ground);
+    // (2)-(4) with their reference, the walk over the reachable ground.
+    const ReachableGround reachable = reachable_ground(p.view(), frame, params.climb_angle_rad, params.reachable,
+                                                       f.ws.reachable_cells, f.ws.point_ring);
+    ground_probability(p.view(), p.normals(), p.area, f.scan.triangles.view(), f.grid(), frame, reachable, params,
+                       f.ws.local, p.ground);
     benchmark::ClobberMemory();
   });
+}
+
+void BM_Ground(benchmark::State& state) { ground_with(state, fixture().config.ground); }
+
+// The baseline in the same run: h from the plane under the robot alone.
+void BM_GroundPlaneOnly(benchmark::State& state) {
+  GroundParams params = fixture().config.ground;
+  params.reachable.on = false;
+  ground_with(state, params);
 }
 
 void obstacle_with(benchmark::State& state, const ObstacleParams& params) {
@@ -183,6 +197,7 @@ void BM_AnalyseSimulatedScan(benchmark::State& state) {
 BENCHMARK(BM_Triangulate)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_NormalsArea)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_Ground)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_GroundPlaneOnly)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_Obstacle)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_ObstacleWithoutLedges)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_Quality)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();

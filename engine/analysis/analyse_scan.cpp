@@ -96,7 +96,11 @@ void analyse_scan(Scan& scan, const AnalysisConfig& config, AnalysisWorkspace& w
   // 3. Ground (2)-(4) and 4. obstacles (5)-(7).
   const GroundFrame frame = ground_frame(scan, config);
   ws.local.resize(p.size());
-  ground_probability(points, normals, p.area, tri, grid, frame, config.ground, ws.local, p.ground);
+  ws.reachable_cells.resize(reachable_ground_cells(config.ground.reachable));
+  ws.point_ring.resize(config.ground.reachable.on ? p.size() : 0);
+  const ReachableGround reachable = reachable_ground(points, frame, config.ground.climb_angle_rad,
+                                                     config.ground.reachable, ws.reachable_cells, ws.point_ring);
+  ground_probability(points, normals, p.area, tri, grid, frame, reachable, config.ground, ws.local, p.ground);
   const std::size_t side = local_ground_side(points, frame, config.obstacle);
   ws.ground_cells.resize(local_ground_cells(side));
   const FacesView faces{ws.face_x, ws.face_y, ws.face_z};

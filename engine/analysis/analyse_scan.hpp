@@ -45,6 +45,8 @@ struct AnalysisWorkspace {
   AlignedVector<std::uint32_t> zone_first;     // first zone per triangle block
   AlignedVector<float> local;                  // F_pl, then B_l
   AlignedVector<std::int32_t> ground_cells;    // local ground heights, mm
+  AlignedVector<std::int32_t> reachable_cells; // reachable ground per ring, mm
+  AlignedVector<std::int32_t> point_ring;      // each point's ring of the reachable ground
 };
 
 // The shape test's angular step for this scan (see AnalysisConfig).

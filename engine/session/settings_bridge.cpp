@@ -36,6 +36,11 @@ AnalysisConfig analysis_config(const Config& c) {
   a.obstacle.ledge_step_m = c.robot.max_step_m;
   a.obstacle.ledge_cells = static_cast<int>(c.analysis.ledge_cells);
   a.ground.normal_min_spacing_m = c.analysis.ground_chord_spacing_m;
+  a.ground.reachable.on = c.analysis.ground_reachable;
+  a.ground.reachable.span_m = c.analysis.reachable_span_m;
+  a.ground.reachable.gap_m = c.analysis.reachable_gap_m;
+  a.ground.reachable.tolerance_m = c.analysis.reachable_tolerance_m;
+  a.ground.reachable.slope_chord_m = c.analysis.reachable_slope_chord_m;
   a.quality.w_area = c.analysis.omega_a;         // (10)
   a.quality.w_incidence = c.analysis.omega_n;
   a.quality.max_point_area_m2 = c.analysis.a_max_m2;  // (8)

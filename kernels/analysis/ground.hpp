@@ -2,6 +2,9 @@
 //   (2) F_pl = |N_z| * (1 - |h| / (d_p sin theta)), clamped to [0, 1], with h the
 //       height above the ground under the robot (DESIGN "Reading the equations"):
 //       rises and drops steeper than the climbable angle theta both give 0.
+//       Where the robot can reach ground that bends away from the plane under
+//       it, h is the smaller of the heights above that plane and above the
+//       reachable ground (reachable_ground.hpp).
 //       Where the mesh is finer than the range noise, N_z is read over chords
 //       a few mesh steps long (normal_min_spacing_m).
 //   (3) F_pg = mean of F_pl over the point's mesh neighbours.
@@ -13,6 +16,7 @@
 
 #include "kernels/analysis/grid_mesh.hpp"
 #include "kernels/analysis/ground_frame.hpp"
+#include "kernels/analysis/reachable_ground.hpp"
 #include "kernels/core/scan_view.hpp"
 
 namespace vantage {
@@ -32,13 +36,15 @@ struct GroundParams {
   // normal everywhere.
   double normal_min_spacing_m = 0.03;
   int chord_max_steps = 8;
+  ReachableGroundParams reachable;
 };
 
-// point_area: P_Ar of (8) (normals_area.hpp), the mesh spacing; local: scratch
-// of points.size(), receives F_pl; ground receives F.
+// point_area: P_Ar of (8) (normals_area.hpp), the mesh spacing; reachable:
+// from reachable_ground() (a view without references: the plane only); local:
+// scratch of points.size(), receives F_pl; ground receives F.
 void ground_probability(const PointsView& points, const NormalsView& normals, std::span<const float> point_area,
                         const TrianglesView& triangles, const GridMeshView& mesh,
-                        const GroundFrame& frame, const GroundParams& params,
+                        const GroundFrame& frame, const ReachableGround& reachable, const GroundParams& params,
                         std::span<float> local, std::span<float> ground);
 
 }  // namespace vantage

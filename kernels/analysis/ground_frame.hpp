@@ -46,6 +46,21 @@ struct GroundFrame {
   }
 };
 
+// A horizontal basis (e1, e2) perpendicular to the frame's world up.
+inline void horizontal_basis(const GroundFrame& f, float e1[3], float e2[3]) {
+  const float* u = f.up;
+  // Cross up with the sensor axis least aligned with it.
+  const float ref[3] = {std::fabs(u[0]) < 0.9f ? 1.0f : 0.0f, std::fabs(u[0]) < 0.9f ? 0.0f : 1.0f, 0.0f};
+  e1[0] = u[1] * ref[2] - u[2] * ref[1];
+  e1[1] = u[2] * ref[0] - u[0] * ref[2];
+  e1[2] = u[0] * ref[1] - u[1] * ref[0];
+  const float len = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+  for (int k = 0; k < 3; ++k) e1[k] /= len;
+  e2[0] = u[1] * e1[2] - u[2] * e1[1];
+  e2[1] = u[2] * e1[0] - u[0] * e1[2];
+  e2[2] = u[0] * e1[1] - u[1] * e1[0];
+}
+
 // |P.N| / |P| of (5) and (9): cosine of the ray's incidence, absolute (DESIGN
 // "Reading the equations"); 0 when the point has no normal or sits at the origin.
 inline float incidence_cosine(const PointsView& p, const NormalsView& n, std::size_t i) {

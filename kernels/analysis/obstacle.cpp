@@ -16,21 +16,6 @@ namespace {
 constexpr std::int32_t empty_cell = std::numeric_limits<std::int32_t>::max();
 constexpr float out_of_band = -1.0f;  // marks a local term whose point cannot be an obstacle
 
-// A horizontal basis (e1, e2) perpendicular to up.
-void horizontal_basis(const GroundFrame& f, float e1[3], float e2[3]) {
-  const float* u = f.up;
-  // Cross up with the sensor axis least aligned with it.
-  const float ref[3] = {std::fabs(u[0]) < 0.9f ? 1.0f : 0.0f, std::fabs(u[0]) < 0.9f ? 0.0f : 1.0f, 0.0f};
-  e1[0] = u[1] * ref[2] - u[2] * ref[1];
-  e1[1] = u[2] * ref[0] - u[0] * ref[2];
-  e1[2] = u[0] * ref[1] - u[1] * ref[0];
-  const float len = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
-  for (int k = 0; k < 3; ++k) e1[k] /= len;
-  e2[0] = u[1] * e1[2] - u[2] * e1[1];
-  e2[1] = u[2] * e1[0] - u[0] * e1[2];
-  e2[2] = u[0] * e1[1] - u[1] * e1[0];
-}
-
 struct CellIndex {
   float e1[3], e2[3];
   float inv_cell;

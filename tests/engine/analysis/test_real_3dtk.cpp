@@ -278,9 +278,12 @@ void check_scan(unsigned index, Mount mount, Expected expected) {
 // 1.0 deg apart; a fit out to 8 m: 0.362-0.382 m, 2.1-3.9 deg, 1.7 apart).
 TEST(Real3dtk, Scan000WithEstimatedPlane) { check_scan(0, Mount::estimated, {0.90, 0.90}); }
 TEST(Real3dtk, Scan001WithEstimatedPlane) { check_scan(1, Mount::estimated, {0.90, 0.90}); }
-// The plane criterion misses 0.90 here (0.857): scan 2's 6 m is no plane; the
+// The plane criterion misses 0.90 here (0.846): scan 2's 6 m is no plane; the
 // test's plane (lowest 30 % out to 6 m) and the engine's (the 2 m under the
-// robot) differ by 3.9 deg and 0.10 m. The local surface: 0.998.
+// robot) differ by 3.9 deg and 0.10 m. The local surface: 0.979 (0.998 with
+// (2)'s h from the plane under the robot alone: the reachable ground,
+// reachable_ground.hpp, adds 304 points within 6 m, 2 % of F's ground, most
+// of them off the local surface; scans 0 and 1: 0.989 / 0.983 against 0.997 / 0.999).
 TEST(Real3dtk, Scan002WithEstimatedPlane) { check_scan(2, Mount::estimated, {0.90, 0.84}); }
 
 // The same robot and mount took all three scans, so the plane under it, seen
@@ -313,26 +316,30 @@ TEST(Real3dtk, EstimatedMountIsTheSameAtEveryStop) {
 // Sensor z taken as the base's up.
 TEST(Real3dtk, Scan000Level) { check_scan(0, Mount::level, {0.90, 0.90}); }
 TEST(Real3dtk, Scan001Level) { check_scan(1, Mount::level, {0.90, 0.90}); }
-// Not 90 %: scan 2's ground is 6.7 deg off the sensor's z axis, so (2) measures
-// h from a tilted plane: where the terrain rises towards that plane, points
-// 0.2-0.5 m above the ground get h ~ 0 (38 % of F's 1,351 points are off the
-// local surface, above it or on one steeper than theta), while the true
-// ground falls off (F ~ 1 - tan 6.7 / sin 20 = 0.65 at eps_f). A scan the
-// engine cannot level from a calibration needs the estimated plane.
-TEST(Real3dtk, Scan002Level) { check_scan(2, Mount::level, {0.60, 0.80}); }
+// Scan 2's ground is 6.7 deg off the sensor's z axis, so the plane under the
+// robot is tilted: (2) measured from it alone scored 0.63 here, where the
+// terrain rises towards that plane points 0.2-0.5 m above the ground got h ~
+// 0, while the true ground fell off (F ~ 1 - tan 6.7 / sin 20 = 0.65 at
+// eps_f). The reachable ground follows the true ground from the wheels
+// outward: 0.932 (plane 0.824).
+TEST(Real3dtk, Scan002Level) { check_scan(2, Mount::level, {0.90, 0.80}); }
 
 // Robot up and sensor height from the test's own plane.
 TEST(Real3dtk, Scan000WithTheTestsPlane) { check_scan(0, Mount::from_test, {0.90, 0.90}); }
 TEST(Real3dtk, Scan001WithTheTestsPlane) { check_scan(1, Mount::from_test, {0.90, 0.90}); }
-TEST(Real3dtk, Scan002WithTheTestsPlane) { check_scan(2, Mount::from_test, {0.90, 0.90}); }
+// Scan 2 against its own plane: 0.831, where (2) measured from that plane
+// alone gave 0.90; the reachable ground bends away from it (above). Local 0.931.
+TEST(Real3dtk, Scan002WithTheTestsPlane) { check_scan(2, Mount::from_test, {0.90, 0.82}); }
 
 // The registered pose does not level scan 2: 3DTK's world frame is scan 0's
 // sensor frame (its .frames line is the identity), whose own ground is 3.8 deg
 // off its z axis, and scan 2's registered z is 0.45 deg from it, so world up
-// through the registration is 7.2 deg from scan 2's plane (level: 6.7).
+// through the registration is 7.2 deg from scan 2's plane (level: 6.7). From
+// that plane alone (2) was held to 0.40 on the local surface; from the
+// reachable ground it scores 0.931 (plane 0.823).
 TEST(Real3dtk, Scan000WithRegisteredPose) { check_scan(0, Mount::registered, {0.90, 0.90}); }
 TEST(Real3dtk, Scan001WithRegisteredPose) { check_scan(1, Mount::registered, {0.90, 0.90}); }
-TEST(Real3dtk, Scan002WithRegisteredPose) { check_scan(2, Mount::registered, {0.40, 0.75}); }
+TEST(Real3dtk, Scan002WithRegisteredPose) { check_scan(2, Mount::registered, {0.90, 0.80}); }
 
 // The test's criterion against the simulator's truth (terrain and deck tops no
 // steeper than theta), on the same 0-6 m points, beside F's own confusion.

@@ -50,6 +50,7 @@ AnalysisConfig variant(Variant v) {
 
 struct WorldScores {
   test::Confusion ground;                // defaults
+  test::Confusion ground_plane_only;     // (2)'s h from the plane under the robot alone
   test::Confusion obstacle[kVariants];
 };
 
@@ -72,6 +73,12 @@ WorldScores run_world(const char* name, std::uint64_t world_seed, std::initializ
       std::printf("  obstacle %s: %s\n", kVariantNames[v], a.obstacle.str().c_str());
       total.obstacle[v] += a.obstacle;
     }
+    AnalysisConfig plane_only;
+    plane_only.ground.reachable.on = false;
+    analyse_scan(scan, plane_only);
+    const test::Confusion g = test::score(world, scan, plane_only).ground;
+    std::printf("  ground, h from the plane under the robot alone: %s\n", g.str().c_str());
+    total.ground_plane_only += g;
   }
   std::printf("%s (world seed %llu) total\n  ground   %s\n", name, static_cast<unsigned long long>(world_seed),
               total.ground.str().c_str());
@@ -156,7 +163,8 @@ TEST(SimLabels, ClutteredWorldThirdSeed) {
   // in all; 0.754 without ledges). Its ground, in the near field where the
   // range noise tilts the mesh normals 30-60 degrees, had recall 0.809 (0.892
   // in all) until (2) read |N_z| there over chords of 3 cm or more (0.849 at
-  // the stop, 0.908 in all).
+  // the stop, 0.908 in all), and to 0.981 in all once (2) measured h from the
+  // reachable ground where the terrain bends (reachable_ground.hpp).
   const auto s = run_world("cluttered", 3, {{0, 0, 0}, {-6, -5, 1.0}, {4, 5, -2.5}});
   EXPECT_GE(s.ground.precision(), 0.95);
   EXPECT_GE(s.ground.recall(), 0.90);
@@ -170,12 +178,14 @@ TEST(SimLabels, ClutteredWorldThirdSeed) {
 // lattice: tilt at most 20 degrees, on terrain) and 1 m from trunks, five per
 // seed. Measured with the defaults (seeds 1 / 2 / 3): obstacle recall 0.981 /
 // 0.887 / 0.963 (without ledges 0.879 / 0.786 / 0.806), precision 0.776 /
-// 0.872 / 0.736. Ground is not asserted here: precision 0.943 / 0.978 /
-// 0.971 and recall 0.841 / 0.527 / 0.780. These stops stand on hillsides
-// (tilts 2-14 degrees) and (2)'s height term, measured from the plane under
-// the robot, rejects ground more than ~7 degrees off that plane at eps_f
-// (docs/analysis.md); seed 2's obstacle recall is held down by (28, -25),
-// 0.352: a low rock (0.45 m) 1 m away, below a ledge's reach.
+// 0.872 / 0.736; ground precision 0.941 / 0.975 / 0.971, recall 0.963 / 0.905
+// / 0.949. These stops stand on hillsides (tilts 2-14 degrees): with (2)'s
+// height measured from the plane under the robot alone, ground more than ~7
+// degrees off that plane fell below eps_f (recall 0.841 / 0.527 / 0.780);
+// the reachable ground (reachable_ground.hpp) follows it. Seed 1's false
+// ground is terrain 20-30 degrees steep, where the estimated normals straddle
+// theta. Seed 2's obstacle recall is held down by (28, -25), 0.352: a low
+// rock (0.45 m) 1 m away, below a ledge's reach.
 TEST(SimLabels, StopsBesideRocksAndTrunks) {
   const std::initializer_list<std::pair<std::uint64_t, std::vector<Stop>>> seeds = {
       {1, {{-10, -21, 0}, {-3, -11, 0}, {8, -12, 0}, {-11.55, -16.76, 0}, {6.75, 11.09, 0}}},
@@ -186,11 +196,16 @@ TEST(SimLabels, StopsBesideRocksAndTrunks) {
     for (const Stop& stop : stops) {
       const WorldScores s = run_world("cluttered", world_seed, {stop});
       total.ground += s.ground;
+      total.ground_plane_only += s.ground_plane_only;
       for (int v = 0; v < kVariants; ++v) total.obstacle[v] += s.obstacle[v];
     }
     std::printf("beside rocks and trunks, seed %llu\n  ground   %s\n  obstacle %s\n",
                 static_cast<unsigned long long>(world_seed), total.ground.str().c_str(),
                 total.obstacle[kDefault].str().c_str());
+    EXPECT_GE(total.ground.recall(), 0.90) << world_seed;
+    EXPECT_GE(total.ground.precision(), 0.94) << world_seed;
+    EXPECT_GT(total.ground.recall(), total.ground_plane_only.recall() + 0.10) << world_seed;
+    EXPECT_GE(total.ground.precision(), total.ground_plane_only.precision() - 0.01) << world_seed;
     EXPECT_GE(total.obstacle[kDefault].recall(), world_seed == 2 ? 0.80 : 0.90) << world_seed;
     EXPECT_GT(total.obstacle[kDefault].recall(), total.obstacle[kNoLedges].recall() + 0.08) << world_seed;
   }

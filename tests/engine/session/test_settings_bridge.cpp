@@ -34,7 +34,9 @@ TEST(SettingsBridge, AnalysisKeysReachTheKernels) {
   const Config c = parse_config(
       "[robot]\nmax_step_m = 0.4\n"
       "[analysis]\nsteep_chord_m = 0.1\nobstacle_creases = false\ncrease_min_face_m = 0.06\n"
-      "skip_raised_cells = false\nobstacle_ledges = false\nledge_cells = 3\nground_chord_spacing_m = 0.05\n",
+      "skip_raised_cells = false\nobstacle_ledges = false\nledge_cells = 3\nground_chord_spacing_m = 0.05\n"
+      "ground_reachable = false\nreachable_span_m = 2.0\nreachable_gap_m = 3.0\nreachable_tolerance_m = 0.02\n"
+      "reachable_slope_chord_m = 0.2\n",
       "bridge.toml");
   const AnalysisConfig a = analysis_config(c);
   EXPECT_EQ(a.obstacle.steep_chord_m, 0.1);
@@ -45,6 +47,11 @@ TEST(SettingsBridge, AnalysisKeysReachTheKernels) {
   EXPECT_EQ(a.obstacle.ledge_step_m, 0.4);
   EXPECT_EQ(a.obstacle.ledge_cells, 3);
   EXPECT_EQ(a.ground.normal_min_spacing_m, 0.05);
+  EXPECT_FALSE(a.ground.reachable.on);
+  EXPECT_EQ(a.ground.reachable.span_m, 2.0);
+  EXPECT_EQ(a.ground.reachable.gap_m, 3.0);
+  EXPECT_EQ(a.ground.reachable.tolerance_m, 0.02);
+  EXPECT_EQ(a.ground.reachable.slope_chord_m, 0.2);
   // The defaults are the kernels' own.
   const AnalysisConfig d = analysis_config(Config{});
   const ObstacleParams o;
@@ -56,6 +63,12 @@ TEST(SettingsBridge, AnalysisKeysReachTheKernels) {
   EXPECT_EQ(d.obstacle.ledge_step_m, o.ledge_step_m);
   EXPECT_EQ(d.obstacle.ledge_cells, o.ledge_cells);
   EXPECT_EQ(d.ground.normal_min_spacing_m, GroundParams{}.normal_min_spacing_m);
+  const ReachableGroundParams r;
+  EXPECT_EQ(d.ground.reachable.on, r.on);
+  EXPECT_EQ(d.ground.reachable.span_m, r.span_m);
+  EXPECT_EQ(d.ground.reachable.gap_m, r.gap_m);
+  EXPECT_EQ(d.ground.reachable.tolerance_m, r.tolerance_m);
+  EXPECT_EQ(d.ground.reachable.slope_chord_m, r.slope_chord_m);
 }
 
 }  // namespace

@@ -151,6 +151,33 @@ std::vector<Plane> ground_then_slope(double slope, double x0) {
   return {flat, ramp};
 }
 
+// A 12 degree hillside rising from x = 3 m, the robot on the level: from
+// 1.2 m above the robot's plane (x >= 8.65 m, h / d_p >= 0.139) (2) measured
+// from that plane gives F_pl = cos 12 x (1 - h / (d_p sin 20)) <= 0.58, so
+// F < eps_f on ground the robot drives up; measured from the reachable ground
+// (h <= 0.25 tan 12 = 0.053 m) F_pl >= 0.978 x (1 - 0.053 / (8.65 sin 20)) = 0.96.
+TEST(Ground, AHillsideTheRobotReachesIsGroundBeyondWhereThePlaneUnderItEnds) {
+  const std::vector<Plane> planes = ground_then_slope(deg(12.0), 3.0);
+  Scan reachable = front_scan(planes), plane_only = reachable;
+  AnalysisConfig off;
+  off.ground.reachable.on = false;
+  analyse_scan(reachable);
+  analyse_scan(plane_only, off);
+  const auto& p = reachable.points;
+  const auto kept = test::kept_triangle_counts(reachable);
+  int checked = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (kept[i] != 6 || p.z[i] + 1.0f < 1.2f || std::fabs(p.y[i]) > 2.0f) continue;
+    ++checked;
+    const float d = std::hypot(p.x[i], p.y[i]);
+    const float hand_plane = std::cos(0.2094f) * (1.0f - (p.z[i] + 1.0f) / (d * std::sin(0.3491f)));
+    ASSERT_LT(hand_plane, 0.59f);
+    EXPECT_LT(plane_only.points.ground[i], 0.65f) << "point " << i;
+    EXPECT_GE(p.ground[i], 0.99f * 0.95f) << "point " << i;
+  }
+  EXPECT_GT(checked, 100);
+}
+
 // Interior points of the slope (all 6 triangles kept, neighbours on the slope
 // too) between 0.2 and 1.0 m above the ground, where sqrt(P_Ar) is at least
 // `min_spacing` (or below it when `finer`).
