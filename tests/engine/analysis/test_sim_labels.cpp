@@ -54,7 +54,9 @@ struct WorldScores {
   test::Confusion obstacle[kVariants];
 };
 
-WorldScores run_world(const char* name, std::uint64_t world_seed, std::initializer_list<Stop> stops) {
+// Scores every variant, or with only_asserted the default and kNoLedges alone.
+WorldScores run_world(const char* name, std::uint64_t world_seed, std::initializer_list<Stop> stops,
+                      bool only_asserted = false) {
   const sim::World world = sim::make_builtin_world(name, world_seed);
   WorldScores total;
   std::uint64_t seed = 100;
@@ -63,6 +65,7 @@ WorldScores run_world(const char* name, std::uint64_t world_seed, std::initializ
     std::printf("%s (world seed %llu) at (%.1f, %.1f, %.1f)\n", name, static_cast<unsigned long long>(world_seed),
                 s.x, s.y, s.yaw);
     for (int v = 0; v < kVariants; ++v) {
+      if (only_asserted && v != kDefault && v != kNoLedges) continue;
       const AnalysisConfig cfg = variant(static_cast<Variant>(v));
       analyse_scan(scan, cfg);
       const test::LabelScores a = test::score(world, scan, cfg);
@@ -83,7 +86,8 @@ WorldScores run_world(const char* name, std::uint64_t world_seed, std::initializ
   std::printf("%s (world seed %llu) total\n  ground   %s\n", name, static_cast<unsigned long long>(world_seed),
               total.ground.str().c_str());
   for (int v = 0; v < kVariants; ++v)
-    std::printf("  obstacle %s: %s\n", kVariantNames[v], total.obstacle[v].str().c_str());
+    if (!only_asserted || v == kDefault || v == kNoLedges)
+      std::printf("  obstacle %s: %s\n", kVariantNames[v], total.obstacle[v].str().c_str());
   return total;
 }
 
@@ -194,7 +198,7 @@ TEST(SimLabels, StopsBesideRocksAndTrunks) {
   for (const auto& [world_seed, stops] : seeds) {
     WorldScores total;
     for (const Stop& stop : stops) {
-      const WorldScores s = run_world("cluttered", world_seed, {stop});
+      const WorldScores s = run_world("cluttered", world_seed, {stop}, true);
       total.ground += s.ground;
       total.ground_plane_only += s.ground_plane_only;
       for (int v = 0; v < kVariants; ++v) total.obstacle[v] += s.obstacle[v];
