@@ -88,6 +88,8 @@ struct PlannerSettings {
   bool gain_beam_spacing = true;  // (16) an unexplored cell counts with the share of it the fan's beams reach
   bool quality_incidence = true;  // (19) Q's expected point area on the surface, divided by the cosine of incidence as (8)
   double candidate_widen_gain = 0.05;  // below this best A (disk fraction), a second draw out to search_window_m
+  std::string quality_reading = "explored";  // (22): explored | new_cells | score (tried, not the default)
+  double view_spacing_m = 0.0;         // nbv winner at least this far from earlier scans; 0: off (tried, not the default)
   double refused_radius_m = 2.5;       // cells this close to a refused target are blocked for later plans
   double refused_step_m = 1.0;         // path cells this far ahead of where the base stopped are blocked
 };

@@ -100,6 +100,8 @@ void visit_keys(C& c, V&& v) {
   v("planner", "gain_beam_spacing", p.gain_beam_spacing, Range{}, "(16) an unexplored cell counts with the share of it the fan's beams reach (false: every cell in range counts whole)");
   v("planner", "quality_incidence", p.quality_incidence, Range{}, "(19) Q(t)'s expected point area on the surface: divided by the cell's cosine of incidence, as (8) measures it (false: head-on, as the paper)");
   v("planner", "candidate_widen_gain", p.candidate_widen_gain, Range{0.0, 1.0}, "when no reachable candidate gains this much A (fraction of the scanner disk), as many more are drawn between candidate_radius_m and search_window_m; 0: never");
+  v("planner", "quality_reading", p.quality_reading, Choices{"explored", "new_cells", "score"}, "(22) which cells Q(t) counts: explored ones with positive gains (DESIGN.md), also the unexplored area cells the view would reveal at their expected AP, or the predicted change of the quality score (docs/planner.md)");
+  v("planner", "view_spacing_m", p.view_spacing_m, Range{0.0, 40.0}, "nbv only: the winner is chosen among the reachable candidates at least this far from every earlier scan position, metres; 0: off (docs/planner.md, View spacing)");
   v("planner", "refused_radius_m", p.refused_radius_m, Range{0.0, 100.0}, "cells within this distance of a target the base did not reach are blocked for later plans, metres");
   v("planner", "refused_step_m", p.refused_step_m, Range{0.0, 10.0}, "path cells within this distance ahead of where the base stopped on a refused path are blocked for later plans, metres; 0: off");
 

@@ -191,12 +191,15 @@ Plan Session::plan() {
     if (blocked.empty()) blocked.assign(grid_.geometry().size(), 0);
     blocked[c] = 1;
   }
-  Plan p = vantage::plan(grid_, T_world_sensor, planner_, config_.seed, plans_, PlanLimits{explorable_, blocked});
+  std::vector<Eigen::Vector2d> views;  // earlier scan positions (planner.view_spacing_m)
+  if (planner_.view_spacing_m > 0.0)
+    for (const Scan& s : scans_) views.push_back(s.T_world_scan.translation().head<2>());
+  Plan p = vantage::plan(grid_, T_world_sensor, planner_, config_.seed, plans_, PlanLimits{explorable_, blocked, views});
   if (!p.found && !refused_steps_.empty()) {
     // The refused steps wall the robot in: forget them and try every way again.
     refused_steps_.clear();
     blocked = refused_disks;
-    p = vantage::plan(grid_, T_world_sensor, planner_, config_.seed, plans_, PlanLimits{explorable_, blocked});
+    p = vantage::plan(grid_, T_world_sensor, planner_, config_.seed, plans_, PlanLimits{explorable_, blocked, views});
   }
   ++plans_;
   return p;

@@ -79,6 +79,10 @@ NbvPlannerConfig planner_config(const Config& c) {
   p.gain_beam_spacing = c.planner.gain_beam_spacing;
   p.quality_incidence = c.planner.quality_incidence;
   p.candidate_widen_gain = c.planner.candidate_widen_gain;
+  p.quality_reading = c.planner.quality_reading == "new_cells" ? planning::QualityReading::new_cells
+                      : c.planner.quality_reading == "score"   ? planning::QualityReading::score
+                                                               : planning::QualityReading::explored;
+  p.view_spacing_m = c.planner.view_spacing_m;
   p.sensor_height_m = c.sensor.height_m;
   p.scanner_range_m = c.sensor.max_range_m;
   p.res_p_deg = c.sensor.res_p_deg;

@@ -9,7 +9,8 @@ namespace {
 
 TEST(SettingsBridge, PlannerKeysReachThePlanner) {
   const Config c = parse_config(
-      "[planner]\ngain_beam_spacing = false\nquality_incidence = false\ncandidate_widen_gain = 0.2\n", "bridge.toml");
+      "[planner]\ngain_beam_spacing = false\nquality_incidence = false\ncandidate_widen_gain = 0.2\n"
+      "quality_reading = \"score\"\nview_spacing_m = 8.0\n", "bridge.toml");
   const NbvPlannerConfig p = planner_config(c);
   EXPECT_FALSE(p.gain_beam_spacing);
   EXPECT_FALSE(p.quality_incidence);
@@ -17,6 +18,12 @@ TEST(SettingsBridge, PlannerKeysReachThePlanner) {
   EXPECT_EQ(p.candidate_widen_gain, 0.2);
   EXPECT_TRUE(planner_config(Config{}).gain_beam_spacing);
   EXPECT_EQ(planner_config(Config{}).candidate_widen_gain, NbvPlannerConfig{}.candidate_widen_gain);
+  EXPECT_EQ(p.quality_reading, planning::QualityReading::score);
+  EXPECT_EQ(p.view_spacing_m, 8.0);
+  EXPECT_EQ(planner_config(Config{}).quality_reading, NbvPlannerConfig{}.quality_reading);
+  EXPECT_EQ(planner_config(Config{}).view_spacing_m, NbvPlannerConfig{}.view_spacing_m);
+  EXPECT_EQ(planner_config(parse_config("[planner]\nquality_reading = \"new_cells\"\n", "b.toml")).quality_reading,
+            planning::QualityReading::new_cells);
 }
 
 TEST(SettingsBridge, RefusalKeysReachTheSession) {
