@@ -1,5 +1,6 @@
 #include "kernels/analysis/reachable_ground.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
@@ -39,18 +40,35 @@ ReachableGround reachable_ground(const PointsView& points, const GroundFrame& fr
   // Lowest return per ring, mm along up. A minimum does not depend on the
   // order of updates: the same cells at any thread count.
   par::for_each(count, 65536, [&](std::size_t k) { lowest[k] = ReachableGround::none; });
-  par::for_each(points.size(), 4096, [&](std::size_t i) {
-    point_ring[i] = -1;
-    if (!is_valid(points.flags[i])) return;
-    const std::int64_t k = view.ring_of(points, i);
-    const float h = frame.vertical_offset(points, i);
-    if (k < 0 || !(std::fabs(h) < 1e6f)) return;
-    point_ring[i] = static_cast<std::int32_t>(k);
-    const auto mm = static_cast<std::int32_t>(std::lround(h * 1000.0f));
+  const auto lower = [&](std::int64_t k, std::int32_t mm) {
     std::atomic_ref<std::int32_t> cell(lowest[static_cast<std::size_t>(k)]);
     std::int32_t seen = cell.load(std::memory_order_relaxed);
     while (mm < seen && !cell.compare_exchange_weak(seen, mm, std::memory_order_relaxed)) {
     }
+  };
+  par::for_blocks(points.size(), 4096, [&](std::size_t begin, std::size_t end) {
+    // Neighbouring beams mostly share a ring: their minimum goes out in one update.
+    std::int64_t run_ring = -1;
+    std::int32_t run_low = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      point_ring[i] = -1;
+      if (!is_valid(points.flags[i])) continue;
+      const std::int64_t k = view.ring_of(points, i);
+      const float h = frame.vertical_offset(points, i);
+      if (k < 0 || !(std::fabs(h) < 1e6f)) continue;
+      point_ring[i] = static_cast<std::int32_t>(k);
+      // To the nearest millimetre, halves away from zero (as lround, without the call).
+      const float scaled = h * 1000.0f;
+      const auto mm = static_cast<std::int32_t>(scaled + (scaled >= 0.0f ? 0.5f : -0.5f));
+      if (k == run_ring) {
+        run_low = std::min(run_low, mm);
+        continue;
+      }
+      if (run_ring >= 0) lower(run_ring, run_low);
+      run_ring = k;
+      run_low = mm;
+    }
+    if (run_ring >= 0) lower(run_ring, run_low);
   });
 
   // Walk each sector outward, in place: a ring's lowest becomes its reference.

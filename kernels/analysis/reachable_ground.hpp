@@ -56,7 +56,7 @@ struct ReachableGround {
     const float u = p.x[i] * e1[0] + p.y[i] * e1[1] + p.z[i] * e1[2];
     const float v = p.x[i] * e2[0] + p.y[i] * e2[1] + p.z[i] * e2[2];
     const float d = std::sqrt(u * u + v * v);
-    const float ring = std::floor(d * inv_ring);
+    const float ring = d * inv_ring;  // >= 0: the cast below is its floor
     if (!(ring < static_cast<float>(rings))) return -1;
     // Diamond angle in [0, 4): monotone in azimuth, no trigonometry.
     float a = 0.0f;
