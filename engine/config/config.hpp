@@ -56,7 +56,7 @@ struct AnalysisSettings {
   double ground_chord_spacing_m = 0.03;   // (2): finer mesh than this reads |N_z| from chords
   bool ground_reachable = true;           // (2): h also from the ground the robot reaches (reachable_ground.hpp)
   double reachable_span_m = 1.0;          // ... its slope read over at least this
-  double reachable_gap_m = 2.0;           // ... rings not reached in a row that end the walk
+  double reachable_gap_m = 2.0;           // ... this far past the last ground reached, the walk ends
   double reachable_tolerance_m = 0.05;    // ... range noise on top of tan(theta) x distance
   double reachable_slope_chord_m = 0.10;  // ... a point's own slope read over chords this long near the sensor
 };

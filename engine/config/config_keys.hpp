@@ -72,7 +72,7 @@ void visit_keys(C& c, V&& v) {
   v("analysis", "ground_chord_spacing_m", a.ground_chord_spacing_m, Range{0.0, 1.0}, "(2): where the mesh is finer than this, |N_z| is read over chords, metres");
   v("analysis", "ground_reachable", a.ground_reachable, Range{}, "(2): h is also measured from the ground the robot reaches, walked outward from its wheels, where the terrain bends away from the plane under it");
   v("analysis", "reachable_span_m", a.reachable_span_m, Range{0.0, 10.0}, "reachable ground: a ring is reached when the slope from ground reached at least this much nearer is climbable, metres");
-  v("analysis", "reachable_gap_m", a.reachable_gap_m, Range{0.0, 50.0}, "reachable ground: this far past the last ground reached, the walk ends, metres");
+  v("analysis", "reachable_gap_m", a.reachable_gap_m, Range{0.25, 50.0}, "reachable ground: this far past the last ground reached, the walk ends, metres (at least one 0.25 m ring)");
   v("analysis", "reachable_tolerance_m", a.reachable_tolerance_m, Range{0.0, 1.0}, "reachable ground: range noise allowed on top of tan(theta) x distance, metres");
   v("analysis", "reachable_slope_chord_m", a.reachable_slope_chord_m, Range{0.0, 1.0}, "reachable ground: (2) uses it only on surfaces no steeper than theta, read near the sensor over chords this long, metres");
 

@@ -17,7 +17,7 @@ void ground_probability(const PointsView& points, const NormalsView& normals, st
   // (chord_normal.hpp), else the given mesh value.
   const auto vertical_over = [&](std::size_t i, float mesh_nz, double spacing, int steps) {
     const auto length = static_cast<float>(spacing);
-    if (!(point_area[i] < length * length) || steps <= 0) return mesh_nz;
+    if (!(point_area[i] < static_cast<float>(spacing * spacing)) || steps <= 0) return mesh_nz;
     const float chord = fine_mesh_vertical(points, frame, static_cast<std::int64_t>(i / cols),
                                            static_cast<std::int64_t>(i % cols), point_area[i], length, steps);
     return chord >= 0.0f ? chord : mesh_nz;

@@ -1,17 +1,21 @@
 // The ground the robot can reach, walked outward from under it: the reference
 // for (2)'s height h where the terrain bends away from the plane under the
-// robot (docs/decisions.md, "Reachable ground for (2)").
+// robot (docs/analysis.md, "(2) h from the reachable ground").
 //
 // Around the sensor, across world up, the scan is cut into sectors of azimuth
 // and rings of distance; each ring keeps its lowest return. Each sector is
 // walked outward from the robot's wheels. A ring is reached when its lowest
-// return lies within tan(theta) x distance + tolerance_m of ground reached at
-// least span_m nearer (the wheels to begin with): the slope between them is
-// one the robot climbs. A ring's reference is its own lowest return when it is
-// reached, else the last ground reached before it (a wall, a rock's top, a
-// roof stand above it). Past gap_m of rings not reached (behind a rock, beyond
-// a wall) the walk stops: farther rings of the sector have no reference, and
+// return lies within tan(theta) x run + tolerance_m both of ground reached at
+// least span_m nearer (the wheels to begin with) and of the last ground
+// reached (the step; right after a ring not reached the run is one ring, so
+// a step stays a step however far the walk waits behind it). A ring's
+// reference is its own lowest return when it is reached, else the last
+// ground reached before it (a wall, a rock's top, a roof stand above it).
+// More than gap_m past the last ground reached (behind a rock, beyond a
+// wall) the walk stops: farther rings of the sector have no reference, and
 // (2) measures h from the plane under the robot there, as DESIGN reads it.
+// The gap counts from the first ground reached, not from the wheels: the
+// sensor's blind disk and a rock right beside the robot do not end a sector.
 #pragma once
 
 #include <cmath>

@@ -376,7 +376,8 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
           }
           if (q <= 0.0 && !zones) continue;  // nothing a ray could add
           if (below_fan(std::sqrt(d2), ci.h_max)) continue;
-          items.push_back({cell, static_cast<std::uint32_t>(jobs.size()), 1, kind_explored, q, 0.0});
+          // ap marks an area cell here (score reading: the score counts only those).
+          items.push_back({cell, static_cast<std::uint32_t>(jobs.size()), 1, kind_explored, q, ci.explorable ? 1.0 : 0.0});
           jobs.push_back({static_cast<float>(cx), static_cast<float>(cy), ci.h_max, cell_start, cell_end, 0});
         }
       }
@@ -386,6 +387,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
       // Sums in the fixed bearing order.
       double reached = 0.0;  // beam_spacing: sum of share * seen points / 3 over unexplored cells
       double revealed = 0.0, revealed_ap = 0.0;  // R and the sum of its expected AP (new_cells, score)
+      double area_gain = 0.0;                     // (22) over the explored area cells only (score)
       for (const Item& it : items) {
         std::uint32_t seen = 0;
         for (std::uint32_t k = it.first; k < it.first + it.n; ++k) {
@@ -403,6 +405,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
         if (seen == 0) continue;
         if (it.kind == kind_explored) {
           v.Q += it.gain;  // (22)
+          if (it.ap > 0.0) area_gain += it.gain;
           ++v.visible;
         }
         if (!p.want_O) continue;
@@ -416,7 +419,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
       if (p.quality_reading == QualityReading::new_cells) v.Q += revealed_ap;
       if (p.quality_reading == QualityReading::score && p.want_Q)
         v.Q = score_n + revealed > 0.0
-                  ? std::max(0.0, (v.Q + revealed_ap - score_now * revealed) / (score_n + revealed))
+                  ? std::max(0.0, (area_gain + revealed_ap - score_now * revealed) / (score_n + revealed))
                   : 0.0;
       const double a_c = geo.cell_area();
       if (p.want_A)  // (16)-(18)

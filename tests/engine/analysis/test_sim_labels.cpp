@@ -206,6 +206,8 @@ TEST(SimLabels, StopsBesideRocksAndTrunks) {
     std::printf("beside rocks and trunks, seed %llu\n  ground   %s\n  obstacle %s\n",
                 static_cast<unsigned long long>(world_seed), total.ground.str().c_str(),
                 total.obstacle[kDefault].str().c_str());
+    // The recall, and precision a little under its 0.95 (seed 1:
+    // 0.941); seed 2's recall 0.905 and seed 1's precision sit close to them.
     EXPECT_GE(total.ground.recall(), 0.90) << world_seed;
     EXPECT_GE(total.ground.precision(), 0.94) << world_seed;
     EXPECT_GT(total.ground.recall(), total.ground_plane_only.recall() + 0.10) << world_seed;

@@ -173,6 +173,8 @@ TEST(Ground, AHillsideTheRobotReachesIsGroundBeyondWhereThePlaneUnderItEnds) {
     const float hand_plane = std::cos(0.2094f) * (1.0f - (p.z[i] + 1.0f) / (d * std::sin(0.3491f)));
     ASSERT_LT(hand_plane, 0.59f);
     EXPECT_LT(plane_only.points.ground[i], 0.65f) << "point " << i;
+    // F = w_l F_pl + w_g F_pg = 0.99 x 0.96 for a point and neighbours all on
+    // the slope; 0.95 leaves 0.01 for the chord normals' noise.
     EXPECT_GE(p.ground[i], 0.99f * 0.95f) << "point " << i;
   }
   EXPECT_GT(checked, 100);

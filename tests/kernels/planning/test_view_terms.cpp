@@ -171,6 +171,19 @@ TEST(QualityGain, ReadingsCountTheCellsAViewWouldReveal) {
   EXPECT_NEAR(q_of(QualityReading::explored), 0.7262173, 1e-5);
   EXPECT_NEAR(q_of(QualityReading::new_cells), 1.5521413, 1e-5);
   EXPECT_NEAR(q_of(QualityReading::score), 0.7260707, 1e-5);
+  {
+    // The score is a mean over area cells: an explored cell outside the area
+    // adds no gain to it, only the revealed cell's expected AP counts.
+    area[seen] = 0;
+    const double explored = q_of(QualityReading::explored), revealed_ap = q_of(QualityReading::new_cells) - explored;
+    const double score = q_of(QualityReading::score);
+    // No explored area cell (S = N = 0) and one revealed cell wholly seen
+    // (R = 1): the score's change is that cell's expected AP, 0.8259240.
+    EXPECT_NEAR(revealed_ap, 0.8259240, 1e-6);
+    EXPECT_NEAR(score, revealed_ap, 1e-6);  // not explored + revealed_ap = 1.552
+    EXPECT_NEAR(explored, 0.7262173, 1e-6);
+    area[seen] = 1;
+  }
   // Cells outside the area are not revealed into the score.
   area[fresh] = 0;
   EXPECT_NEAR(q_of(QualityReading::new_cells), 0.7262173, 1e-5);
