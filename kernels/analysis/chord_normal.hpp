@@ -43,7 +43,6 @@ inline float chord_vertical(const PointsView& p, const GroundFrame& frame, std::
   return std::fabs(n[0] * frame.up[0] + n[1] * frame.up[1] + n[2] * frame.up[2]) / len;
 }
 
-
 // Mesh steps either side for chords at least min_length long at this mesh
 // spacing (sqrt P_Ar), at most max_steps.
 inline std::int64_t chord_steps(float spacing, float min_length, std::int64_t max_steps) {

@@ -1,7 +1,6 @@
 #include "kernels/analysis/obstacle.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -214,11 +213,7 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
     const std::int64_t k = ix.cell(points, i);
     const float h = frame.vertical_offset(points, i);
     if (k < 0 || !(std::fabs(h) < 1e6f)) return;
-    const auto mm = static_cast<std::int32_t>(std::lround(h * 1000.0f));
-    std::atomic_ref<std::int32_t> cell(lowest[static_cast<std::size_t>(k)]);
-    std::int32_t seen = cell.load(std::memory_order_relaxed);
-    while (mm < seen && !cell.compare_exchange_weak(seen, mm, std::memory_order_relaxed)) {
-    }
+    par::atomic_min(lowest[static_cast<std::size_t>(k)], static_cast<std::int32_t>(std::lround(h * 1000.0f)));
   });
   // Which point is the lowest: the smallest index among those at the lowest
   // millimetre, again independent of the order of updates.
@@ -231,11 +226,7 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
       if (k < 0) return;
       const float h = frame.vertical_offset(points, i);
       if (!(std::fabs(h) < 1e6f) || std::lround(h * 1000.0f) != lowest[static_cast<std::size_t>(k)]) return;
-      const auto me = static_cast<std::int32_t>(i);
-      std::atomic_ref<std::int32_t> cell(lowest_point[static_cast<std::size_t>(k)]);
-      std::int32_t seen = cell.load(std::memory_order_relaxed);
-      while (me < seen && !cell.compare_exchange_weak(seen, me, std::memory_order_relaxed)) {
-      }
+      par::atomic_min(lowest_point[static_cast<std::size_t>(k)], static_cast<std::int32_t>(i));
     });
   }
   // Across the 3 x 3 cells two points lie at most 2 sqrt(2) cells apart: the

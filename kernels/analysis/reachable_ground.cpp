@@ -1,7 +1,6 @@
 #include "kernels/analysis/reachable_ground.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -40,12 +39,6 @@ ReachableGround reachable_ground(const PointsView& points, const GroundFrame& fr
   // Lowest return per ring, mm along up. A minimum does not depend on the
   // order of updates: the same cells at any thread count.
   par::for_each(count, 65536, [&](std::size_t k) { lowest[k] = ReachableGround::none; });
-  const auto lower = [&](std::int64_t k, std::int32_t mm) {
-    std::atomic_ref<std::int32_t> cell(lowest[static_cast<std::size_t>(k)]);
-    std::int32_t seen = cell.load(std::memory_order_relaxed);
-    while (mm < seen && !cell.compare_exchange_weak(seen, mm, std::memory_order_relaxed)) {
-    }
-  };
   par::for_blocks(points.size(), 4096, [&](std::size_t begin, std::size_t end) {
     // Neighbouring beams mostly share a ring: their minimum goes out in one update.
     std::int64_t run_ring = -1;
@@ -64,11 +57,11 @@ ReachableGround reachable_ground(const PointsView& points, const GroundFrame& fr
         run_low = std::min(run_low, mm);
         continue;
       }
-      if (run_ring >= 0) lower(run_ring, run_low);
+      if (run_ring >= 0) par::atomic_min(lowest[static_cast<std::size_t>(run_ring)], run_low);
       run_ring = k;
       run_low = mm;
     }
-    if (run_ring >= 0) lower(run_ring, run_low);
+    if (run_ring >= 0) par::atomic_min(lowest[static_cast<std::size_t>(run_ring)], run_low);
   });
 
   // Walk each sector outward, in place: a ring's lowest becomes its reference.
@@ -101,10 +94,11 @@ ReachableGround reachable_ground(const PointsView& points, const GroundFrame& fr
         const double from_d = below_span == 0 ? 0.0 : reached_d[below_span - 1];
         const double from_h = below_span == 0 ? wheels_up : reached_h[below_span - 1];
         const double low = static_cast<double>(ring[r]) * 0.001;
-        // The slope over span and the step from the ring before, both
-        // climbable. Past a ring not reached (a step, a rock, a wall) only
-        // ground at the level of the last ground reached is reached again:
-        // a step is no less a step for the rings the walk waits behind it.
+        // The slope over span and the step from the last ground reached,
+        // both climbable. Past a ring not reached (a step, a rock, a wall)
+        // the step's run is one ring: only ground at the level of the last
+        // ground reached is reached again, a step is no less a step for the
+        // rings the walk waits behind it.
         const double step_run = previous_reached ? d - last_d : ring_m;
         const bool reached_ring = std::fabs(low - from_h) <= tan_theta * (d - from_d) + tolerance &&
                                   std::fabs(low - last_h) <= tan_theta * step_run + tolerance;

@@ -35,7 +35,7 @@ struct ReachableGroundParams {
   double ring_m = 0.25;           // ring width across world up
   double max_distance_m = 40.0;   // no reference beyond
   double span_m = 1.0;            // the slope is read over at least this distance
-  double gap_m = 2.0;             // rings not reached, in a row, that end the walk
+  double gap_m = 2.0;             // this far past the last ground reached, the walk ends
   double tolerance_m = 0.05;      // range noise (12 mm, 4 sigma) on top of tan(theta) x distance
   // (2) takes h from this ground only where the point's surface is no steeper
   // than theta (the walk reads slopes along the sector, not across it). Where

@@ -7,7 +7,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace vantage::par {
@@ -62,6 +64,16 @@ T reduce(std::size_t n, std::size_t grain, T identity, Block&& block, Join&& joi
   T total = identity;
   for (auto& p : partial) total = join(total, p);
   return total;
+}
+
+// slot = min(slot, value), safe against other threads doing the same: a
+// minimum does not depend on the order of updates, so a grid of minima
+// filled in parallel is the same at any thread count.
+inline void atomic_min(std::int32_t& slot, std::int32_t value) {
+  std::atomic_ref<std::int32_t> cell(slot);
+  std::int32_t seen = cell.load(std::memory_order_relaxed);
+  while (value < seen && !cell.compare_exchange_weak(seen, value, std::memory_order_relaxed)) {
+  }
 }
 
 }  // namespace vantage::par

@@ -158,6 +158,7 @@ struct Item {
   std::uint32_t first;
   std::uint8_t n;
   std::uint8_t kind;
+  std::uint8_t in_area;  // an exploration-area cell: the score reading counts only those
   double gain;
   double ap;
 };
@@ -352,7 +353,8 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
           }
           // An unexplored item's `gain` holds its beam share (beam_spacing),
           // `ap` its expected AP at mean AP 0 (new_cells, score).
-          Item it{cell, static_cast<std::uint32_t>(jobs.size()), 0, kind_unexplored, p.beam_spacing ? beam_share(d2) : 1.0,
+          Item it{cell, static_cast<std::uint32_t>(jobs.size()), 0, kind_unexplored,
+                  static_cast<std::uint8_t>(ci.explorable ? 1 : 0), p.beam_spacing ? beam_share(d2) : 1.0,
                   count_new && ci.explorable ? gain_at(cx - s.x, cy - s.y, z_lo - s.z, 0.0, ci.nn, false, p, sin_pt) : 0.0};
           const double zs[3] = {z_lo, 0.5 * (z_lo + z_hi), z_hi};
           for (int k = 0; k < 3; ++k) {
@@ -376,8 +378,8 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
           }
           if (q <= 0.0 && !zones) continue;  // nothing a ray could add
           if (below_fan(std::sqrt(d2), ci.h_max)) continue;
-          // ap marks an area cell here (score reading: the score counts only those).
-          items.push_back({cell, static_cast<std::uint32_t>(jobs.size()), 1, kind_explored, q, ci.explorable ? 1.0 : 0.0});
+          items.push_back({cell, static_cast<std::uint32_t>(jobs.size()), 1, kind_explored,
+                           static_cast<std::uint8_t>(ci.explorable ? 1 : 0), q, 0.0});
           jobs.push_back({static_cast<float>(cx), static_cast<float>(cy), ci.h_max, cell_start, cell_end, 0});
         }
       }
@@ -397,7 +399,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
         if (it.kind == kind_unexplored) {
           const double share = it.gain * seen / 3.0;
           reached += share;
-          if (it.ap > 0.0) {  // an area cell Q counts (its expected AP is positive)
+          if (it.in_area) {  // an area cell the new_cells and score readings count
             revealed += share;
             revealed_ap += share * it.ap;
           }
@@ -405,7 +407,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
         if (seen == 0) continue;
         if (it.kind == kind_explored) {
           v.Q += it.gain;  // (22)
-          if (it.ap > 0.0) area_gain += it.gain;
+          if (it.in_area) area_gain += it.gain;
           ++v.visible;
         }
         if (!p.want_O) continue;
