@@ -158,8 +158,11 @@ std::vector<int> block_order(const PoseGraph& g) {
     Ap[static_cast<std::size_t>(c) + 1] = static_cast<std::int32_t>(Ai.size());
   }
   std::vector<std::int32_t> order(static_cast<std::size_t>(free));
-  if (free > 0 && amd_order(free, Ap.data(), Ai.data(), order.data(), nullptr, nullptr) < AMD_OK)
+  if (Ai.empty()) {  // no edge between free nodes (e.g. one node with its prior): AMD refuses an empty pattern
+    for (int c = 0; c < free; ++c) order[static_cast<std::size_t>(c)] = c;
+  } else if (amd_order(free, Ap.data(), Ai.data(), order.data(), nullptr, nullptr) < AMD_OK) {
     throw std::runtime_error("pose graph: AMD ordering failed");
+  }
   std::vector<int> var(n, -1);
   for (int k = 0; k < free; ++k)
     var[static_cast<std::size_t>(node_of_free[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])])] = k;

@@ -160,6 +160,24 @@ TEST(PoseGraphOptimise, AbsolutePriorsHoldTheGauge) {
   EXPECT_NEAR(chi2(g), r.chi2_final, 1e-12);
 }
 
+TEST(PoseGraphOptimise, NodesHeldOnlyByPriorsMoveToThem) {
+  // No edge between free nodes (the registrar's graph after its first scan):
+  // the empty block pattern, which AMD refuses, must still be solved.
+  for (const auto f : {CholmodFactorisation::supernodal, CholmodFactorisation::simplicial}) {
+    PoseGraph g;
+    g.T_world_node = {pose_from_xyzrpy(0, 0, 0, 0, 0, 0), pose_from_xyzrpy(3, 0, 0, 0, 0, 0)};
+    g.fixed = {0, 0};
+    g.priors.push_back(NodePrior{0, pose_from_xyzrpy(0.3, -0.2, 0.1, 0, 0, 0.05), Matrix6d::Identity()});
+    g.priors.push_back(NodePrior{1, pose_from_xyzrpy(2.5, 1, 0, 0, 0, 0), Matrix6d::Identity()});
+    PoseGraphParams p;
+    p.factorisation = f;
+    const PoseGraphResult r = optimise(g, p);
+    EXPECT_TRUE(r.converged) << r.termination;
+    EXPECT_LT((g.T_world_node[0].matrix() - g.priors[0].T_world_node.matrix()).norm(), 1e-9);
+    EXPECT_LT((g.T_world_node[1].matrix() - g.priors[1].T_world_node.matrix()).norm(), 1e-9);
+  }
+}
+
 TEST(PoseGraphOptimise, RejectsBadPriors) {
   PoseGraph g;
   g.T_world_node.assign(2, Eigen::Isometry3d::Identity());
