@@ -110,6 +110,15 @@ Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const 
   };
   planning::ViewParams vp = view_params(cfg);
   vp.explorable = limits.explorable;
+  // Walled-in cells (roofs) add nothing to A(t): they leave the cells A counts.
+  std::vector<std::uint8_t> gain_cells;
+  if (cfg.gain_skips_walled_in) {
+    gain_cells.assign(geo.size(), 0);
+    planning::walled_in_cells(g, walled_in_params(cfg), gain_cells);
+    for (std::uint32_t c = 0; c < geo.size(); ++c)
+      gain_cells[c] = !gain_cells[c] && (limits.explorable.empty() || limits.explorable[c]) ? 1 : 0;
+    vp.explorable = gain_cells;
+  }
   std::vector<float> ground(geo.size(), std::numeric_limits<float>::quiet_NaN());
   double ground_reach = -1.0;  // half side of the window `ground` is filled for
   auto evaluate = [&](std::size_t from) {

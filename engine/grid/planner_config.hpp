@@ -10,6 +10,7 @@
 #include "kernels/planning/path_cost.hpp"
 #include "kernels/planning/utility.hpp"
 #include "kernels/planning/view_terms.hpp"
+#include "kernels/planning/walled_in.hpp"
 
 namespace vantage {
 
@@ -45,6 +46,14 @@ struct NbvPlannerConfig {
   // A(t) counts each unexplored cell with the share of it the fan's beams
   // reach from sensor_height_m (view_terms.hpp; planner.md). false: (16)-(17) literally.
   bool gain_beam_spacing = true;
+  // A(t) leaves out the unknown cells walled in on every side, within
+  // walled_in_reach_m, by explored columns rising more than sensor_height_m +
+  // walled_in_margin_m: seen from the ground only over those walls, where a
+  // flat roof faces away from the sensor (walled_in.hpp; planner.md, "Why
+  // structured stalls"). false: (16)-(17) count them.
+  bool gain_skips_walled_in = false;
+  double walled_in_margin_m = 0.25;
+  double walled_in_reach_m = 20.0;
   // Q(t)'s expected point area (19) divided by the cosine of incidence on
   // the cell, as (8) measures it (view_terms.hpp; planner.md).
   bool quality_incidence = true;
@@ -85,6 +94,10 @@ inline planning::PathCostParams path_cost_params(const NbvPlannerConfig& c) {
   p.window_m = c.search_window_m;
   p.footprint_m = c.footprint_m;
   return p;
+}
+
+inline planning::WalledInParams walled_in_params(const NbvPlannerConfig& c) {
+  return {c.sensor_height_m + c.walled_in_margin_m, c.walled_in_reach_m};
 }
 
 inline planning::ViewParams view_params(const NbvPlannerConfig& c) {

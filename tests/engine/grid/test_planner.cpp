@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <numbers>
 #include <vector>
 
 #include "engine/grid/planner.hpp"
@@ -244,6 +246,62 @@ TEST(Planner, ADrawThatGainsNothingIsWidenedToTheSearchWindow) {
   EXPECT_LT(winner(disk).x, 14.0);
   EXPECT_GT(winner(wide).x, 15.0) << "towards the unknown space";
   EXPECT_GT(wide.raw[static_cast<std::size_t>(wide.winner)].A, 0.0);
+}
+
+// A 6 m x 6 m building 5 m east of the robot, 6 m high: explored ground all
+// round, its four walls explored, its roof (the 10 x 10 cells inside) unknown.
+// A(t) predicts the roof visible over the walls (the middle and top points of
+// (16)-(17)); with gain_skips_walled_in every candidate's A is the A with the
+// roof taken out of the area, and the other terms do not change.
+TEST(Planner, WalledInCellsAddNothingToTheGain) {
+  InformationGrid grid{grid_covering(-15, -15, 30, 15)};
+  test::SyntheticScan s;
+  s.ground(-15, 5, -15, 15, 0.0, 0.9f);
+  s.ground(11, 15, -15, 15, 0.0, 0.9f);
+  s.ground(5, 11, -15, -3, 0.0, 0.9f);
+  s.ground(5, 11, 3, 15, 0.0, 0.9f);
+  s.wall(5.1, -3, 3, 6.0);
+  s.wall(10.9, -3, 3, 6.0);
+  for (double x = 5.125; x < 11.0; x += 0.25)
+    for (double z = 0.0; z <= 6.0; z += 0.25)
+      for (const double y : {-2.9, 2.9}) s.points.push_back({{x, y, z}, {0, y > 0 ? -1.0 : 1.0, 0}, 0.0f, 0.95f, 0.9f});
+  grid.project(s.make(1, test::pose(0, 0, 1.0)));
+  const planning::GridGeometry& geo = grid.geometry();
+  std::vector<std::uint8_t> roof(geo.size(), 0), no_roof(geo.size(), 1);
+  int roof_cells = 0;
+  for (std::uint32_t c = 0; c < geo.size(); ++c) {
+    const double x = geo.centre_x(c), y = geo.centre_y(c);
+    roof[c] = x > 5.5 && x < 10.5 && y > -2.5 && y < 2.5 ? 1 : 0;
+    roof_cells += roof[c];
+    no_roof[c] = 1 - roof[c];
+    if (roof[c]) {
+      ASSERT_EQ(grid.view().count[c], 0u) << c;
+    }
+  }
+  ASSERT_EQ(roof_cells, 100);
+  std::vector<std::uint8_t> walled(geo.size(), 0);
+  NbvPlannerConfig cfg = weights(1.0, 0.05, 0.05);
+  cfg.gain_skips_walled_in = false;
+  planning::walled_in_cells(grid.view(), walled_in_params(cfg), walled);
+  EXPECT_EQ(walled, roof);  // the unknown east of x = 15 is open
+
+  const Eigen::Isometry3d robot = test::pose(0, 0, 1.0);
+  const Plan off = plan(grid, robot, cfg, 7);
+  const Plan masked = plan(grid, robot, cfg, 7, 0, PlanLimits{no_roof, {}});
+  cfg.gain_skips_walled_in = true;
+  const Plan on = plan(grid, robot, cfg, 7);
+  ASSERT_EQ(on.raw.size(), masked.raw.size());
+  ASSERT_EQ(on.raw.size(), off.raw.size());
+  double roof_gain = 0.0;
+  for (std::size_t i = 0; i < on.raw.size(); ++i) {
+    EXPECT_EQ(on.raw[i].A, masked.raw[i].A) << i;
+    EXPECT_EQ(on.raw[i].unexplored, masked.raw[i].unexplored) << i;
+    EXPECT_EQ(on.raw[i].Q, off.raw[i].Q) << i;
+    EXPECT_EQ(on.raw[i].O, off.raw[i].O) << i;
+    EXPECT_LE(on.raw[i].A, off.raw[i].A) << i;
+    roof_gain = std::max(roof_gain, (off.raw[i].A - on.raw[i].A) * std::numbers::pi * 400.0 / geo.cell_area());
+  }
+  EXPECT_GT(roof_gain, 30.0);  // some candidate counts more than 30 roof cells without the option
 }
 
 // The path begins at the robot's position, not at its cell's centre; the
