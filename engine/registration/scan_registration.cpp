@@ -10,7 +10,8 @@ namespace {
 slam::CloudView cloud_of(const Scan& s) { return slam::CloudView{s.points.x, s.points.y, s.points.z}; }
 
 // Information of the relative prior between two stops, from their 1-sigma
-// uncertainties (used only when ICP finds no edge, to keep the graph connected).
+// uncertainties (used only without absolute priors, when ICP finds no edge,
+// to keep the graph connected).
 slam::Matrix6d prior_information(const PosePrior& a, const PosePrior& b) {
   slam::Vector6d var;
   var << a.sigma_xy_m * a.sigma_xy_m + b.sigma_xy_m * b.sigma_xy_m,
@@ -82,10 +83,17 @@ RegistrationReport ScanRegistrar::add(std::vector<Scan>& scans) {
     next.fixed.push_back(params_.absolute_priors ? 0 : 1);
     rep.registered = true;
   } else {
-    // Start: the previous scan's corrected pose moved by the prior's relative motion.
+    // Start: the new prior moved by the previous scan's correction, the
+    // rotation turning the orientation only. The fixes are in the world frame,
+    // so their step is too: turned by a heading correction of 2 degrees a
+    // 38 m step would start the scan 1.3 m off.
     const Scan& prev = scans[k - 1];
-    const Eigen::Isometry3d T_prev_k = prev.prior.T_world_sensor.inverse() * s.prior.T_world_sensor;
-    const Eigen::Isometry3d T_world_init = graph_.T_world_node[k - 1] * T_prev_k;
+    const Eigen::Isometry3d& P_prev = prev.prior.T_world_sensor;
+    const Eigen::Isometry3d T_prev_k = P_prev.inverse() * s.prior.T_world_sensor;
+    const Eigen::Isometry3d correction = graph_.T_world_node[k - 1] * P_prev.inverse();
+    Eigen::Isometry3d T_world_init = s.prior.T_world_sensor;
+    T_world_init.linear() = correction.linear() * s.prior.T_world_sensor.linear();
+    T_world_init.translation() += graph_.T_world_node[k - 1].translation() - P_prev.translation();
     T_world_k = T_world_init;
     bool placed = false;
     for (const std::uint32_t j : candidates(T_world_init, k)) {
@@ -108,14 +116,19 @@ RegistrationReport ScanRegistrar::add(std::vector<Scan>& scans) {
     for (const auto& e : rep.edges)
       next.edges.push_back(slam::PoseEdge{e.from, e.to, e.icp.T_target_source,
                                           edge_information_from_icp(e.icp.T_target_source, e.icp.information)});
-    if (rep.edges.empty())  // no overlap found: keep the graph connected by the prior
+    // No overlap found: without absolute priors the prior's relative motion
+    // keeps the graph connected. With them it would count both fixes twice
+    // (it is their difference), and its x/y sigma leaves out the heading
+    // error that turns the whole step (2 degrees on 38 m: 1.3 m).
+    if (rep.edges.empty() && !params_.absolute_priors)
       next.edges.push_back(slam::PoseEdge{k - 1, k, T_prev_k, prior_information(prev.prior, s.prior)});
     rep.registered = !rep.edges.empty();
     rep.loop_closed = std::any_of(rep.edges.begin(), rep.edges.end(), [](const auto& e) { return e.loop; });
   }
-  // Relax on a loop closure, and (with absolute priors) when the prior alone
-  // placed the scan; otherwise only check the new graph.
-  const bool relax = rep.loop_closed || (params_.absolute_priors && !rep.registered);
+  // Relax on a loop closure and, with absolute priors, after every scan (or
+  // only when the prior alone placed it); otherwise only check the new graph.
+  const bool relax =
+      rep.loop_closed || (params_.absolute_priors && (params_.relax_every_scan || !rep.registered));
   if (relax)
     rep.relaxation = slam::optimise(next, params_.graph);
   else

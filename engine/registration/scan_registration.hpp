@@ -3,7 +3,8 @@
 // overlap checked by the ICP fitness), started from the localization prior.
 // Every successful ICP becomes an edge of a 6-DoF pose graph over all scans.
 // An edge to a scan that is not a recent neighbour in time is a loop closure:
-// the whole graph is relaxed (Levenberg-Marquardt over CHOLMOD) and the
+// the whole graph (with an absolute prior per scan) is relaxed
+// (Levenberg-Marquardt over CHOLMOD; optionally after every scan) and the
 // corrected poses are written back into every Scan::T_world_scan.
 #pragma once
 
@@ -23,12 +24,18 @@ struct RegistrationParams {
     slam::IcpParams p;  // the real-data set, with coarser voxels for full 0.5-degree turns
     p.source_voxel.voxel_m = p.target_voxel.voxel_m = 0.25;
     p.source_voxel.max_range_m = p.target_voxel.max_range_m = 20.0;
+    // Settled at 2.5 % of the voxel edge: below it, matches switching between
+    // 0.2-0.25 m voxels kept the steps above 0.5 mm (and on some pairs 2 mm)
+    // for ever, a limit cycle ("did not converge" in 200 iterations on pairs
+    // within 5 mm of the truth), and the edge was lost.
+    p.translation_tolerance_m = 5e-3;
+    p.rotation_tolerance_rad = 5e-4;
     return p;
   }();
   std::size_t max_neighbours = 3;    // ICP against this many closest previous scans
   double neighbour_radius_m = 12.0;  // ... within this distance of the new scan's initial pose
   std::uint32_t loop_min_gap = 3;    // an edge to a scan this many or more steps back closes a loop
-  double min_fitness = 0.4;          // overlap needed to keep an edge
+  double min_fitness = 0.3;          // overlap needed to keep an edge (stops 12-15 m apart: 0.32-0.45)
   double loop_min_fitness = 0.5;     // stricter for loop closures
   // An edge that would move the new scan further from its prior-based start
   // than this many 1-sigma of the relative prior (x/y and yaw of both stops) is
@@ -42,6 +49,13 @@ struct RegistrationParams {
   // of failed ICPs stays near the DGPS fixes instead of drifting.
   bool absolute_priors = true;
   double prior_roll_pitch_sigma_rad = 0.05;
+  // With absolute priors, relax the graph after every scan, not only on a
+  // loop closure: ICP fixes the scans relative to each other, and only the
+  // relaxation lets all DGPS fixes together place them in the world (else a
+  // registered scan keeps the error of the fix its chain started from, until
+  // the next relaxation). Off by default until the Session's test allows
+  // earlier scans to move without a loop closure (docs/slam.md).
+  bool relax_every_scan = false;
   slam::PoseGraphParams graph{};
 };
 

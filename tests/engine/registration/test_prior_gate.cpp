@@ -12,7 +12,8 @@ namespace {
 
 // Two stops 2 m apart on `simple`; the second prior is 0.5 m off the truth but
 // claims the given 1-sigma x/y uncertainty. Returns the second scan's report
-// and its position error.
+// and its position error relative to the first scan (the edge's own error:
+// the relaxation moves both scans by their fixes together).
 std::pair<RegistrationReport, double> second_stop(double claimed_sigma_xy_m, double max_prior_sigmas) {
   const sim::World world = sim::make_builtin_world("simple", 1);
   sim::SimBase base(world, sim::BaseParams{}, 7);
@@ -21,7 +22,7 @@ std::pair<RegistrationReport, double> second_stop(double claimed_sigma_xy_m, dou
   params.max_prior_sigmas = max_prior_sigmas;
   ScanRegistrar registrar(params);
   std::vector<Scan> scans;
-  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity(), truth0 = truth;
   RegistrationReport last;
   for (int i = 0; i < 2; ++i) {
     if (i == 1) {
@@ -29,6 +30,7 @@ std::pair<RegistrationReport, double> second_stop(double claimed_sigma_xy_m, dou
       base.follow(wp);
     }
     truth = base.T_world_sensor();
+    if (i == 0) truth0 = truth;
     PosePrior prior;
     prior.T_world_sensor = truth;
     if (i == 1) prior.T_world_sensor.translation() += Eigen::Vector3d(0.3, 0.4, 0.0);  // 0.5 m off
@@ -37,7 +39,8 @@ std::pair<RegistrationReport, double> second_stop(double claimed_sigma_xy_m, dou
     scans.push_back(scan_from_raw(raw, static_cast<std::uint32_t>(i), prior));
     last = registrar.add(scans);
   }
-  return {last, (scans[1].T_world_scan.translation() - truth.translation()).norm()};
+  const Eigen::Isometry3d est_0_1 = scans[0].T_world_scan.inverse() * scans[1].T_world_scan;
+  return {last, (est_0_1.translation() - (truth0.inverse() * truth).translation()).norm()};
 }
 
 TEST(PriorGate, DropsAnEdgeFarOutsideTheClaimedUncertainty) {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <span>
 
 #include "drivers/sim/builtin_worlds.hpp"
 #include "drivers/sim/sim_base.hpp"
@@ -75,6 +76,72 @@ TEST(ScanRegistration, TwentyScanLoopInSimpleWorldClosesTheLoop) {
   EXPECT_GE(e_prior.rms_m, 0.30);
   EXPECT_LE(e_slam.rms_m, 0.05);
   EXPECT_LE(e_slam.rms_deg, 0.3);
+}
+
+// Seven stops 11-14 m apart around the `simple` world of seed 1 (the first
+// stops of a greedy exploration), driven in straight legs with the default
+// localization noise. Errors here are absolute, against the simulator's true
+// sensor pose: "at its scan" is the pose the planner starts from right after
+// the scan was registered, "final" the pose after the last scan.
+struct WorldErrors {
+  double prior_rms_m = 0.0, at_scan_rms_m = 0.0, final_rms_m = 0.0, final_rms_deg = 0.0;
+  std::size_t registered = 0;
+};
+
+WorldErrors exploration_stops(const RegistrationParams& params) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+  const sim::World world = sim::make_builtin_world("simple", 1);
+  sim::SimBase base(world, sim::BaseParams{}, 11);
+  const sim::LaserParams laser;
+  const std::vector<double> turret = sim::sweep_angles(sim::TurretParams{});
+  const Eigen::Vector2d stops[] = {{5.5, 9.5}, {16.4, 8.4}, {21.9, -2.7}, {16.6, -14.8}, {4.5, -22.0}, {-8.3, -15.8}};
+  ScanRegistrar registrar(params);
+  std::vector<Scan> scans;
+  std::vector<Eigen::Isometry3d> truth;
+  WorldErrors e;
+  for (std::size_t i = 0; i <= std::size(stops); ++i) {
+    if (i > 0) base.follow(std::span(&stops[i - 1], 1));
+    const PosePrior p = base.pose_prior();
+    truth.push_back(base.T_world_sensor());
+    const RawScan raw = sim::simulate_sweep(world, base.T_world_sensor(), laser, turret, 3, static_cast<std::uint64_t>(i));
+    scans.push_back(scan_from_raw(raw, static_cast<std::uint32_t>(i), p));
+    const RegistrationReport rep = registrar.add(scans);
+    e.registered += rep.registered && i > 0 ? 1 : 0;
+    e.prior_rms_m += (p.T_world_sensor.translation() - truth[i].translation()).head<2>().squaredNorm();
+    e.at_scan_rms_m += (scans[i].T_world_scan.translation() - truth[i].translation()).head<2>().squaredNorm();
+  }
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    e.final_rms_m += (scans[i].T_world_scan.translation() - truth[i].translation()).head<2>().squaredNorm();
+    e.final_rms_deg += std::pow(slam::rotation_error_rad(scans[i].T_world_scan, truth[i]) * 180.0 / std::numbers::pi, 2);
+  }
+  const double n = static_cast<double>(scans.size());
+  e.prior_rms_m = std::sqrt(e.prior_rms_m / n);
+  e.at_scan_rms_m = std::sqrt(e.at_scan_rms_m / n);
+  e.final_rms_m = std::sqrt(e.final_rms_m / n);
+  e.final_rms_deg = std::sqrt(e.final_rms_deg / n);
+  return e;
+}
+
+TEST(ScanRegistration, StopsTwelveMetresApartArePlacedByAllFixesTogether) {
+  // Every scan overlaps the one before (fitness 0.3-0.65), so ICP makes the
+  // stops one rigid map and all seven DGPS fixes together place it. Before,
+  // the map kept the first fix's error (and the graph was relaxed only on a
+  // loop closure), and edges were lost to a non-converging ICP and to the
+  // 0.4 fitness gate.
+  RegistrationParams params;  // as the session sets it from the default [slam]
+  params.icp.source_voxel.voxel_m = params.icp.target_voxel.voxel_m = 0.2;
+  params.icp.max_iterations = 40;
+  params.neighbour_radius_m = 10.0;
+  params.relax_every_scan = true;
+  const WorldErrors e = exploration_stops(params);
+  std::cout << "7 stops 11-14 m apart: prior RMS " << e.prior_rms_m * 100 << " cm; at their scan "
+            << e.at_scan_rms_m * 100 << " cm; final " << e.final_rms_m * 100 << " cm / " << e.final_rms_deg
+            << " deg; " << e.registered << "/6 registered\n";
+  EXPECT_GE(e.registered, 5u);  // measured 6 (before: 4)
+  EXPECT_GE(e.prior_rms_m, 0.3);
+  EXPECT_LE(e.final_rms_m, 0.20);    // measured 14.8 cm (before: 41.7 cm)
+  EXPECT_LE(e.at_scan_rms_m, 0.30);  // 22.2 cm (before: 40.3 cm)
+  EXPECT_LE(e.final_rms_deg, 1.0);   // 0.47 deg (before: 1.28 deg)
 }
 
 TEST(ScanRegistration, BitIdenticalPosesAtOneAndTwoThreads) {
