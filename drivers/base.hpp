@@ -21,8 +21,10 @@ class Base {
   virtual ~Base() = default;
   // DGPS + IMU + odometry estimate of T_world_sensor at the current stop.
   virtual PosePrior pose_prior() const = 0;
-  // Drives through the waypoints (world x, y in metres) in order and stops at
-  // the last one, or earlier where it cannot go on.
+  // Drives along the path through the waypoints (world x, y in metres) and
+  // stops at the last one, or earlier where it cannot go on. The base's own
+  // controller tracks the path (it need not pass each waypoint exactly: the
+  // first one is where the map puts the robot, off by the pose error).
   virtual FollowResult follow(std::span<const Eigen::Vector2d> waypoints) = 0;
 };
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "drivers/path_track.hpp"
 #include "kernels/core/random.hpp"
 
 namespace vantage::sim {
@@ -45,6 +46,8 @@ SimBase::SimBase(const World& world, BaseParams params, std::uint64_t seed)
   positive(params.wheelbase_m, "wheelbase_m");
   positive(params.track_m, "track_m");
   positive(params.drive_step_m, "drive_step_m");
+  positive(params.lookahead_m, "lookahead_m");
+  non_negative(params.backup_m, "backup_m");
   positive(params.max_slope_deg, "max_slope_deg");
   non_negative(params.max_step_m, "max_step_m");
   non_negative(params.dgps_sigma_xy_m, "dgps_sigma_xy_m");
@@ -99,6 +102,7 @@ void SimBase::place(double x, double y, double yaw_rad) {
     throw std::invalid_argument("world " + world_->name() + ": a wheel has no ground at " + at_xy({x, y}));
   T_world_base_ = *pose;
   yaw_ = wrap_pi(yaw_rad);
+  track_.clear();
   ++stop_;
 }
 
@@ -131,54 +135,107 @@ PosePrior SimBase::pose_prior() const {
 FollowResult SimBase::follow(std::span<const Eigen::Vector2d> waypoints) {
   FollowResult result;
   const BaseParams& p = params_;
-  const double cos_max = std::cos(p.max_slope_deg * deg);
   const auto stop = [&](const std::string& why) {
     result.stop_reason = "stopped at " + at_xy(T_world_base_.translation().head<2>()) + ": " + why;
+    if (const double back = back_up(); back > 0.0) {
+      result.distance_m += back;
+      std::ostringstream m;
+      m.precision(2);
+      m << std::fixed << "; backed up " << back << " m to " << at_xy(T_world_base_.translation().head<2>());
+      result.stop_reason += m.str();
+    }
     ++stop_;
     return result;
   };
-  for (const Eigen::Vector2d& goal : waypoints) {
-    Eigen::Vector2d here = T_world_base_.translation().head<2>();
-    const Eigen::Vector2d to_goal = goal - here;
-    if (to_goal.norm() < 1e-9) continue;
-    // Turn on the spot towards the waypoint (differential drive).
-    const double heading = std::atan2(to_goal.y(), to_goal.x());
-    const double z_probe = T_world_base_.translation().z() + 1.0;
-    auto turned = rest_on_ground(here.x(), here.y(), heading, z_probe);
-    if (!turned) return stop("no ground to turn on");
-    T_world_base_ = *turned;
-    yaw_ = heading;
-    const double length = to_goal.norm();
-    for (double done = 0.0; done < length - 1e-9;) {
-      const double s = std::min(p.drive_step_m, length - done);
-      // Anything standing in front of the chassis, along its own pitched x axis?
-      const Eigen::Vector3d eye = T_world_base_ * Eigen::Vector3d(0, 0, 0.3);
-      const auto ahead = world_->cast(eye, T_world_base_.linear().col(0), s + 0.5 * p.wheelbase_m);
-      if (ahead && std::abs(ahead->normal.z()) < cos_max)
-        return stop("obstacle (label " + std::to_string(ahead->label) + ") ahead");
-      const Eigen::Vector2d next = here + (done + s) / length * to_goal;
-      const double z_now = T_world_base_.translation().z();
-      auto pose = rest_on_ground(next.x(), next.y(), heading, z_now + 1.0);
-      if (!pose) return stop("no ground ahead");
-      if (std::abs(pose->translation().z() - z_now) > p.max_step_m + s * std::tan(p.max_slope_deg * deg))
-        return stop("ledge ahead");
-      if (tilt_rad(*pose) > p.max_slope_deg * deg) return stop("slope steeper than max_slope_deg");
-      T_world_base_ = *pose;
-      done += s;
-      odometer_m_ += s;
-      result.distance_m += s;
-      // Odometry drift: a random walk, variance proportional to distance (k^2 s).
-      const double sq = std::sqrt(s);
-      drift_xy_ += p.drift_xy_per_sqrt_m * sq *
-                   Eigen::Vector2d(rng::normal(seed_, drift_stream, 3 * steps_),
-                                   rng::normal(seed_, drift_stream, 3 * steps_ + 1));
-      drift_yaw_ += p.drift_yaw_deg_per_sqrt_m * deg * sq * rng::normal(seed_, drift_stream, 3 * steps_ + 2);
-      ++steps_;
-    }
+  if (waypoints.empty()) {
+    result.reached = true;
+    ++stop_;
+    return result;
   }
-  result.reached = true;
-  ++stop_;
-  return result;
+  const PathTrack track(waypoints);
+  const Eigen::Vector2d last = waypoints.back();
+  const Eigen::Vector2d start = T_world_base_.translation().head<2>();
+  // Tracking the path drives about its length; a base that has driven twice
+  // that (plus the way onto the path) has lost it.
+  const double max_distance_m = 2.0 * (track.length() + (waypoints.front() - start).norm()) + p.lookahead_m;
+  double progress = 0.0;  // arc length of the path point closest to the base
+  while (result.distance_m <= max_distance_m) {
+    const Eigen::Vector2d here = T_world_base_.translation().head<2>();
+    if ((here - last).norm() <= 1e-9) {
+      result.reached = true;
+      ++stop_;
+      return result;
+    }
+    progress = track.closest(here, progress, progress + p.lookahead_m + p.drive_step_m);
+    const Eigen::Vector2d carrot = track.at(progress + p.lookahead_m);
+    const Eigen::Vector2d to = carrot - here;
+    const double gap = to.norm();
+    if (gap < 1e-9) {  // the path comes back to the base here: look further along
+      progress += p.drive_step_m;
+      continue;
+    }
+    const bool final_step = carrot == last && gap <= p.drive_step_m;
+    const double heading = std::atan2(to.y(), to.x());
+    if (std::abs(wrap_pi(heading - yaw_)) > 1e-12) {  // turn on the spot (differential drive)
+      auto turned = rest_on_ground(here.x(), here.y(), heading, T_world_base_.translation().z() + 1.0);
+      if (!turned) return stop("no ground to turn on");
+      T_world_base_ = *turned;
+      yaw_ = heading;
+    }
+    const double s = final_step ? gap : p.drive_step_m;
+    if (const auto why = blocked_ahead(s)) return stop(*why);
+    const Eigen::Vector2d next = final_step ? last : Eigen::Vector2d(here + (s / gap) * to);
+    const double z_now = T_world_base_.translation().z();
+    auto pose = rest_on_ground(next.x(), next.y(), heading, z_now + 1.0);
+    if (!pose) return stop("no ground ahead");
+    if (std::abs(pose->translation().z() - z_now) > p.max_step_m + s * std::tan(p.max_slope_deg * deg))
+      return stop("ledge ahead");
+    if (tilt_rad(*pose) > p.max_slope_deg * deg) return stop("slope steeper than max_slope_deg");
+    if (p.backup_m > 0.0) {
+      track_.push_back({T_world_base_, yaw_, s});
+      if (track_.size() > static_cast<std::size_t>(std::ceil(p.backup_m / p.drive_step_m)) + 1)
+        track_.erase(track_.begin());
+    }
+    step_to(*pose, heading, s);
+    result.distance_m += s;
+  }
+  return stop("no progress along the path");
+}
+
+void SimBase::step_to(const Eigen::Isometry3d& pose, double yaw_rad, double s) {
+  const BaseParams& p = params_;
+  T_world_base_ = pose;
+  yaw_ = yaw_rad;
+  odometer_m_ += s;
+  // Odometry drift: a random walk, variance proportional to distance (k^2 s).
+  const double sq = std::sqrt(s);
+  drift_xy_ += p.drift_xy_per_sqrt_m * sq *
+               Eigen::Vector2d(rng::normal(seed_, drift_stream, 3 * steps_),
+                               rng::normal(seed_, drift_stream, 3 * steps_ + 1));
+  drift_yaw_ += p.drift_yaw_deg_per_sqrt_m * deg * sq * rng::normal(seed_, drift_stream, 3 * steps_ + 2);
+  ++steps_;
+}
+
+double SimBase::back_up() {
+  // Each pose of the track was stood on and driven from, so the way back is
+  // clear of the world's (static) surfaces: reverse gear, no turning.
+  double backed = 0.0;
+  while (!track_.empty() && backed < params_.backup_m - 1e-9) {
+    const TrackPose back = track_.back();
+    track_.pop_back();
+    step_to(back.T_world_base, back.yaw_rad, back.step_m);
+    backed += back.step_m;
+  }
+  return backed;
+}
+
+std::optional<std::string> SimBase::blocked_ahead(double step_m) const {
+  // Anything standing in front of the chassis, along its own pitched x axis?
+  const Eigen::Vector3d eye = T_world_base_ * Eigen::Vector3d(0, 0, 0.3);
+  const auto ahead = world_->cast(eye, T_world_base_.linear().col(0), step_m + 0.5 * params_.wheelbase_m);
+  if (ahead && std::abs(ahead->normal.z()) < std::cos(params_.max_slope_deg * deg))
+    return "obstacle (label " + std::to_string(ahead->label) + ") ahead";
+  return std::nullopt;
 }
 
 }  // namespace vantage::sim

@@ -1,5 +1,6 @@
-// Simulated six-wheel base: drives along waypoints on the world's surface
-// (pitch and roll from the ground under its wheels) and reports a noisy
+// Simulated six-wheel base: follows a path of waypoints on the world's surface
+// by pure pursuit (pitch and roll from the ground under its wheels), stops
+// where a real base would (obstacle, ledge, slope, no ground), and reports a noisy
 // localization prior: DGPS (white, per stop), IMU heading, odometry drift that
 // grows with the distance driven. Deterministic from a seed.
 #pragma once
@@ -7,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -23,6 +25,13 @@ struct BaseParams {
   double max_slope_deg = 20.0;    // theta: steeper ground stops the base
   double max_step_m = 0.25;       // highest ledge a wheel climbs in one step
   double drive_step_m = 0.1;      // integration step of the path follower
+  // Pure pursuit: the base steers for the first point of the path at least
+  // this far from it, beyond the point of the path closest to it; a waypoint
+  // beside or behind the base is not chased.
+  double lookahead_m = 1.0;
+  // Recovery: a base stopped on its way backs up this far along the track it
+  // came by (its own earlier poses, in reverse) before it reports; 0: stays.
+  double backup_m = 1.0;
   // Localization prior, 1 sigma.
   double dgps_sigma_xy_m = 0.3;
   double dgps_sigma_z_m = 0.1;
@@ -58,6 +67,20 @@ class SimBase final : public Base {
                                                   double z_from) const;
 
  private:
+  // Why the next step of `step_m` along the chassis' own (pitched) x axis is
+  // blocked by a surface steeper than theta, if it is.
+  std::optional<std::string> blocked_ahead(double step_m) const;
+  // Takes one drive step of s metres to `pose` (odometer, drift, track).
+  void step_to(const Eigen::Isometry3d& pose, double yaw_rad, double s);
+  // Backs up along the track by up to params_.backup_m; returns the distance.
+  double back_up();
+
+  struct TrackPose {
+    Eigen::Isometry3d T_world_base;
+    double yaw_rad;
+    double step_m;  // the step driven from this pose
+  };
+
   const World* world_;
   BaseParams params_;
   std::uint64_t seed_;
@@ -68,6 +91,7 @@ class SimBase final : public Base {
   std::uint64_t steps_ = 0;      // drive steps so far (odometry noise counter)
   Eigen::Vector2d drift_xy_ = Eigen::Vector2d::Zero();
   double drift_yaw_ = 0.0;
+  std::vector<TrackPose> track_;  // poses driven from, oldest first, the last backup_m of them
 };
 
 // Slope of a base pose: angle between its up axis and world +z (rad).

@@ -26,6 +26,8 @@ struct SimRig {
     bp.heading_sigma_deg = config.robot.heading_sigma_deg;
     bp.drift_xy_per_sqrt_m = config.robot.drift_xy_per_sqrt_m;
     bp.drift_yaw_deg_per_sqrt_m = config.robot.drift_yaw_deg_per_sqrt_m;
+    bp.lookahead_m = config.robot.path_lookahead_m;
+    bp.backup_m = config.robot.backup_m;
     return bp;
   }
   static sim::LaserParams laser_params(const Config& config) {

@@ -48,6 +48,8 @@ void visit_keys(C& c, V&& v) {
   v("robot", "heading_sigma_deg", r.heading_sigma_deg, Range{0.0, 45.0}, "localization prior: heading error (1 sigma), degrees");
   v("robot", "drift_xy_per_sqrt_m", r.drift_xy_per_sqrt_m, Range{0.0, 10.0}, "localization prior: odometry random walk, metres per sqrt(metre driven)");
   v("robot", "drift_yaw_deg_per_sqrt_m", r.drift_yaw_deg_per_sqrt_m, Range{0.0, 45.0}, "localization prior: heading random walk, degrees per sqrt(metre driven)");
+  v("robot", "path_lookahead_m", r.path_lookahead_m, Range{0.0, 10.0, true}, "the base's path follower steers for the first path point this far ahead of it (pure pursuit), metres");
+  v("robot", "backup_m", r.backup_m, Range{0.0, 10.0}, "a base stopped on its way backs up this far along the track it came by before the next scan, metres; 0: it stays");
 
   auto& a = c.analysis;
   v("analysis", "w_l", a.w_l, Range{0.0, 2.0}, "(4) weight of the local ground term F_pl");

@@ -170,8 +170,11 @@ std::string trajectory_csv(const RunRecord& run) {
     csv << "scan," << s.index << "," << exact(t.x()) << "," << exact(t.y()) << "," << exact(t.z()) << ","
         << exact(rpy_deg(s.T_world_scan.rotation())[2]) << "," << exact(travelled) << "\n";
     if (k + 1 == run.scans.size() || !s.plan.found) continue;
+    // Path rows: metres along the planned path from its first point. The base
+    // rounds corners (pure pursuit), so the next scan row's driven total is
+    // not this path's end added to the last one.
     const auto& path = s.plan.path;
-    double along = travelled;
+    double along = 0.0;
     for (std::size_t i = 0; i < path.size(); ++i) {
       if (i > 0) along += std::hypot(path[i][0] - path[i - 1][0], path[i][1] - path[i - 1][1]);
       double heading = 0.0;

@@ -194,8 +194,10 @@ TEST_F(Explore, TrajectoryCsvMatchesTheReport) {
   std::string line;
   std::getline(csv, line);
   EXPECT_EQ(line, "kind,scan,x,y,z,yaw_deg,distance_m");
+  // Scan rows: the distance driven so far, never falling. Path rows (after
+  // their scan): metres along that plan's path, from 0 to its length.
   std::size_t scans = 0;
-  double last = 0.0;
+  double driven = 0.0, along = 0.0, planned = 0.0;
   while (std::getline(csv, line)) {
     std::vector<std::string> f;
     std::stringstream ls(line);
@@ -203,20 +205,35 @@ TEST_F(Explore, TrajectoryCsvMatchesTheReport) {
     while (std::getline(ls, item, ',')) f.push_back(item);
     ASSERT_GE(f.size(), 7u) << line;
     const double d = std::stod(f[6]);
-    EXPECT_GE(d + 1e-9, last) << line;
-    last = d;
     if (f[0] == "scan") {
+      if (scans > 0) {
+        const auto& plan = j["scans"][scans - 1]["plan"];
+        EXPECT_NEAR(along, plan["path_length_m"].get<double>(), 1e-9) << line;
+        planned += along;
+        EXPECT_NEAR(d - driven, j["scans"][scans - 1]["drive"]["distance_m"].get<double>(), 1e-9) << line;
+      }
+      EXPECT_GE(d + 1e-9, driven) << line;
+      driven = d;
+      along = -1.0;  // the next path's first row is at 0
       const auto& pose = j["scans"][scans]["pose"];
       EXPECT_DOUBLE_EQ(std::stod(f[2]), pose["x"].get<double>());
       EXPECT_DOUBLE_EQ(std::stod(f[3]), pose["y"].get<double>());
       ++scans;
+    } else {
+      ASSERT_EQ(f[0], "path") << line;
+      if (along < 0.0) {
+        EXPECT_EQ(d, 0.0) << line;
+      } else {
+        EXPECT_GE(d + 1e-9, along) << line;
+      }
+      along = d;
     }
   }
   EXPECT_EQ(scans, j["scans"].size());
-  // The robot drives along the planned paths: the travelled distance (3D, on
-  // the terrain) is close to the length of the path rows (2D).
-  EXPECT_LE(j["summary"]["distance_m"].get<double>(), 1.25 * last + 1e-6);
-  EXPECT_GE(j["summary"]["distance_m"].get<double>(), 0.5 * last);
+  // The robot drives along the planned paths: the distance it drove is close
+  // to the paths' total length (a little shorter: it rounds their corners).
+  EXPECT_LE(j["summary"]["distance_m"].get<double>(), 1.25 * planned + 1e-6);
+  EXPECT_GE(j["summary"]["distance_m"].get<double>(), 0.5 * planned);
 }
 
 TEST_F(Explore, MapsReadBackAsRosMapAndPngs) {

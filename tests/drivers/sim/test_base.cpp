@@ -35,11 +35,14 @@ TEST(SimBase, FollowsWaypointsOnHillyTerrainWithPitchAndRollFromTheGround) {
   const World w = make_simple_world(2);
   SimBase base(w, {}, 9);
   EXPECT_NEAR(base.T_world_base().translation().norm(), 0.0, 0.05);
-  const std::vector<Eigen::Vector2d> path = {{4, 0}, {4, 4}, {-3, 4}};
+  const std::vector<Eigen::Vector2d> path = {{0, 0}, {4, 0}, {4, 4}, {-3, 4}};
   const FollowResult r = base.follow(path);
   ASSERT_TRUE(r.reached) << r.stop_reason;
-  EXPECT_NEAR(r.distance_m, 4 + 4 + 7, 1e-9);
-  EXPECT_NEAR(base.odometer_m(), 15.0, 1e-9);
+  // Pure pursuit with a 1 m lookahead rounds the two right-angle corners: a
+  // little shorter than the 15 m polyline, never longer.
+  EXPECT_LT(r.distance_m, 4 + 4 + 7);
+  EXPECT_GT(r.distance_m, 4 + 4 + 7 - 1.0);
+  EXPECT_NEAR(base.odometer_m(), r.distance_m, 1e-9);
   const Eigen::Isometry3d& T = base.T_world_base();
   EXPECT_NEAR(T.translation().x(), -3.0, 1e-9);
   EXPECT_NEAR(T.translation().y(), 4.0, 1e-9);
@@ -59,8 +62,10 @@ TEST(SimBase, FollowsWaypointsOnHillyTerrainWithPitchAndRollFromTheGround) {
 
 TEST(SimBase, StopsBeforeASlopeSteeperThanThetaAndBeforeAWall) {
   const World w = ramp_and_wall_world();
+  BaseParams stays;
+  stays.backup_m = 0.0;  // where it stops, not where it backs up to
   {
-    SimBase base(w, {}, 1);
+    SimBase base(w, stays, 1);
     const std::vector<Eigen::Vector2d> up_the_ramp = {{14, 0}};
     const FollowResult r = base.follow(up_the_ramp);
     EXPECT_FALSE(r.reached);
@@ -70,7 +75,7 @@ TEST(SimBase, StopsBeforeASlopeSteeperThanThetaAndBeforeAWall) {
     EXPECT_LT(tilt_rad(base.T_world_base()), 20.0 * deg);
   }
   {
-    SimBase base(w, {}, 1);
+    SimBase base(w, stays, 1);
     const std::vector<Eigen::Vector2d> into_the_wall = {{0, 15}};
     const FollowResult r = base.follow(into_the_wall);
     EXPECT_FALSE(r.reached);
@@ -86,6 +91,71 @@ TEST(SimBase, StopsBeforeASlopeSteeperThanThetaAndBeforeAWall) {
     EXPECT_TRUE(base.follow(up_the_ramp).reached);
     EXPECT_NEAR(tilt_rad(base.T_world_base()), 30.0 * deg, 1.0 * deg);
   }
+}
+
+// A stopped base backs up along its own track, so the next scan and plan are
+// made from a pose it has already driven from, not from the spot at the wall.
+TEST(SimBase, BacksUpAlongItsTrackWhenItStops) {
+  const World w = ramp_and_wall_world();
+  SimBase base(w, {}, 1);  // backup_m 1 m
+  const std::vector<Eigen::Vector2d> into_the_wall = {{0, 3}, {0, 15}};
+  const FollowResult r = base.follow(into_the_wall);
+  EXPECT_FALSE(r.reached);
+  EXPECT_NE(r.stop_reason.find("obstacle"), std::string::npos) << r.stop_reason;
+  EXPECT_NE(r.stop_reason.find("backed up 1.00 m"), std::string::npos) << r.stop_reason;
+  const double y = base.T_world_base().translation().y();
+  EXPECT_GT(y, 8.5 - 1.0);
+  EXPECT_LT(y, 9.8 - 1.0 + 1e-9);
+  EXPECT_NEAR(base.T_world_base().translation().x(), 0.0, 1e-9);
+  EXPECT_NEAR(yaw_of(base.T_world_base().linear()), 0.5 * std::numbers::pi, 1e-9);  // reversed, not turned
+  EXPECT_NEAR(r.distance_m, (y + 1.0) + 1.0, 1e-6);  // to the stop and back
+  EXPECT_NEAR(base.odometer_m(), r.distance_m, 1e-9);
+  // A base placed at a new stop has no track to back up along.
+  base.place(0.0, 9.35, 0.5 * std::numbers::pi);
+  const std::vector<Eigen::Vector2d> on = {{0, 15}};
+  const FollowResult blocked = base.follow(on);
+  EXPECT_EQ(blocked.distance_m, 0.0);
+  EXPECT_EQ(blocked.stop_reason.find("backed up"), std::string::npos) << blocked.stop_reason;
+}
+
+// The planner's path starts where the map puts the robot, up to the pose
+// error beside the real base. A base that turned to that first waypoint
+// before driving on would here face a wall 0.55 m ahead and stop at once.
+TEST(SimBase, SteersForThePathAheadNotForAWaypointBesideIt) {
+  const World w = ramp_and_wall_world();  // wall face at y = 9.9 for |x| <= 2.5
+  SimBase base(w, {}, 1);
+  base.place(0.0, 9.35, 0.0);
+  const Eigen::Vector2d beside{0.0, 9.7};  // 0.35 m off, towards the wall
+  {
+    SimBase chasing = base;
+    const std::vector<Eigen::Vector2d> to_it = {beside};
+    const FollowResult r = chasing.follow(to_it);
+    EXPECT_FALSE(r.reached);
+    EXPECT_NE(r.stop_reason.find("obstacle"), std::string::npos) << r.stop_reason;
+    EXPECT_EQ(r.distance_m, 0.0);
+  }
+  const std::vector<Eigen::Vector2d> along_the_wall = {beside, {-1, 9.7}, {-4, 9.7}};
+  const FollowResult r = base.follow(along_the_wall);
+  ASSERT_TRUE(r.reached) << r.stop_reason;
+  EXPECT_EQ(base.T_world_base().translation().head<2>(), Eigen::Vector2d(-4, 9.7));
+  EXPECT_LT(r.distance_m, 4.1);
+}
+
+// The cost search over (cell, heading) states sometimes turns round through
+// a small loop of cells instead of on the spot; the follower drives the loop
+// and arrives (it once swung between two carrots on such a path until its
+// distance guard stopped it, 170 m later).
+TEST(SimBase, DrivesAPathThatLoopsBackOnItself) {
+  const World w = test::plane_world();
+  SimBase base(w, {}, 4);
+  const std::vector<Eigen::Vector2d> loop = {{0, 0},       {0.5, 0.5}, {1.0, 1.0}, {0.5, 1.5}, {0.5, 1.0},
+                                             {1.0, 0.5},   {1.5, 0.0}, {2.0, 0.5}, {2.7, -0.2}};
+  double length = 0;
+  for (std::size_t k = 1; k < loop.size(); ++k) length += (loop[k] - loop[k - 1]).norm();
+  const FollowResult r = base.follow(loop);
+  ASSERT_TRUE(r.reached) << r.stop_reason;
+  EXPECT_LE(r.distance_m, length);
+  EXPECT_EQ(base.T_world_base().translation().head<2>(), loop.back());
 }
 
 TEST(SimBase, DrivesOverOneBridgeAndUnderTheOtherInTheClutteredWorld) {
@@ -157,6 +227,9 @@ TEST(SimBase, RejectsParametersThatCannotWork) {
   const World w = test::plane_world();
   BaseParams p;
   p.drive_step_m = 0.0;  // would never advance
+  EXPECT_THROW(SimBase(w, p, 1), std::invalid_argument);
+  p = {};
+  p.lookahead_m = 0.0;  // no point to steer for
   EXPECT_THROW(SimBase(w, p, 1), std::invalid_argument);
   p = {};
   p.dgps_sigma_xy_m = -0.1;

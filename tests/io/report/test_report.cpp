@@ -89,8 +89,9 @@ TEST(Report, WrittenFilesReadBack) {
   std::string line;
   std::getline(csv, line);
   EXPECT_EQ(line, "kind,scan,x,y,z,yaw_deg,distance_m");
+  // Scan rows: distance driven so far; path rows: metres along their path.
   int scans = 0, paths = 0;
-  double last_distance = -1.0;
+  double last_driven = -1.0, last_along = -1.0;
   while (std::getline(csv, line)) {
     std::vector<std::string> f;
     std::stringstream ls(line);
@@ -99,9 +100,19 @@ TEST(Report, WrittenFilesReadBack) {
     if (line.back() == ',') f.push_back("");
     ASSERT_EQ(f.size(), 7u) << line;
     const double d = std::stod(f[6]);
-    EXPECT_GE(d, last_distance) << "distance must grow along the drive: " << line;
-    last_distance = d;
-    (f[0] == "scan" ? scans : paths)++;
+    if (f[0] == "scan") {
+      EXPECT_GE(d, last_driven) << "the driven distance must grow: " << line;
+      last_driven = d;
+      last_along = -1.0;
+      ++scans;
+    } else {
+      if (last_along < 0.0) {
+        EXPECT_EQ(d, 0.0) << "a path starts at 0: " << line;
+      }
+      EXPECT_GE(d, last_along) << "distance must grow along the path: " << line;
+      last_along = d;
+      ++paths;
+    }
   }
   EXPECT_EQ(scans, 3);
   EXPECT_EQ(paths, 6);  // two plans of three points lead to scans 1 and 2
