@@ -9,8 +9,16 @@
 // also gives the "shape" error: what is left after the best rigid motion in
 // the plane (the map's placement by the priors taken out).
 //
+// --pairs: ICP of each scan against the one before, with the session's
+// settings, from the true and from the priors' relative pose (step tolerances
+// scaled by --pair-tolerance-scale, limit --pair-iterations). --replay: the
+// run's scans once more through a fresh registrar, the session's parameters
+// changed by --rp-min-fitness, --rp-loop-min-fitness, --rp-radius,
+// --rp-max-sigmas, --rp-relax 0|1, --rp-neighbours (and the two above).
+//
 //   explore_pose_error --world simple --seed 8 --planner greedy [--max-scans 30]
 //                      [--weights wA,wQ,wO,wC] [--threads 1] [--summary]
+//                      [--pairs] [--replay [--rp-relax 1 ...]]
 #include <tbb/global_control.h>
 
 #include <cmath>
