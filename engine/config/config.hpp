@@ -92,6 +92,9 @@ struct PlannerSettings {
   double candidate_widen_gain = 0.05;  // below this best A (disk fraction), a second draw out to search_window_m
   std::string quality_reading = "explored";  // (22): explored | new_cells | score (tried, not the default)
   double view_spacing_m = 0.0;         // nbv winner at least this far from earlier scans; 0: off (tried, not the default)
+  bool gain_skips_walled_in = true;    // A(t) leaves out unknown cells walled in by columns taller than the sensor (roofs)
+  double walled_in_margin_m = 0.25;    // ... columns rising more than sensor height + this
+  double walled_in_reach_m = 20.0;     // ... within this distance
   double refused_radius_m = 2.5;       // cells this close to a refused target are blocked for later plans
   double refused_step_m = 1.0;         // path cells this far ahead of where the base stopped are blocked
 };
@@ -107,6 +110,7 @@ struct SlamSettings {
   double loop_radius_m = 10.0;         // candidate loop scans within this distance
   double min_inlier_ratio = 0.3;       // accept an alignment above this
   bool absolute_priors = true;         // a unary prior factor per scan from localization
+  bool relax_every_scan = false;       // with absolute priors, relax the graph after every scan, not only on a loop
   double prior_roll_pitch_sigma_rad = 0.05;  // floor of that prior's roll/pitch sigma
   std::string factorisation = "supernodal";  // CHOLMOD: supernodal | simplicial
 };

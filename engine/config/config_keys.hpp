@@ -104,6 +104,9 @@ void visit_keys(C& c, V&& v) {
   v("planner", "candidate_widen_gain", p.candidate_widen_gain, Range{0.0, 1.0}, "when no reachable candidate gains this much A (fraction of the scanner disk), as many more are drawn between candidate_radius_m and search_window_m; 0: never");
   v("planner", "quality_reading", p.quality_reading, Choices{"explored", "new_cells", "score"}, "(22) which cells Q(t) counts: explored ones with positive gains (DESIGN.md), also the unexplored area cells the view would reveal at their expected AP, or the predicted change of the quality score (docs/planner.md)");
   v("planner", "view_spacing_m", p.view_spacing_m, Range{0.0, 40.0}, "nbv only: the winner is chosen among the reachable candidates at least this far from every earlier scan position, metres; 0: off (docs/planner.md, View spacing)");
+  v("planner", "gain_skips_walled_in", p.gain_skips_walled_in, Range{}, "(16)-(18) leave out unknown cells walled in on all eight sides by explored columns taller than the sensor (roofs seen from the ground; docs/planner.md, Why structured stalls)");
+  v("planner", "walled_in_margin_m", p.walled_in_margin_m, Range{0.0, 5.0}, "a column walls a cell in when it rises more than the sensor height plus this above its lowest point, metres");
+  v("planner", "walled_in_reach_m", p.walled_in_reach_m, Range{0.5, 100.0}, "walls farther than this (x/y) from an unknown cell do not wall it in, metres");
   v("planner", "refused_radius_m", p.refused_radius_m, Range{0.0, 100.0}, "cells within this distance of a target the base did not reach are blocked for later plans, metres");
   v("planner", "refused_step_m", p.refused_step_m, Range{0.0, 10.0}, "path cells within this distance ahead of where the base stopped on a refused path are blocked for later plans, metres; 0: off");
 
@@ -117,6 +120,7 @@ void visit_keys(C& c, V&& v) {
   v("slam", "loop_radius_m", m.loop_radius_m, Range{0.0, 1000.0, true}, "earlier scans within this distance are loop candidates, metres");
   v("slam", "min_inlier_ratio", m.min_inlier_ratio, Range{0.0, 1.0}, "accept an alignment only above this inlier ratio");
   v("slam", "absolute_priors", m.absolute_priors, Range{}, "add an absolute prior factor per scan from its localization prior (DGPS + heading)");
+  v("slam", "relax_every_scan", m.relax_every_scan, Range{}, "with absolute_priors, relax the pose graph after every scan (all fixes place the registered map), not only on a loop closure (docs/slam.md, Pose error in explorations)");
   v("slam", "prior_roll_pitch_sigma_rad", m.prior_roll_pitch_sigma_rad, Range{0.0, 3.2, true}, "least roll/pitch sigma of that prior, radians");
   v("slam", "factorisation", m.factorisation, Choices{"supernodal", "simplicial"}, "CHOLMOD factorisation of the pose-graph normal equations");
 

@@ -51,7 +51,7 @@ struct NbvPlannerConfig {
   // walled_in_margin_m: seen from the ground only over those walls, where a
   // flat roof faces away from the sensor (walled_in.hpp; planner.md, "Why
   // structured stalls"). false: (16)-(17) count them.
-  bool gain_skips_walled_in = false;
+  bool gain_skips_walled_in = true;
   double walled_in_margin_m = 0.25;
   double walled_in_reach_m = 20.0;
   // Q(t)'s expected point area (19) divided by the cosine of incidence on

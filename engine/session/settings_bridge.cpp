@@ -83,6 +83,9 @@ NbvPlannerConfig planner_config(const Config& c) {
                       : c.planner.quality_reading == "score"   ? planning::QualityReading::score
                                                                : planning::QualityReading::explored;
   p.view_spacing_m = c.planner.view_spacing_m;
+  p.gain_skips_walled_in = c.planner.gain_skips_walled_in;
+  p.walled_in_margin_m = c.planner.walled_in_margin_m;
+  p.walled_in_reach_m = c.planner.walled_in_reach_m;
   p.sensor_height_m = c.sensor.height_m;
   p.scanner_range_m = c.sensor.max_range_m;
   p.res_p_deg = c.sensor.res_p_deg;
@@ -110,10 +113,12 @@ RegistrationParams registration_params(const Config& c) {
   p.neighbour_radius_m = c.slam.loop_radius_m;
   p.min_fitness = std::max(p.min_fitness, c.slam.min_inlier_ratio);
   p.loop_min_fitness = std::max(p.loop_min_fitness, c.slam.min_inlier_ratio);
-  // Without loop closure an edge to an old scan is an ordinary edge and the
-  // graph is never relaxed.
+  // Without loop closure an edge to an old scan is an ordinary edge; the graph
+  // is then relaxed only where the registrar relaxes without one (a scan the
+  // prior placed, or every scan with relax_every_scan).
   if (!c.slam.loop_closure) p.loop_min_gap = std::numeric_limits<std::uint32_t>::max();
   p.absolute_priors = c.slam.absolute_priors;
+  p.relax_every_scan = c.slam.relax_every_scan;
   p.prior_roll_pitch_sigma_rad = c.slam.prior_roll_pitch_sigma_rad;
   p.graph.factorisation = c.slam.factorisation == "simplicial" ? slam::CholmodFactorisation::simplicial
                                                                : slam::CholmodFactorisation::supernodal;

@@ -10,7 +10,9 @@ namespace {
 TEST(SettingsBridge, PlannerKeysReachThePlanner) {
   const Config c = parse_config(
       "[planner]\ngain_beam_spacing = false\nquality_incidence = false\ncandidate_widen_gain = 0.2\n"
-      "quality_reading = \"score\"\nview_spacing_m = 8.0\n", "bridge.toml");
+      "quality_reading = \"score\"\nview_spacing_m = 8.0\n"
+      "gain_skips_walled_in = false\nwalled_in_margin_m = 0.5\nwalled_in_reach_m = 12.0\n",
+      "bridge.toml");
   const NbvPlannerConfig p = planner_config(c);
   EXPECT_FALSE(p.gain_beam_spacing);
   EXPECT_FALSE(p.quality_incidence);
@@ -22,8 +24,17 @@ TEST(SettingsBridge, PlannerKeysReachThePlanner) {
   EXPECT_EQ(p.view_spacing_m, 8.0);
   EXPECT_EQ(planner_config(Config{}).quality_reading, NbvPlannerConfig{}.quality_reading);
   EXPECT_EQ(planner_config(Config{}).view_spacing_m, NbvPlannerConfig{}.view_spacing_m);
+  EXPECT_FALSE(p.gain_skips_walled_in);
+  EXPECT_TRUE(planner_config(Config{}).gain_skips_walled_in);
+  EXPECT_EQ(p.walled_in_margin_m, 0.5);
+  EXPECT_EQ(p.walled_in_reach_m, 12.0);
   EXPECT_EQ(planner_config(parse_config("[planner]\nquality_reading = \"new_cells\"\n", "b.toml")).quality_reading,
             planning::QualityReading::new_cells);
+}
+
+TEST(SettingsBridge, RelaxEveryScanReachesTheRegistrar) {
+  EXPECT_TRUE(registration_params(parse_config("[slam]\nrelax_every_scan = true\n", "b.toml")).relax_every_scan);
+  EXPECT_EQ(registration_params(Config{}).relax_every_scan, RegistrationParams{}.relax_every_scan);
 }
 
 TEST(SettingsBridge, RefusalKeysReachTheSession) {
