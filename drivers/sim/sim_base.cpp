@@ -46,7 +46,9 @@ SimBase::SimBase(const World& world, BaseParams params, std::uint64_t seed)
   positive(params.wheelbase_m, "wheelbase_m");
   positive(params.track_m, "track_m");
   positive(params.drive_step_m, "drive_step_m");
-  positive(params.lookahead_m, "lookahead_m");
+  if (!(params.lookahead_m >= params.drive_step_m) || !std::isfinite(params.lookahead_m))
+    throw std::invalid_argument("base: lookahead_m must be at least drive_step_m (" +
+                                std::to_string(params.drive_step_m) + "), got " + std::to_string(params.lookahead_m));
   non_negative(params.backup_m, "backup_m");
   positive(params.max_slope_deg, "max_slope_deg");
   non_negative(params.max_step_m, "max_step_m");

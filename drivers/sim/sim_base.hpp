@@ -25,9 +25,9 @@ struct BaseParams {
   double max_slope_deg = 20.0;    // theta: steeper ground stops the base
   double max_step_m = 0.25;       // highest ledge a wheel climbs in one step
   double drive_step_m = 0.1;      // integration step of the path follower
-  // Pure pursuit: the base steers for the first point of the path at least
-  // this far from it, beyond the point of the path closest to it; a waypoint
-  // beside or behind the base is not chased.
+  // Pure pursuit: the base steers for the path point this far along the path
+  // beyond the point of it closest to the base (at least drive_step_m); a
+  // waypoint beside or behind the base is not chased.
   double lookahead_m = 1.0;
   // Recovery: a base stopped on its way backs up this far along the track it
   // came by (its own earlier poses, in reverse) before it reports; 0: stays.

@@ -30,7 +30,7 @@ struct RobotSettings {
   double heading_sigma_deg = 2.0;
   double drift_xy_per_sqrt_m = 0.02;      // odometry random walk: sigma = k sqrt(distance)
   double drift_yaw_deg_per_sqrt_m = 0.1;
-  double path_lookahead_m = 1.0;          // pure pursuit: the base steers for the path point this far ahead
+  double path_lookahead_m = 1.0;          // pure pursuit: the base steers for the path point this far along
   double backup_m = 1.0;                  // a stopped base backs up this far along its own track
 };
 

@@ -48,7 +48,7 @@ void visit_keys(C& c, V&& v) {
   v("robot", "heading_sigma_deg", r.heading_sigma_deg, Range{0.0, 45.0}, "localization prior: heading error (1 sigma), degrees");
   v("robot", "drift_xy_per_sqrt_m", r.drift_xy_per_sqrt_m, Range{0.0, 10.0}, "localization prior: odometry random walk, metres per sqrt(metre driven)");
   v("robot", "drift_yaw_deg_per_sqrt_m", r.drift_yaw_deg_per_sqrt_m, Range{0.0, 45.0}, "localization prior: heading random walk, degrees per sqrt(metre driven)");
-  v("robot", "path_lookahead_m", r.path_lookahead_m, Range{0.0, 10.0, true}, "the base's path follower steers for the first path point this far ahead of it (pure pursuit), metres");
+  v("robot", "path_lookahead_m", r.path_lookahead_m, Range{0.1, 10.0}, "the base's path follower steers for the path point this far along the path beyond the point closest to it (pure pursuit; at least its 0.1 m drive step), metres");
   v("robot", "backup_m", r.backup_m, Range{0.0, 10.0}, "a base stopped on its way backs up this far along the track it came by before the next scan, metres; 0: it stays");
 
   auto& a = c.analysis;

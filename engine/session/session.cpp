@@ -51,10 +51,11 @@ Eigen::Isometry3d on_map_ground(const Eigen::Isometry3d& T_world_sensor, const p
   return T;
 }
 
-// The cells of `path` (x, y polyline) from its point closest to `here` to
-// `ahead_m` further along it, in order, the cell under `here` left out.
+// The cells of `path` (x, y polyline) from `skip_m` beyond its point closest
+// to `here` to `ahead_m` further along it, in order, the cell under `here`
+// left out.
 std::vector<std::uint32_t> cells_ahead(const planning::GridGeometry& geo, const std::vector<Eigen::Vector2d>& path,
-                                       const Eigen::Vector2d& here, double ahead_m) {
+                                       const Eigen::Vector2d& here, double skip_m, double ahead_m) {
   std::vector<std::uint32_t> out;
   if (path.empty() || !(ahead_m > 0.0)) return out;
   // The closest point: segment k, fraction t.
@@ -69,11 +70,16 @@ std::vector<std::uint32_t> cells_ahead(const planning::GridGeometry& geo, const 
   }
   const std::uint32_t own = geo.cell_at(here.x(), here.y());
   const double step = 0.25 * geo.cell_m;
-  double left = ahead_m;
+  double skip = skip_m, left = ahead_m;
   for (std::size_t k = seg; k + 1 < path.size() && left > 0.0; ++k, frac = 0.0) {
     const Eigen::Vector2d d = path[k + 1] - path[k];
     const double len = d.norm();
-    for (double s = frac * len; s <= len && left > 0.0; s += step, left -= step) {
+    for (double s = frac * len; s <= len && left > 0.0; s += step) {
+      if (skip > 0.0) {
+        skip -= step;
+        continue;
+      }
+      left -= step;
       const Eigen::Vector2d p = path[k] + (len > 0.0 ? s / len : 0.0) * d;
       const std::uint32_t c = geo.cell_at(p.x(), p.y());
       if (c != planning::no_cell && c != own && std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
@@ -181,7 +187,10 @@ Plan Session::plan() {
       away.empty() ? std::vector<std::uint8_t>{} : disk_mask(grid_.geometry(), away, params_.refused_radius_m);
   std::vector<std::uint8_t> blocked = refused_disks;
   if (!stopped_path_.empty()) {
-    for (const std::uint32_t c : cells_ahead(grid_.geometry(), stopped_path_, here, params_.refused_step_m))
+    // The base backed up robot.backup_m along the path before this scan: the
+    // step it refused lies that far beyond the robot.
+    for (const std::uint32_t c :
+         cells_ahead(grid_.geometry(), stopped_path_, here, config_.robot.backup_m, params_.refused_step_m))
       if (std::find(refused_steps_.begin(), refused_steps_.end(), c) == refused_steps_.end()) refused_steps_.push_back(c);
     stopped_path_.clear();
   }

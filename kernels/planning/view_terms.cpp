@@ -341,14 +341,15 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
         const CellInfo& ci = info_at(c, r);
         const bool zones = p.want_O && ci.zone_end > ci.zone_begin;
         if (ci.count == 0) {
-          if ((!p.want_A || !ci.explorable) && !zones) continue;
+          const bool counts_A = p.want_A && ci.explorable;  // else it is here for its zones (O) only
+          if (!counts_A && !zones) continue;
           // (16)-(17): three points, ground, the highest the scanner reaches, the middle.
-          ++v.unexplored;
+          if (counts_A) ++v.unexplored;
           const double d = std::sqrt(d2);
           const double z_lo = ci.ground;
           const double z_hi = s.z + std::sqrt(R2 - d2);
           if (!std::isfinite(z_lo) || z_hi < z_lo) {
-            v.occluded += 3;
+            if (counts_A) v.occluded += 3;
             continue;
           }
           // An unexplored item's `gain` holds its beam share (beam_spacing),
@@ -360,7 +361,7 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
           for (int k = 0; k < 3; ++k) {
             const double z = zs[k];
             if (below_fan(d, z)) {
-              ++v.occluded;  // outside the fan: never seen
+              if (counts_A) ++v.occluded;  // outside the fan: never seen
               continue;
             }
             jobs.push_back({static_cast<float>(cx), static_cast<float>(cy), static_cast<float>(z), cell_start,
@@ -387,22 +388,23 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
       cast(occluders, field_used, s, jobs, rays, v);
 
       // Sums in the fixed bearing order.
-      double reached = 0.0;  // beam_spacing: sum of share * seen points / 3 over unexplored cells
-      double revealed = 0.0, revealed_ap = 0.0;  // R and the sum of its expected AP (new_cells, score)
+      // Sum of share * seen points / 3 over the unexplored cells of A's mask:
+      // A with beam_spacing, and R, what the new_cells and score readings reveal.
+      double reached = 0.0;
+      double revealed_ap = 0.0;  // the sum of R's expected AP (new_cells, score)
       double area_gain = 0.0;                     // (22) over the explored area cells only (score)
       for (const Item& it : items) {
         std::uint32_t seen = 0;
         for (std::uint32_t k = it.first; k < it.first + it.n; ++k) {
           if (!jobs[k].occluded) ++seen;
-          else if (it.kind == kind_unexplored) ++v.occluded;  // n_il (17)
+          else if (it.kind == kind_unexplored && it.in_area) ++v.occluded;  // n_il (17)
         }
-        if (it.kind == kind_unexplored) {
+        // An unexplored cell outside A's mask (outside the area, or walled
+        // in) is here for its zones (O) only.
+        if (it.kind == kind_unexplored && it.in_area) {
           const double share = it.gain * seen / 3.0;
           reached += share;
-          if (it.in_area) {  // an area cell the new_cells and score readings count
-            revealed += share;
-            revealed_ap += share * it.ap;
-          }
+          revealed_ap += share * it.ap;
         }
         if (seen == 0) continue;
         if (it.kind == kind_explored) {
@@ -420,8 +422,8 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
       }
       if (p.quality_reading == QualityReading::new_cells) v.Q += revealed_ap;
       if (p.quality_reading == QualityReading::score && p.want_Q)
-        v.Q = score_n + revealed > 0.0
-                  ? std::max(0.0, (area_gain + revealed_ap - score_now * revealed) / (score_n + revealed))
+        v.Q = score_n + reached > 0.0
+                  ? std::max(0.0, (area_gain + revealed_ap - score_now * reached) / (score_n + reached))
                   : 0.0;
       const double a_c = geo.cell_area();
       if (p.want_A)  // (16)-(18)

@@ -123,7 +123,7 @@ TEST_F(Explore, ExpIIWeightsCoverTheAreaWithFewScans) {
 // greedy's 0.2614 in 12, 1.07 x; head-on (19): 0.2584, 0.99 x; with the
 // reachable-ground analysis 0.2597 in 13 against 0.2640 in 12, 0.98 x; with
 // the pure-pursuit base and the registration fixes 0.2683 in 14 against
-// 0.2521 in 12, 1.06 x; seeds 1-10 0.95-1.16 x). The
+// 0.2521 in 12, 1.06 x; seeds 1-10 0.95-1.19 x). The
 // omniscient oracle's best 14 stops reach 0.3202 (1.22 x), so the target
 // asks for nearly perfect placement. It stays here, disabled, so the gap is
 // visible in every run (gtest lists disabled tests); see docs/session.md,

@@ -229,7 +229,7 @@ TEST(SimBase, RejectsParametersThatCannotWork) {
   p.drive_step_m = 0.0;  // would never advance
   EXPECT_THROW(SimBase(w, p, 1), std::invalid_argument);
   p = {};
-  p.lookahead_m = 0.0;  // no point to steer for
+  p.lookahead_m = 0.05;  // shorter than a drive step: the carrot falls behind the base
   EXPECT_THROW(SimBase(w, p, 1), std::invalid_argument);
   p = {};
   p.dgps_sigma_xy_m = -0.1;

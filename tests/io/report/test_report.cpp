@@ -106,6 +106,8 @@ TEST(Report, WrittenFilesReadBack) {
       last_along = -1.0;
       ++scans;
     } else {
+      ASSERT_EQ(f[0], "path") << line;
+      EXPECT_EQ(f[4], "") << "a path row has no z: " << line;
       if (last_along < 0.0) {
         EXPECT_EQ(d, 0.0) << "a path starts at 0: " << line;
       }

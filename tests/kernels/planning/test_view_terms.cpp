@@ -83,6 +83,31 @@ TEST(InformationGain, BeamSpacingCountsTheShareOfACellTheBeamsReach) {
   EXPECT_NEAR(out[0].A / one_cell, 2.0 / 3.0, 1e-9);
 }
 
+// An unknown cell outside A's mask (outside the area, or a walled-in roof)
+// that holds an interest zone is evaluated for O only: its points add
+// nothing to C_se, n_il or the beam share (they once did, so a roof cell
+// holding a wall's zone kept A above zero; docs/planner.md).
+TEST(InformationGain, AZoneOutsideTheMaskCountsForOOnly) {
+  test::HandGrid h(-0.25, -0.25, 41, 1);  // cell centres x = 0, 0.5, ..., 20 on y = 0
+  h.zone(h.at(10.0, 0.0), WorldZone{10.0f, 0.0f, 0.5f, -1.0f, 0.0f, 0.0f});  // unknown cell, facing the sensor
+  const CellsView g = h.view();
+  const std::vector<float> ground = flat_unknown(g);
+  std::vector<std::uint8_t> only(g.size(), 0);
+  only[h.at(5.0, 0.0)] = 1;
+  const double one_cell = 0.25 / (std::numbers::pi * 400.0);
+  for (const bool spaced : {false, true}) {
+    ViewParams p;
+    p.explorable = only;
+    p.beam_spacing = spaced;
+    std::vector<ViewTerms> out(1);
+    view_terms(g, nullptr, ground, std::vector<SensorAt>{{0.0, 0.0, 1.0}}, p, out);
+    EXPECT_EQ(out[0].unexplored, 1u) << spaced;
+    EXPECT_EQ(out[0].occluded, 0u) << spaced;
+    EXPECT_NEAR(out[0].A, one_cell, 1e-12) << spaced;  // the 5 m cell, share 1
+    EXPECT_GT(out[0].O, 0.99) << spaced;                // the zone is seen head-on
+  }
+}
+
 // (19)-(22) by hand for one explored cell 10.25 m east: r_e = 10.3017,
 // PA_c = 0.0080817 (19), EQ_AP = 0.30934 (20), EL_c = 1/r_e = 0.097071 for up
 // normals (21), expected AP 0.30856; current 0.1, so Q = 0.20856 (22).
