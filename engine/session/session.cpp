@@ -187,10 +187,10 @@ Plan Session::plan() {
       away.empty() ? std::vector<std::uint8_t>{} : disk_mask(grid_.geometry(), away, params_.refused_radius_m);
   std::vector<std::uint8_t> blocked = refused_disks;
   if (!stopped_path_.empty()) {
-    // The base backed up robot.backup_m along the path before this scan: the
-    // step it refused lies that far beyond the robot.
+    // The base backed up along the path before this scan: the step it
+    // refused lies that far beyond the robot.
     for (const std::uint32_t c :
-         cells_ahead(grid_.geometry(), stopped_path_, here, config_.robot.backup_m, params_.refused_step_m))
+         cells_ahead(grid_.geometry(), stopped_path_, here, params_.base_backup_m, params_.refused_step_m))
       if (std::find(refused_steps_.begin(), refused_steps_.end(), c) == refused_steps_.end()) refused_steps_.push_back(c);
     stopped_path_.clear();
   }

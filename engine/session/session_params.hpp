@@ -4,8 +4,9 @@
 
 namespace vantage {
 
-// Session-side choices; the refusal feedback comes from [planner]
-// (settings_bridge.hpp: session_params), the ground radius has no key yet.
+// Session-side choices; the refusal feedback comes from [planner] and
+// [robot] (settings_bridge.hpp: session_params), the ground radius has no
+// key yet.
 struct SessionParams {
   // The robot's ground for planning is the median h_min of the explored cells
   // within this distance of it, not the pose's height (see plan()).
@@ -19,6 +20,9 @@ struct SessionParams {
   // plans too: a base that cannot take the first metre of a path, e.g. into
   // a rise inside the robot's blind disk, is sent another way. 0: off.
   double refused_step_m = 1.0;
+  // How far the base backs up along its path after it stops (robot.backup_m):
+  // the refused step starts that far beyond where the next scan is taken.
+  double base_backup_m = 1.0;
 };
 
 }  // namespace vantage

@@ -129,6 +129,7 @@ SessionParams session_params(const Config& c) {
   SessionParams p;
   p.refused_radius_m = c.planner.refused_radius_m;
   p.refused_step_m = c.planner.refused_step_m;
+  p.base_backup_m = c.robot.backup_m;
   return p;
 }
 

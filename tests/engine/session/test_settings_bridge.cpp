@@ -38,13 +38,16 @@ TEST(SettingsBridge, RelaxEveryScanReachesTheRegistrar) {
 }
 
 TEST(SettingsBridge, RefusalKeysReachTheSession) {
-  const Config c = parse_config("[planner]\nrefused_radius_m = 4.0\nrefused_step_m = 0.0\n", "bridge.toml");
+  const Config c = parse_config(
+      "[planner]\nrefused_radius_m = 4.0\nrefused_step_m = 0.0\n[robot]\nbackup_m = 0.5\n", "bridge.toml");
   const SessionParams s = session_params(c);
   EXPECT_EQ(s.refused_radius_m, 4.0);
   EXPECT_EQ(s.refused_step_m, 0.0);
+  EXPECT_EQ(s.base_backup_m, 0.5);
   const SessionParams d = session_params(Config{});  // the defaults are the struct's
   EXPECT_EQ(d.refused_radius_m, SessionParams{}.refused_radius_m);
   EXPECT_EQ(d.refused_step_m, SessionParams{}.refused_step_m);
+  EXPECT_EQ(d.base_backup_m, SessionParams{}.base_backup_m);
   EXPECT_EQ(d.ground_radius_m, SessionParams{}.ground_radius_m);
 }
 
