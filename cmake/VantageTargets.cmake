@@ -51,14 +51,28 @@ function(vantage_library)
   endif()
   set_target_properties(${_t} PROPERTIES EXPORT_NAME ${ARG_NAME})
   add_library(vantage::${ARG_NAME} ALIAS ${_t})
+  # The component manifest the layering test reads: name, folder, vantage deps.
+  file(RELATIVE_PATH _folder "${VANTAGE_SOURCE_ROOT}" "${CMAKE_CURRENT_SOURCE_DIR}")
+  set(_entry "${ARG_NAME} ${_folder}")
+  foreach(_dep IN LISTS ARG_DEPS)
+    if(_dep MATCHES "^vantage::(.+)$")
+      string(APPEND _entry " ${CMAKE_MATCH_1}")
+    endif()
+  endforeach()
+  set_property(GLOBAL APPEND PROPERTY VANTAGE_COMPONENT_MANIFEST "${_entry}")
   if(ARG_PART_OF)
     set_property(GLOBAL APPEND PROPERTY VANTAGE_PARTS_${ARG_PART_OF} ${_t})
   endif()
   set_property(GLOBAL APPEND PROPERTY VANTAGE_INSTALL_TARGETS ${_t})
 endfunction()
 
-# The four public targets: vantage::kernels, ::engine, ::io, ::drivers.
+# The four public targets: vantage::kernels, ::engine, ::io, ::drivers; and the
+# component manifest (one line per component: name, folder, its vantage
+# dependencies) that tests/architecture checks the includes against.
 function(vantage_finish_aggregates)
+  get_property(_manifest GLOBAL PROPERTY VANTAGE_COMPONENT_MANIFEST)
+  list(JOIN _manifest "\n" _text)
+  file(WRITE "${PROJECT_BINARY_DIR}/vantage_components.txt" "${_text}\n")
   foreach(_folder kernels engine io drivers)
     get_property(_parts GLOBAL PROPERTY VANTAGE_PARTS_${_folder})
     add_library(vantage_${_folder} INTERFACE)

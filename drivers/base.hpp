@@ -2,19 +2,13 @@
 #pragma once
 
 #include <span>
-#include <string>
 
 #include <Eigen/Core>
 
-#include "engine/raw_scan.hpp"
+#include "engine/model/drive_outcome.hpp"
+#include "engine/model/raw_scan.hpp"
 
 namespace vantage {
-
-struct FollowResult {
-  bool reached = false;        // arrived at the last waypoint
-  double distance_m = 0.0;     // distance actually driven
-  std::string stop_reason;     // why it stopped early (empty when reached)
-};
 
 class Base {
  public:
@@ -25,7 +19,7 @@ class Base {
   // stops at the last one, or earlier where it cannot go on. The base's own
   // controller tracks the path (it need not pass each waypoint exactly: the
   // first one is where the map puts the robot, off by the pose error).
-  virtual FollowResult follow(std::span<const Eigen::Vector2d> waypoints) = 0;
+  virtual DriveOutcome follow(std::span<const Eigen::Vector2d> waypoints) = 0;
 };
 
 }  // namespace vantage

@@ -5,7 +5,7 @@
 #include <cstdint>
 
 #include "drivers/turret.hpp"
-#include "engine/raw_scan.hpp"
+#include "engine/model/raw_scan.hpp"
 
 namespace vantage {
 

@@ -1,3 +1,3 @@
 vantage_bench(NAME analysis
-  DEPS vantage::engine_analysis vantage::kernels_analysis vantage::engine_core vantage::drivers_sim TBB::tbb)
+  DEPS vantage::engine_analysis vantage::kernels_analysis vantage::model vantage::drivers_sim TBB::tbb)
 target_include_directories(bench_analysis PRIVATE "${VANTAGE_SOURCE_ROOT}")

@@ -41,7 +41,7 @@ Scan full_turn_scan() {
 
 struct Fixture {
   Scan scan = full_turn_scan();
-  AnalysisConfig config;
+  AnalysisParams config;
   AnalysisWorkspace ws;
   Fixture() { analyse_scan(scan, config, ws); }  // every buffer sized and filled once
   GridMeshView grid() const { return GridMeshView{scan.points.rows, scan.points.cols, ws.slot_triangle}; }
@@ -150,7 +150,7 @@ void BM_InterestZones(benchmark::State& state) {
   state.counters["zones"] = static_cast<double>(z.size());
 }
 
-// The ground plane from the scan itself (AnalysisConfig::estimate_ground_plane,
+// The ground plane from the scan itself (AnalysisParams::estimate_ground_plane,
 // off by default; serial).
 void BM_GroundPlane(benchmark::State& state) {
   auto& f = fixture();
@@ -177,7 +177,7 @@ void BM_AnalyseSimulatedScan(benchmark::State& state) {
     sim::SimBase base(world, sim::BaseParams{}, 1);
     base.place(0.0, 0.0, 0.0);
     sim::TurretParams turret;
-    turret.full_turn = true;
+    turret.sweep_deg = 360.0;
     PosePrior prior;
     prior.T_world_sensor = base.T_world_sensor();
     return scan_from_raw(sim::simulate_sweep(world, base.T_world_sensor(), sim::LaserParams{},
@@ -185,7 +185,7 @@ void BM_AnalyseSimulatedScan(benchmark::State& state) {
                          0, prior);
   }();
   static AnalysisWorkspace ws;
-  const AnalysisConfig config;
+  const AnalysisParams config;
   two_threads(state, [&] {
     analyse_scan(scan, config, ws);
     benchmark::ClobberMemory();

@@ -33,7 +33,7 @@
 #include "drivers/sim/sim_base.hpp"
 #include "drivers/sim/sim_laser.hpp"
 #include "drivers/sim/sim_robot.hpp"
-#include "engine/cli/sim_rig.hpp"
+#include "engine/simulation/sim_rig.hpp"
 #include "engine/session/session.hpp"
 
 namespace vantage {
@@ -163,12 +163,12 @@ struct Scanned {
 // One scan from each stop, from the true pose on the terrain. The lattice's
 // stops (`lattice`) keep only terrain within the climbable tilt; a run's
 // stops are scanned wherever the base can be placed.
-Scanned scan_stops(const sim::World& world, const Config& config, const ExplorationArea& area,
+Scanned scan_stops(const sim::World& world, const RunConfig& config, const ExplorationArea& area,
                    const std::vector<Stop>& stops, bool lattice) {
-  const sim::BaseParams bp = SimRig::base_params(config);
+  const sim::BaseParams& bp = config.sim.base;
   sim::SimBase base(world, bp, 1);
-  sim::MountedLaser laser(world, SimRig::laser_params(config), 2, base);
-  const sim::TurretParams tp = SimRig::turret_params(config);
+  sim::MountedLaser laser(world, config.sim.laser, 2, base);
+  const sim::TurretParams& tp = config.sim.turret;
   const double top_z = world.max_corner().z() + 1.0;
   Scanned out;
   std::vector<std::int64_t> area_index;
@@ -189,7 +189,7 @@ Scanned scan_stops(const sim::World& world, const Config& config, const Explorat
     PosePrior prior = base.pose_prior();
     prior.T_world_sensor = base.T_world_sensor();  // the true pose
     sim::SimTurret turret(tp);
-    Session session(config, area);
+    Session session(config.engine, area);
     session.ingest(laser.acquire_sweep(turret, out.scans.size()), prior);
     const planning::CellsView g = session.grid().view();
     if (area_index.empty()) {
@@ -213,13 +213,13 @@ Scanned scan_stops(const sim::World& world, const Config& config, const Explorat
   return out;
 }
 
-struct Choice {
+struct StopChoice {
   double lambda, quality, coverage;
   std::vector<std::size_t> stops;
 };
 
 // Greedy then swap, for one lambda. Stop 0 (the start) stays.
-Choice choose(const std::vector<StopScan>& cand, std::size_t area_cells, const Options& o, double lambda) {
+StopChoice choose(const std::vector<StopScan>& cand, std::size_t area_cells, const Options& o, double lambda) {
   const auto objective = [&](const Sums& sums, const StopScan& s) {
     double q, cov;
     sums.score_with(s, q, cov);
@@ -236,7 +236,7 @@ Choice choose(const std::vector<StopScan>& cand, std::size_t area_cells, const O
     return static_cast<std::size_t>(std::max_element(value.begin(), value.end()) - value.begin());
   };
   Sums sums(area_cells);
-  Choice c{lambda, 0.0, 0.0, {0}};
+  StopChoice c{lambda, 0.0, 0.0, {0}};
   sums.add(cand[0], 1.0);
   while (static_cast<int>(c.stops.size()) < o.scans && cand.size() > 1) {
     c.stops.push_back(best_addition(sums));
@@ -328,11 +328,11 @@ int main(int argc, char** argv) {
   using namespace vantage;
   try {
     const Options o = parse(argc, argv);
-    Config config;  // Table I defaults
-    config.seed = o.seed;
+    RunConfig config;  // Table I defaults
+    derive(config);
+    config.engine.seed = o.seed;
     const sim::World world = sim::make_world(o.world, o.seed);
-    ExplorationArea area;
-    area.polygon = world.area().polygon;
+    const ExplorationArea& area = world.area();
     if (!o.stops_file.empty()) {
       const Scanned sc = scan_stops(world, config, area, read_stops(o.stops_file), false);
       std::printf("%s, seed %llu: %zu stops of %s scanned from true poses, %zu area cells\n", o.world.c_str(),
@@ -347,10 +347,10 @@ int main(int argc, char** argv) {
     const std::size_t area_cells = sc.area_cells;
     std::printf("%s, seed %llu: %zu candidate stops on a %.1f m lattice, %zu area cells\n", o.world.c_str(),
                 static_cast<unsigned long long>(o.seed), cand.size(), o.step_m, area_cells);
-    const Choice* best = nullptr;
-    std::vector<Choice> choices;
+    const StopChoice* best = nullptr;
+    std::vector<StopChoice> choices;
     for (double lambda : {0.0, 0.5, 1.0, 3.0}) choices.push_back(choose(cand, area_cells, o, lambda));
-    for (const Choice& c : choices) {
+    for (const StopChoice& c : choices) {
       std::printf("lambda %.1f: %zu scans, quality %.4f, coverage %.4f\n", c.lambda, c.stops.size(), c.quality,
                   c.coverage);
       if (c.coverage >= o.coverage_floor && (!best || c.quality > best->quality)) best = &c;

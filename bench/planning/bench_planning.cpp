@@ -16,8 +16,10 @@
 #include "drivers/sim/world.hpp"
 #include "engine/analysis/analyse_scan.hpp"
 #include "engine/grid/information_grid.hpp"
+#include "engine/config/config.hpp"
 #include "engine/grid/planner.hpp"
-#include "engine/point_buffer.hpp"
+#include "engine/model/point_buffer.hpp"
+#include "engine/model/surface_label.hpp"
 #include "kernels/planning/candidates.hpp"
 #include "kernels/planning/path_cost.hpp"
 #include "kernels/planning/view_terms.hpp"
@@ -32,7 +34,7 @@ struct Site {
   std::vector<Scan> scans;
   std::unique_ptr<InformationGrid> grid;
   Eigen::Isometry3d robot = Eigen::Isometry3d::Identity();
-  NbvPlannerConfig config;
+  PlannerParams config = Config{}.planner;  // the engine defaults, derived
 
   Site() {
     grid = std::make_unique<InformationGrid>(grid_covering(-30, -30, 30, 30, 0.5));
@@ -48,7 +50,7 @@ struct Site {
         g = sim::ground_at(world, x, y, 2.0);
       }
       Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-      T.translation() = Eigen::Vector3d(x, y, g->point.z() + config.sensor_height_m);
+      T.translation() = Eigen::Vector3d(x, y, g->point.z() + config.view.sensor_height_m);
       const RawScan raw = sim::simulate_sweep(world, T, laser, turret, seed, k);
       PosePrior prior;
       prior.T_world_sensor = T;  // the simulator's true pose
@@ -72,10 +74,10 @@ std::vector<planning::SensorAt> candidate_sensors(const Site& s, std::vector<std
   const planning::CellsView g = s.grid->view();
   std::vector<planning::Candidate> c;
   planning::sample_candidates(g, s.robot.translation().x(), s.robot.translation().y(), seed, 0,
-                              candidate_params(s.config), c);
+                              s.config.candidates, c);
   std::vector<planning::SensorAt> out;
   for (const auto& k : c) {
-    out.push_back({k.x, k.y, g.h_min[k.cell] + s.config.sensor_height_m});
+    out.push_back({k.x, k.y, g.h_min[k.cell] + s.config.view.sensor_height_m});
     if (cells) cells->push_back(k.cell);
   }
   return out;
@@ -101,13 +103,11 @@ double plan_fingerprint(const Plan& p) {
   return static_cast<double>(h);
 }
 
-void plan_bench(benchmark::State& state, bool column_shortcut) {
+void BM_PlanAllTerms(benchmark::State& state) {
   Site& s = site();
-  NbvPlannerConfig cfg = s.config;
-  cfg.visibility_column_shortcut = column_shortcut;
   Plan p;
   for (auto _ : state) {
-    p = plan(*s.grid, s.robot, cfg, seed, 0);
+    p = plan(*s.grid, s.robot, s.config, seed, 0);
     benchmark::DoNotOptimize(p.winner);
   }
   std::size_t reachable = 0;
@@ -115,7 +115,6 @@ void plan_bench(benchmark::State& state, bool column_shortcut) {
   state.counters["candidates"] = static_cast<double>(p.candidates.size());
   state.counters["reachable"] = static_cast<double>(reachable);
   state.counters["rays"] = static_cast<double>(p.rays_cast);
-  state.counters["rays_embree"] = static_cast<double>(p.rays_embree);
   state.counters["states"] = static_cast<double>(p.states_settled);
   state.counters["scans"] = static_cast<double>(s.grid->scans());
   state.counters["zones"] = static_cast<double>(s.grid->view().zones.size());
@@ -127,53 +126,30 @@ void plan_bench(benchmark::State& state, bool column_shortcut) {
   state.counters["fingerprint"] = plan_fingerprint(p);
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    state.counters["fingerprint_1_thread"] = plan_fingerprint(plan(*s.grid, s.robot, cfg, seed, 0));
+    state.counters["fingerprint_1_thread"] = plan_fingerprint(plan(*s.grid, s.robot, s.config, seed, 0));
   }
-  const Plan reference = [&] {
-    NbvPlannerConfig c = cfg;
-    c.visibility_column_shortcut = !column_shortcut;  // the other way of answering the rays
-    return plan(*s.grid, s.robot, c, seed, 0);
-  }();
-  state.counters["winner_reference"] = reference.winner;
-  // 1 when every raw term and utility is bit-identical to the plan made with
-  // the column shortcut toggled (every ray through Embree against the shortcut).
-  bool same = p.u == reference.u;
-  for (std::size_t i = 0; same && i < p.raw.size(); ++i)
-    same = p.raw[i].A == reference.raw[i].A && p.raw[i].Q == reference.raw[i].Q &&
-           p.raw[i].O == reference.raw[i].O && p.raw[i].occluded == reference.raw[i].occluded &&
-           p.raw[i].visible == reference.raw[i].visible;
-  state.counters["same_as_reference"] = same ? 1.0 : 0.0;
 }
 
-// All terms and the cost search, as the session calls it (every ray through Embree).
-void BM_PlanAllTerms(benchmark::State& state) { plan_bench(state, NbvPlannerConfig{}.visibility_column_shortcut); }
-// The same with the column shortcut (column_sight.hpp) in front of Embree.
-void BM_PlanAllTerms_ColumnShortcut(benchmark::State& state) { plan_bench(state, true); }
-
-void view_term_bench(benchmark::State& state, bool a, bool q, bool o, bool column_shortcut = false,
-                     bool occlude = true) {
+void view_term_bench(benchmark::State& state, bool a, bool q, bool o, bool occlude = true) {
   Site& s = site();
   const std::vector<planning::SensorAt> sensors = candidate_sensors(s, nullptr);
   const planning::CellsView g = s.grid->view();
   std::vector<float> ground(g.size());
   planning::fill_unknown_ground(g, s.robot.translation().x(), s.robot.translation().y(),
                                 s.robot.translation().z() - 1.0, 0, 0, g.geometry.cols, g.geometry.rows, ground);
-  planning::ViewParams p = view_params(s.config);
+  planning::ViewParams p = s.config.view;
   p.want_A = a, p.want_Q = q, p.want_O = o;
-  p.column_shortcut = column_shortcut;
   std::vector<planning::ViewTerms> out(sensors.size());
   RTCScene scene = occlude ? s.grid->occluders() : nullptr;
   for (auto _ : state) {
     planning::view_terms(g, scene, ground, sensors, p, out);
     benchmark::DoNotOptimize(out.data());
   }
-  double rays = 0, embree = 0;
-  double visible = 0, occluded = 0;
-  for (const auto& t : out) rays += t.rays, embree += t.rays_embree, visible += t.visible, occluded += t.occluded;
+  double rays = 0, visible = 0, occluded = 0;
+  for (const auto& t : out) rays += t.rays, visible += t.visible, occluded += t.occluded;
   state.counters["explored_seen"] = visible;
   state.counters["n_il"] = occluded;
   state.counters["rays"] = rays;
-  state.counters["rays_embree"] = embree;
   state.counters["candidates"] = static_cast<double>(sensors.size());
 }
 
@@ -181,9 +157,8 @@ void BM_TermA(benchmark::State& st) { view_term_bench(st, true, false, false); }
 void BM_TermQ(benchmark::State& st) { view_term_bench(st, false, true, false); }
 void BM_TermO(benchmark::State& st) { view_term_bench(st, false, false, true); }
 void BM_TermsAQO(benchmark::State& st) { view_term_bench(st, true, true, true); }
-void BM_TermsAQO_ColumnShortcut(benchmark::State& st) { view_term_bench(st, true, true, true, true); }
 // The same sums with nothing occluding: the share of the time spent on visibility.
-void BM_TermsAQO_NoRays(benchmark::State& st) { view_term_bench(st, true, true, true, false, false); }
+void BM_TermsAQO_NoRays(benchmark::State& st) { view_term_bench(st, true, true, true, false); }
 
 void BM_CostSearch(benchmark::State& state) {
   Site& s = site();
@@ -194,7 +169,7 @@ void BM_CostSearch(benchmark::State& state) {
                                     s.robot.translation().z() - 1.0, 0.0};
   planning::CostField f;
   for (auto _ : state) {
-    planning::trajectory_costs(g, robot, path_cost_params(s.config), goals, f);
+    planning::trajectory_costs(g, robot, s.config.path, goals, f);
     benchmark::DoNotOptimize(f.settled);
   }
   state.counters["states"] = static_cast<double>(f.settled);
@@ -204,7 +179,7 @@ void BM_Candidates(benchmark::State& state) {
   Site& s = site();
   std::vector<planning::Candidate> c;
   for (auto _ : state) {
-    planning::sample_candidates(s.grid->view(), 0, 0, seed, 0, candidate_params(s.config), c);
+    planning::sample_candidates(s.grid->view(), 0, 0, seed, 0, s.config.candidates, c);
     benchmark::DoNotOptimize(c.data());
   }
 }
@@ -226,9 +201,7 @@ void BM_ReprojectScan(benchmark::State& state) {
 }
 
 BENCHMARK(BM_PlanAllTerms)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK(BM_PlanAllTerms_ColumnShortcut)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermsAQO)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK(BM_TermsAQO_ColumnShortcut)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermsAQO_NoRays)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermA)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TermQ)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();

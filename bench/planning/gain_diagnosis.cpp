@@ -25,11 +25,12 @@
 #include <vector>
 
 #include "drivers/sim/mesh_world.hpp"
-#include "engine/cli/sim_rig.hpp"
+#include "engine/simulation/sim_rig.hpp"
 #include "engine/explore/explore.hpp"
 #include "engine/grid/grid_window.hpp"
 #include "engine/grid/planner.hpp"
-#include "engine/point_buffer.hpp"
+#include "engine/model/point_buffer.hpp"
+#include "engine/model/surface_label.hpp"
 #include "engine/session/session.hpp"
 #include "kernels/planning/view_terms.hpp"
 #include "kernels/planning/walled_in.hpp"
@@ -91,17 +92,17 @@ struct PlanRow {
 };
 
 int run(const Options& o) {
-  Config config;
-  config.seed = o.seed;
-  if (!o.weights.empty()) set_weights(config, o.weights, "--weights");
-  if (o.max_scans > 0) config.stop.max_scans = o.max_scans;
-  const sim::World world = sim::make_world(o.world, config.seed);
+  RunConfig config;
+  derive(config);
+  config.engine.seed = o.seed;
+  if (!o.weights.empty()) set_weights(config.engine, o.weights, "--weights");
+  if (o.max_scans > 0) config.engine.stop.max_scans = o.max_scans;
+  const sim::World world = sim::make_world(o.world, config.engine.seed);
   SimRig rig(world, config);
-  ExplorationArea area;
-  area.polygon = world.area().polygon;
-  Session session(config, area);
+  const ExplorationArea& area = world.area();
+  Session session(config.engine, area);
 
-  const planning::GridGeometry& geo = session.grid().geometry();
+  const GridGeometry& geo = session.grid().geometry();
   const std::vector<std::uint8_t> in_area = area_mask(geo, area);
   std::vector<std::int8_t> kind(geo.size(), -1);
   std::array<std::uint32_t, kinds> area_by{};
@@ -122,7 +123,7 @@ int run(const Options& o) {
   // Cells found walled in at some plan, and of those the ones a later scan explored anyway.
   std::vector<std::uint8_t> ever_walled(geo.size(), 0);
   std::vector<PlanRow> rows;
-  const double disk_cells = std::numbers::pi * session.planner().scanner_range_m * session.planner().scanner_range_m /
+  const double disk_cells = std::numbers::pi * session.config().planner.view.range_m * session.config().planner.view.range_m /
                             geo.cell_area();
   ExploreHooks hooks;
   hooks.after_scan = [&](const ScanRecord& r, const SessionState&) {
@@ -136,21 +137,21 @@ int run(const Options& o) {
     row.scan = r.index;
     row.coverage = r.coverage;
     row.predicted_cells = r.plan.gain_A * disk_cells;
-    row.reached = !r.drive.attempted || r.drive.reached;
+    row.reached = !r.driven || r.drive.reached;
     // The winner's A again, from its sensor, over one kind of area cell at a time.
-    const NbvPlannerConfig& cfg = session.planner();
+    const PlannerParams& cfg = session.config().planner;
     const auto& front = r.plan.path.front();
     const std::uint32_t own = geo.cell_at(front[0], front[1]);
-    const double robot_ground = own != planning::no_cell && g.count[own] > 0 ? g.h_min[own] : 0.0;
+    const double robot_ground = own != no_cell && g.count[own] > 0 ? g.h_min[own] : 0.0;
     std::vector<float> ground(geo.size(), std::numeric_limits<float>::quiet_NaN());
     planning::fill_unknown_ground(g, front[0], front[1], robot_ground, 0, 0, geo.cols, geo.rows, ground);
     const std::uint32_t target = geo.cell_at(r.plan.target_x, r.plan.target_y);
-    const double sensor_z = (g.count[target] > 0 ? g.h_min[target] : robot_ground) + cfg.sensor_height_m;
+    const double sensor_z = (g.count[target] > 0 ? g.h_min[target] : robot_ground) + cfg.view.sensor_height_m;
     const planning::SensorAt s{r.plan.target_x, r.plan.target_y, sensor_z};
     // The session's grid is the one it plans on; its scene is already up to date.
     RTCScene scene = const_cast<InformationGrid&>(session.grid()).occluders();
     std::vector<std::uint8_t> walled(geo.size(), 0);
-    planning::walled_in_cells(g, walled_in_params(cfg), walled);
+    planning::walled_in_cells(g, cfg.walled_in, walled);
     for (std::uint32_t c = 0; c < geo.size(); ++c)
       if (in_area[c] && walled[c]) {
         ++row.walled_by[static_cast<std::size_t>(kind[c])];
@@ -160,7 +161,7 @@ int run(const Options& o) {
       std::vector<std::uint8_t> mask(geo.size(), 0);
       for (std::uint32_t c = 0; c < geo.size(); ++c)
         mask[c] = in_area[c] && kind_mask[k][c] && !(cfg.gain_skips_walled_in && walled[c]);
-      planning::ViewParams vp = view_params(cfg);
+      planning::ViewParams vp = cfg.view;
       vp.want_Q = vp.want_O = false;
       vp.explorable = mask;
       planning::ViewTerms t;
@@ -171,10 +172,10 @@ int run(const Options& o) {
       std::vector<std::uint8_t> mask(geo.size(), 0);
       for (std::uint32_t c = 0; c < geo.size(); ++c) mask[c] = in_area[c] && !(cfg.gain_skips_walled_in && walled[c]);
       std::vector<float> near(geo.size(), std::numeric_limits<float>::quiet_NaN());
-      const double reach = std::max(cfg.candidate_radius_m, std::hypot(s.x - front[0], s.y - front[1]));
-      const auto fw = window_around(geo, front[0], front[1], reach + cfg.scanner_range_m + geo.cell_m);
+      const double reach = std::max(cfg.candidates.radius_m, std::hypot(s.x - front[0], s.y - front[1]));
+      const auto fw = window_around(geo, front[0], front[1], reach + cfg.view.range_m + geo.cell_m);
       planning::fill_unknown_ground(g, front[0], front[1], robot_ground, fw.c0, fw.r0, fw.c1, fw.r1, near);
-      planning::ViewParams vp = view_params(cfg);
+      planning::ViewParams vp = cfg.view;
       vp.want_Q = vp.want_O = false;
       vp.explorable = mask;
       planning::ViewTerms t;
@@ -193,7 +194,7 @@ int run(const Options& o) {
   // Coverage as it grew.
   std::printf("world %s seed %llu weights %s: %zu scans, coverage %.4f, quality %.4f, %.0f m, stopped by %s\n",
               o.world.c_str(), static_cast<unsigned long long>(o.seed), o.weights.empty() ? "default" : o.weights.c_str(),
-              run.scans.size(), run.coverage, run.quality, run.distance_m, run.stop_reason.c_str());
+              run.scans.size(), run.coverage, run.quality, run.distance_m, to_string(run.stop_reason));
   std::printf("coverage after scan:");
   for (const ScanRecord& r : run.scans) std::printf(" %u:%.3f", r.index, r.coverage);
   std::printf("\n");
@@ -202,7 +203,7 @@ int run(const Options& o) {
   const planning::CellsView g = session.grid().view();
   std::vector<Eigen::Vector2d> stops;
   for (const ScanRecord& r : run.scans) stops.push_back(r.T_world_scan.translation().head<2>());
-  const double range = session.planner().scanner_range_m;
+  const double range = session.config().planner.view.range_m;
   std::array<std::uint32_t, kinds> left_by{};
   std::uint32_t open_in_range = 0, open_out_of_range = 0, roof_inner = 0;
   for (std::uint32_t c = 0; c < geo.size(); ++c) {

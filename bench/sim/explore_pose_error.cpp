@@ -30,11 +30,10 @@
 #include <vector>
 
 #include "drivers/sim/mesh_world.hpp"
-#include "engine/cli/sim_rig.hpp"
+#include "engine/simulation/sim_rig.hpp"
 #include "engine/config/config.hpp"
 #include "engine/explore/explore.hpp"
 #include "engine/session/session.hpp"
-#include "engine/session/settings_bridge.hpp"
 
 namespace {
 
@@ -130,18 +129,20 @@ Options parse(int argc, char** argv) {
 int main(int argc, char** argv) try {
   const Options o = parse(argc, argv);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(o.threads));
-  Config config;
-  if (!o.planner.empty()) config.planner.kind = o.planner;
-  if (!o.weights.empty()) set_weights(config, o.weights, "--weights");
-  config.seed = o.seed;
-  if (o.max_scans > 0) config.stop.max_scans = o.max_scans;
+  RunConfig config;
+  derive(config);
+  if (!o.planner.empty()) {
+    const std::string problem = run_config_keys(config).find("planner", "kind")->set(o.planner);
+    if (!problem.empty()) throw ConfigError("--planner: key planner.kind" + problem);
+  }
+  if (!o.weights.empty()) set_weights(config.engine, o.weights, "--weights");
+  config.engine.seed = o.seed;
+  if (o.max_scans > 0) config.engine.stop.max_scans = o.max_scans;
   validate(config, "explore_pose_error");
 
-  const sim::World world = sim::make_world(o.world, config.seed);
+  const sim::World world = sim::make_world(o.world, config.engine.seed);
   SimRig rig(world, config);
-  ExplorationArea area;
-  area.polygon = world.area().polygon;
-  Session session(config, area);
+  Session session(config.engine, world.area());
 
   std::vector<Eigen::Isometry3d> truth, prior;
   ExploreHooks hooks;
@@ -180,11 +181,11 @@ int main(int argc, char** argv) try {
               "%.3f m (max %.3f), shape %.3f m; yaw RMS registered %.2f deg; %u/%zu registered, mean "
               "fitness %.3f, %u loop edges\n",
               o.world.c_str(), static_cast<unsigned long long>(o.seed), run.planner.c_str(), scans.size(),
-              run.coverage, run.quality, run.stop_reason.c_str(), std::sqrt(p2 / n), std::sqrt(r2 / n), rmax,
+              run.coverage, run.quality, to_string(run.stop_reason), std::sqrt(p2 / n), std::sqrt(r2 / n), rmax,
               shape_rms_m(registered_poses, truth), std::sqrt(y2 / n), registered, scans.size() - 1,
               registered > 0 ? fit / registered : 0.0, loops);
   if (o.replay) {
-    RegistrationParams rp = registration_params(config);
+    RegistrationParams rp = session.config().slam;
     rp.icp.translation_tolerance_m *= o.pair_tolerance_scale;
     rp.icp.rotation_tolerance_rad *= o.pair_tolerance_scale;
     if (o.pair_iterations > 0) rp.icp.max_iterations = o.pair_iterations;
@@ -229,11 +230,11 @@ int main(int argc, char** argv) try {
     // Each scan against the one before it, with the session's ICP settings,
     // started from the true relative pose and from the priors' relative pose:
     // what the registration can reach at best, and from where it starts.
-    RegistrationParams rp = registration_params(config);
+    RegistrationParams rp = session.config().slam;
     rp.icp.translation_tolerance_m *= o.pair_tolerance_scale;
     rp.icp.rotation_tolerance_rad *= o.pair_tolerance_scale;
     if (o.pair_iterations > 0) rp.icp.max_iterations = o.pair_iterations;
-    const auto cloud = [](const Scan& s) { return slam::CloudView{s.points.x, s.points.y, s.points.z}; };
+    const auto cloud = [](const Scan& s) { return CloudView{s.points.x, s.points.y, s.points.z}; };
     std::printf("pair     dist  | from truth: fit   err xy  yaw    | from prior: fit   err xy  yaw   it  message\n");
     for (std::size_t k = 1; k < scans.size(); ++k) {
       const slam::IcpTarget target = slam::prepare_target(cloud(scans[k - 1]), rp.icp);

@@ -36,7 +36,7 @@ namespace {
 
 namespace reg = open3d::pipelines::registration;
 
-open3d::geometry::PointCloud cropped(const slam::PointCloud& c, const slam::VoxelParams& v) {
+open3d::geometry::PointCloud cropped(const PointCloud& c, const slam::VoxelParams& v) {
   open3d::geometry::PointCloud out;
   out.points_.reserve(c.size());
   for (std::size_t i = 0; i < c.size(); ++i) {

@@ -147,7 +147,7 @@ void BM_ParkingGarage(benchmark::State& state) {
   slam::PoseGraphResult r;
   for (auto _ : state) {
     state.PauseTiming();
-    slam::PoseGraph graph = g.graph;
+    PoseGraph graph = g.graph;
     state.ResumeTiming();
     r = slam::optimise(graph, params);
     benchmark::DoNotOptimize(graph.T_world_node.data());

@@ -12,7 +12,7 @@
 #include "drivers/sim/builtin_worlds.hpp"
 #include "drivers/sim/sim_laser.hpp"
 #include "engine/registration/scan_registration.hpp"
-#include "engine/scan.hpp"
+#include "engine/model/scan.hpp"
 #include "io/pcd/pcd.hpp"
 #include "io/uos/uos.hpp"
 #include "io/vtk/csv_cloud.hpp"
@@ -23,8 +23,8 @@ namespace {
 constexpr double deg = std::numbers::pi / 180.0;
 const std::filesystem::path data = VANTAGE_DATA_DIR;
 
-slam::PointCloud cloud_of(const Scan& s) {
-  slam::PointCloud c;
+PointCloud cloud_of(const Scan& s) {
+  PointCloud c;
   c.x.assign(s.points.x.begin(), s.points.x.end());
   c.y.assign(s.points.y.begin(), s.points.y.end());
   c.z.assign(s.points.z.begin(), s.points.z.end());
@@ -51,7 +51,7 @@ Eigen::Isometry3d read_rigid_4x4(const std::filesystem::path& file) {
 IcpPair full_turn_scans() {
   const sim::World world = sim::make_builtin_world("simple", 1);
   sim::TurretParams turret;
-  turret.full_turn = true;
+  turret.sweep_deg = 360.0;
   const auto angles = sim::sweep_angles(turret);
   const Eigen::Isometry3d T_world_target = world.T_world_start() * slam::pose_from_xyzrpy(0, 0, 1.0, 0, 0, 0);
   const Eigen::Isometry3d T_move = slam::pose_from_xyzrpy(0.8, 0.4, 0.05, 0.0, 0.0, 6 * deg);

@@ -8,14 +8,14 @@
 #include <Eigen/Geometry>
 
 #include "kernels/slam/icp.hpp"
-#include "kernels/slam/point_cloud.hpp"
+#include "kernels/core/point_cloud.hpp"
 
 namespace vantage::bench {
 
 enum class IcpPairId { full_turn_scans, velodyne_pair, car_clouds, threedtk_scans };
 
 struct IcpPair {
-  slam::PointCloud source, target;                 // each in its own sensor frame
+  PointCloud source, target;                 // each in its own sensor frame
   Eigen::Isometry3d T_target_source_start;         // the starting guess
   Eigen::Isometry3d T_target_source_reference;     // what the error is measured against
   slam::IcpParams params;                          // ours; the peer copies voxel and gates

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "drivers/sim/shapes.hpp"
-#include "engine/point_buffer.hpp"
+#include "engine/model/surface_label.hpp"
 #include "kernels/core/random.hpp"
 
 namespace vantage::sim {

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "drivers/sim/builtin_worlds.hpp"
-#include "engine/point_buffer.hpp"
+#include "engine/model/surface_label.hpp"
 #include "io/obj/obj.hpp"
 #include "io/ply/ply.hpp"
 

@@ -134,17 +134,17 @@ PosePrior SimBase::pose_prior() const {
   return prior;
 }
 
-FollowResult SimBase::follow(std::span<const Eigen::Vector2d> waypoints) {
-  FollowResult result;
+DriveOutcome SimBase::follow(std::span<const Eigen::Vector2d> waypoints) {
+  DriveOutcome result;
   const BaseParams& p = params_;
   const auto stop = [&](const std::string& why) {
-    result.stop_reason = "stopped at " + at_xy(T_world_base_.translation().head<2>()) + ": " + why;
+    result.why_stopped = "stopped at " + at_xy(T_world_base_.translation().head<2>()) + ": " + why;
     if (const double back = back_up(); back > 0.0) {
       result.distance_m += back;
       std::ostringstream m;
       m.precision(2);
       m << std::fixed << "; backed up " << back << " m to " << at_xy(T_world_base_.translation().head<2>());
-      result.stop_reason += m.str();
+      result.why_stopped += m.str();
     }
     ++stop_;
     return result;

@@ -49,7 +49,7 @@ class SimBase final : public Base {
   // Puts the base on the ground at (x, y) facing yaw (a new stop, no drift added).
   void place(double x, double y, double yaw_rad);
   PosePrior pose_prior() const override;
-  FollowResult follow(std::span<const Eigen::Vector2d> waypoints) override;
+  DriveOutcome follow(std::span<const Eigen::Vector2d> waypoints) override;
 
   // Ground truth, for tests of later stages.
   const Eigen::Isometry3d& T_world_base() const { return T_world_base_; }

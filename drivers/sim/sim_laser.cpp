@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "engine/point_buffer.hpp"
+#include "engine/model/surface_label.hpp"
 #include "kernels/core/flush_denormals.hpp"
 #include "kernels/core/parallel.hpp"
 #include "kernels/core/random.hpp"
@@ -49,7 +49,9 @@ FanGeometry fan_geometry(const LaserParams& laser) {
 }
 
 std::vector<double> sweep_angles(const TurretParams& turret) {
-  const std::uint32_t rows = steps(turret.full_turn ? 360.0 : 180.0, turret.step_deg, "turret");
+  if (!(turret.sweep_deg > 0.0 && turret.sweep_deg <= 360.0))
+    throw std::invalid_argument("turret: sweep_deg must be in (0, 360], got " + std::to_string(turret.sweep_deg));
+  const std::uint32_t rows = steps(turret.sweep_deg, turret.step_deg, "turret");
   std::vector<double> psi(rows);
   for (std::uint32_t r = 0; r < rows; ++r) psi[r] = r * turret.step_deg * deg;
   return psi;

@@ -13,13 +13,13 @@
 #include "drivers/laser.hpp"
 #include "drivers/sim/world.hpp"
 #include "drivers/turret.hpp"
-#include "engine/raw_scan.hpp"
+#include "engine/model/raw_scan.hpp"
 
 namespace vantage::sim {
 
 struct LaserParams {
   double fan_deg = 270.0;           // LMS-111 field of view
-  double beam_step_deg = 0.5;       // angular resolution res_p: 0.5 or 0.25
+  double beam_step_deg = 0.5;       // res_t: beam step inside a profile, 0.5 or 0.25
   double min_range_m = 0.5;
   double max_range_m = 20.0;        // no return beyond (range 0)
   double range_sigma_m = 0.012;     // statistical range error, 1 sigma
@@ -27,13 +27,13 @@ struct LaserParams {
 };
 
 struct TurretParams {
-  double step_deg = 0.5;   // res_t
-  bool full_turn = false;  // 360 instead of 180 degrees (a half turn already covers the sphere)
+  double step_deg = 0.5;     // res_p: turret step between profiles
+  double sweep_deg = 180.0;  // turn per sweep; 180 already covers the sphere with a 270 degree fan, 360 a full turn
 };
 
 // cols = fan / step + 1 beams from beta = -fan/2 (rows = 0).
 FanGeometry fan_geometry(const LaserParams& laser);
-// rows angles psi_r = r * step in [0, 180) or [0, 360) degrees.
+// rows = sweep / step angles psi_r = r * step in [0, sweep) degrees.
 std::vector<double> sweep_angles(const TurretParams& turret);
 
 // One sweep from the sensor pose T_world_sensor. Range noise is N(0, sigma),

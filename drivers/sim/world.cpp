@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "engine/point_buffer.hpp"
+#include "engine/model/surface_label.hpp"
 
 namespace vantage::sim {
 

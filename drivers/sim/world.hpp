@@ -12,7 +12,7 @@
 
 #include <Eigen/Geometry>
 
-#include "drivers/sim/exploration_area.hpp"
+#include "engine/model/exploration_area.hpp"
 #include "drivers/sim/triangle_mesh.hpp"
 
 namespace vantage::sim {
@@ -73,7 +73,7 @@ class World {
 // bridge, not the deck), else the top surface. Nothing if the vertical is empty.
 std::optional<SurfaceHit> ground_at(const World& world, double x, double y, double headroom_m);
 
-// Names of the built-in surface labels, index = label id (engine/point_buffer.hpp).
+// Names of the built-in surface labels, index = label id (engine/model/point_buffer.hpp).
 std::vector<std::string> builtin_label_names();
 
 }  // namespace vantage::sim

@@ -1,3 +1,3 @@
 # Engine-level scan analysis: runs the analysis kernels in order on a Scan.
 vantage_library(NAME engine_analysis PART_OF engine
-  DEPS vantage::engine_core vantage::kernels_analysis Eigen3::Eigen)
+  DEPS vantage::model vantage::kernels_analysis Eigen3::Eigen)

@@ -34,14 +34,14 @@ void check_sizes(const Scan& scan) {
 
 }  // namespace
 
-double angular_step(const Scan& scan, const AnalysisConfig& config) {
+double angular_step(const Scan& scan, const AnalysisParams& config) {
   const double beam = std::fabs(scan.fan.beam_step_rad);
   if (!(beam > 0.0) || !std::isfinite(beam)) return config.mesh.angular_step_rad;
   const double profile = scan.profile_step_rad > 0.0 ? scan.profile_step_rad : config.profile_step_rad;
   return std::fmax(beam, profile);
 }
 
-GroundFrame ground_frame(const Scan& scan, const AnalysisConfig& config) {
+GroundFrame ground_frame(const Scan& scan, const AnalysisParams& config) {
   // R_world_scan^T * z_world: world up seen from the sensor.
   const Eigen::Vector3d up = scan.T_world_scan.linear().transpose() * Eigen::Vector3d::UnitZ();
   GroundFrame f;
@@ -64,7 +64,7 @@ GroundFrame ground_frame(const Scan& scan, const AnalysisConfig& config) {
   return f;
 }
 
-void analyse_scan(Scan& scan, const AnalysisConfig& config, AnalysisWorkspace& ws) {
+void analyse_scan(Scan& scan, const AnalysisParams& config, AnalysisWorkspace& ws) {
   check_sizes(scan);
   PointBuffer& p = scan.points;
   const PointsView points = p.view();
@@ -119,7 +119,7 @@ void analyse_scan(Scan& scan, const AnalysisConfig& config, AnalysisWorkspace& w
                  InterestZoneSpans{z.cx, z.cy, z.cz, z.nx, z.ny, z.nz, z.triangle});
 }
 
-void analyse_scan(Scan& scan, const AnalysisConfig& config) {
+void analyse_scan(Scan& scan, const AnalysisParams& config) {
   AnalysisWorkspace ws;
   analyse_scan(scan, config, ws);
 }

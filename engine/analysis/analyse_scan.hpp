@@ -4,17 +4,21 @@
 
 #include <cstdint>
 
-#include "engine/aligned.hpp"
-#include "engine/scan.hpp"
+#include "engine/model/aligned.hpp"
+#include "engine/model/scan.hpp"
 #include "kernels/analysis/ground.hpp"
 #include "kernels/analysis/ground_plane.hpp"
 #include "kernels/analysis/obstacle.hpp"
 #include "kernels/analysis/quality.hpp"
 #include "kernels/analysis/triangulate.hpp"
+#include "kernels/core/units.hpp"
 
 namespace vantage {
 
-struct AnalysisConfig {
+// The analysis stages' parameters; the values shared with the sensor and the
+// robot (sensor height, climbable slope, robot height, step, angular steps)
+// are derived from them (engine/config, derive).
+struct AnalysisParams {
   TriangulateParams mesh;      // gamma_min / gamma_max; angular step see below
   GroundParams ground;
   ObstacleParams obstacle;
@@ -34,7 +38,7 @@ struct AnalysisConfig {
   // profile step being the scan's own (Scan::profile_step_rad) and this value
   // only when the scan has none (0). When the scan has no fan geometry (beam
   // step 0) mesh.angular_step_rad is used.
-  double profile_step_rad = 0.5 * 3.14159265358979323846 / 180.0;
+  double profile_step_rad = deg_to_rad(0.5);
 };
 
 // Buffers reused from scan to scan, so a session allocates once.
@@ -49,16 +53,16 @@ struct AnalysisWorkspace {
   AlignedVector<std::int32_t> point_ring;      // each point's ring of the reachable ground
 };
 
-// The shape test's angular step for this scan (see AnalysisConfig).
-double angular_step(const Scan& scan, const AnalysisConfig& config);
+// The shape test's angular step for this scan (see AnalysisParams).
+double angular_step(const Scan& scan, const AnalysisParams& config);
 
 // World up in the scan's sensor frame, and the sensor height: the frame of (2).
-GroundFrame ground_frame(const Scan& scan, const AnalysisConfig& config);
+GroundFrame ground_frame(const Scan& scan, const AnalysisParams& config);
 
 // Fills scan.triangles, scan.interest_zones and the points' nx ny nz, area,
 // ground, obstacle and quality. Throws std::invalid_argument when the point
 // arrays disagree with rows x cols.
-void analyse_scan(Scan& scan, const AnalysisConfig& config, AnalysisWorkspace& workspace);
-void analyse_scan(Scan& scan, const AnalysisConfig& config = {});
+void analyse_scan(Scan& scan, const AnalysisParams& config, AnalysisWorkspace& workspace);
+void analyse_scan(Scan& scan, const AnalysisParams& config = {});
 
 }  // namespace vantage

@@ -110,7 +110,7 @@ static const RegisterCommand register_analyse{"analyse", [](CLI::App& app) {
   return [o]() -> int {
     Scan scan;
     std::string source;
-    AnalysisConfig cfg;
+    AnalysisParams cfg;
     try {
       if (o->pose.empty() == o->scan.empty()) throw std::invalid_argument("give either --pose (simulated) or --scan FILE.3d");
       if (!(o->sensor_height_m >= 0.0 && o->sensor_height_m < 10.0))
@@ -140,7 +140,7 @@ static const RegisterCommand register_analyse{"analyse", [](CLI::App& app) {
         sim::LaserParams laser;
         sim::TurretParams turret;
         laser.beam_step_deg = turret.step_deg = std::stod(o->step);
-        turret.full_turn = o->full_turn;
+        turret.sweep_deg = o->full_turn ? 360.0 : 180.0;
         const sim::PlanarPose at = sim::parse_planar_pose(o->pose, "--pose", true);
         const sim::World w = sim::open_world(o->world, o->seed, "", "");
         sim::SimBase base(w, sim::BaseParams{}, o->seed);

@@ -11,10 +11,9 @@
 #include <sstream>
 
 #include "engine/cli/command.hpp"
-#include "engine/config/config.hpp"
 #include "engine/cli/explore_run.hpp"
-#include "engine/explore/run_record.hpp"
-#include "io/report/files.hpp"
+#include "engine/model/run_record.hpp"
+#include "io/core/files.hpp"
 
 namespace vantage::cli {
 
@@ -75,7 +74,7 @@ std::string tables(const std::vector<std::pair<const Experiment*, RunRecord>>& r
     if (e->paper_scans >= 0) md << " (" << fixed(e->paper_coverage_pct, 1) << " %)";
     md << " | " << run.scans.size();
     if (e->paper_scans >= 0) md << " (" << e->paper_scans << ")";
-    md << " | " << run.stop_reason << " |\n";
+    md << " | " << to_string(run.stop_reason) << " |\n";
   }
   StageTimes m;
   for (const auto& [e, run] : runs)
@@ -112,7 +111,7 @@ const RegisterCommand experiments_command{"experiments", [](CLI::App& app) {
   cmd->add_option("--world", *only, "run only this world's experiments");
   cmd->add_option("--config", *config_file, "TOML configuration for every run");
   return [=]() -> int {
-    std::vector<std::pair<ExploreOptions, Config>> plans;
+    std::vector<std::pair<ExploreOptions, RunConfig>> plans;
     std::vector<const Experiment*> chosen;
     try {
       for (const Experiment& e : kExperiments) {

@@ -19,14 +19,13 @@
 #include "drivers/sim/sim_robot.hpp"
 #include "engine/cli/command.hpp"
 #include "engine/cli/explore_run.hpp"
-#include "engine/cli/sim_rig.hpp"
-#include "engine/config/config.hpp"
 #include "engine/explore/explore.hpp"
+#include "engine/simulation/sim_rig.hpp"
 #include "io/maps/map_figure.hpp"
 #include "io/maps/png.hpp"
 #include "io/maps/ros_map.hpp"
 #include "io/ply/ply.hpp"
-#include "io/report/files.hpp"
+#include "io/core/files.hpp"
 #include "io/report/report.hpp"
 #include "io/session_log/session_log.hpp"
 #include "kernels/core/random.hpp"
@@ -35,19 +34,22 @@ namespace vantage::cli {
 
 namespace fs = std::filesystem;
 
-Config build_config(const ExploreOptions& o) {
-  Config c;
-  if (!o.config_file.empty()) c = parse_config(io::read_text_file(o.config_file), o.config_file);
+RunConfig build_config(const ExploreOptions& o) {
+  RunConfig c;
+  derive(c);
+  if (!o.config_file.empty()) c = parse_run_config(io::read_text_file(o.config_file), o.config_file);
+  KeyTable keys = run_config_keys(c);
   if (!o.planner.empty()) {
-    c.planner.kind = o.planner;
-    validate(c, "--planner");
+    const std::string problem = keys.find("planner", "kind")->set(o.planner);
+    if (!problem.empty()) throw ConfigError("--planner: key planner.kind" + problem);
   }
-  if (!o.weights.empty()) set_weights(c, o.weights, "--weights");
-  if (o.seed) c.seed = *o.seed;
+  if (!o.weights.empty()) set_weights(c.engine, o.weights, "--weights");
+  if (o.seed) c.engine.seed = *o.seed;
   if (o.max_scans) {
-    c.stop.max_scans = *o.max_scans;
+    c.engine.stop.max_scans = *o.max_scans;
     validate(c, "--max-scans");
   }
+  derive(c);
   return c;
 }
 
@@ -67,18 +69,19 @@ std::string fixed(double v, int digits) {
 // The merged, registered mesh: every valid point that a kept triangle uses,
 // in the world frame, with its normal, quality AP and scan id.
 io::PlyMesh merged_model(const Session& session) {
+  constexpr std::uint32_t unused = std::numeric_limits<std::uint32_t>::max();
   std::vector<float> x, y, z, nx, ny, nz, quality;
   std::vector<std::uint32_t> scan_id;
   io::PlyMesh mesh;
   std::vector<std::uint32_t> remap;
   for (const Scan& s : session.scans()) {
     const PointBuffer& p = s.points;
-    remap.assign(p.size(), planning::no_cell);
+    remap.assign(p.size(), unused);
     const auto& t = s.triangles;
     const Eigen::Matrix3f R = s.T_world_scan.rotation().cast<float>();
     const Eigen::Vector3f o = s.T_world_scan.translation().cast<float>();
     auto vertex = [&](std::uint32_t i) {
-      if (remap[i] == planning::no_cell) {
+      if (remap[i] == unused) {
         remap[i] = static_cast<std::uint32_t>(x.size());
         const Eigen::Vector3f w = R * Eigen::Vector3f(p.x[i], p.y[i], p.z[i]) + o;
         const Eigen::Vector3f n = R * Eigen::Vector3f(p.nx[i], p.ny[i], p.nz[i]);
@@ -105,14 +108,10 @@ io::PlyMesh merged_model(const Session& session) {
 // better) with the driven path and the numbered scan positions.
 void write_maps(const fs::path& out, const Session& session, const RunRecord& run) {
   const planning::CellsView g = session.grid().view();
-  const planning::GridGeometry& geo = g.geometry;
+  const GridGeometry& geo = g.geometry;
   const float nan = std::numeric_limits<float>::quiet_NaN();
   io::OccupancyGrid occ;
-  occ.cols = geo.cols;
-  occ.rows = geo.rows;
-  occ.cell_m = geo.cell_m;
-  occ.origin_x = geo.origin_x;
-  occ.origin_y = geo.origin_y;
+  occ.geometry = geo;
   occ.occupancy.assign(geo.size(), nan);
   std::vector<float> nav(geo.size(), nan), quality(geo.size(), nan);
   for (std::uint32_t c = 0; c < geo.size(); ++c) {
@@ -132,11 +131,10 @@ void write_maps(const fs::path& out, const Session& session, const RunRecord& ru
     // the last plan was never driven
     path.resize(path.size() - run.scans.back().plan.path.size());
   }
-  const io::MapGrid mg{geo.cols, geo.rows, geo.cell_m, geo.origin_x, geo.origin_y};
   io::MapFigureStyle style;
   style.first_number = 0;  // scan numbers as in the reports
-  io::write_png(out / "navmap.png", io::map_figure(nav, mg, path, scans, style));
-  io::write_png(out / "quality.png", io::map_figure(quality, mg, path, scans, style));
+  io::write_png(out / "navmap.png", io::map_figure(nav, geo, path, scans, style));
+  io::write_png(out / "quality.png", io::map_figure(quality, geo, path, scans, style));
 }
 
 std::string progress_line(const ScanRecord& r) {
@@ -145,7 +143,7 @@ std::string progress_line(const ScanRecord& r) {
   o << "scan " << r.index << ": coverage " << fixed(100.0 * r.coverage, 1) << " %, quality "
     << fixed(r.quality, 4) << ", distance " << fixed(r.distance_m, 1) << " m";
   if (r.plan.found) o << ", next u " << fixed(r.plan.utility, 4);
-  if (r.drive.attempted && !r.drive.reached) o << ", base " << r.drive.stop_reason << " (target refused)";
+  if (r.driven && !r.drive.reached) o << ", base " << r.drive.why_stopped << " (target refused)";
   o << " | scan " << fixed(t.scan_s, 2) << " s, mesh " << fixed(t.mesh_s, 3) << " s, register "
     << fixed(t.register_s, 3) << " s, analyse " << fixed(t.analyse_s, 3) << " s, project "
     << fixed(t.project_s, 3) << " s, plan " << fixed(t.plan_s, 3) << " s, drive " << fixed(t.drive_s, 2) << " s";
@@ -159,7 +157,7 @@ namespace {
 // The stops of a crashed run, read back from its session log, with the
 // configuration it ran with.
 struct ResumeLog {
-  Config config;
+  RunConfig config;
   std::vector<LoggedStop> stops;
 };
 
@@ -167,14 +165,9 @@ ResumeLog read_resume_log(const fs::path& log_path) {
   if (!fs::exists(log_path)) throw std::invalid_argument("--resume: " + log_path.string() + ": no such file");
   ResumeLog r;
   io::replay_session_log(
-      log_path, [&](const std::string& toml) { r.config = parse_config(toml, log_path.string()); },
-      [&](const RawScan& raw, const PosePrior& prior) { r.stops.push_back(LoggedStop{raw, prior, false, {}, {}}); },
-      [&](const io::LoggedDrive& d) {
-        LoggedStop& s = r.stops.back();
-        s.driven = true;
-        s.waypoints = d.waypoints;
-        s.drive = FollowResult{d.reached, d.distance_m, d.stop_reason};
-      });
+      log_path, [&](const std::string& toml) { r.config = parse_run_config(toml, log_path.string()); },
+      [&](const RawScan& raw, const PosePrior& prior) { r.stops.push_back(LoggedStop{raw, prior, {}}); },
+      [&](const io::LoggedDrive& d) { r.stops.back().drive = d.drive; });
   return r;
 }
 
@@ -189,9 +182,10 @@ void catch_up(SimRig& rig, const std::vector<LoggedStop>& stops, const std::stri
     throw std::invalid_argument("--resume: " + log.string() + " was not recorded in world " + world + " with seed " +
                                 std::to_string(seed) + " (its first scan differs; give the run's --world)");
   for (std::size_t k = 0; k < stops.size(); ++k) {
-    if (!stops[k].driven) continue;
-    const FollowResult again = rig.base.follow(stops[k].waypoints);
-    if (again.distance_m != stops[k].drive.distance_m || again.reached != stops[k].drive.reached)
+    if (!stops[k].drive) continue;
+    const DriveOutcome again = rig.base.follow(stops[k].drive->waypoints);
+    const DriveOutcome& logged = stops[k].drive->outcome;
+    if (again.distance_m != logged.distance_m || again.reached != logged.reached)
       throw std::invalid_argument("--resume: " + log.string() + ": the simulator does not repeat the drive after scan " +
                                   std::to_string(k));
   }
@@ -199,35 +193,33 @@ void catch_up(SimRig& rig, const std::vector<LoggedStop>& stops, const std::stri
 
 // One simulated run into o.out; `replay` holds the stops of a crashed run
 // whose log in o.out is continued.
-RunRecord run_in_sim(const Config& config, const ExploreOptions& o, const std::vector<LoggedStop>& replay) {
-  const sim::World world = sim::make_world(o.world, config.seed);
+RunRecord run_in_sim(const RunConfig& config, const ExploreOptions& o, const std::vector<LoggedStop>& replay) {
+  const sim::World world = sim::make_world(o.world, config.engine.seed);
   SimRig rig(world, config);
-  ExplorationArea area;
-  area.polygon = world.area().polygon;
-  Session session(config, area, now_s);
+  Session session(config.engine, world.area(), now_s);
+  const std::string config_toml = to_toml(config);
 
   const fs::path log_path = o.out / "session.vlog";
   std::optional<io::SessionLogWriter> log;
   if (o.resume.empty()) {
     fs::create_directories(o.out);
     if (fs::exists(log_path)) fs::remove(log_path);  // a new run replaces the old one's log
-    log.emplace(io::SessionLogWriter::create(log_path, to_toml(config)));
+    log.emplace(io::SessionLogWriter::create(log_path, config_toml));
   } else {
-    catch_up(rig, replay, o.world, config.seed, log_path);
+    catch_up(rig, replay, o.world, config.engine.seed, log_path);
     log.emplace(io::SessionLogWriter::resume(log_path));  // cuts a torn last record off
   }
 
   ExploreHooks hooks;
   hooks.clock = now_s;
   hooks.before_ingest = [&](const RawScan& raw, const PosePrior& prior) { log->append_scan(raw, prior); };
-  hooks.after_drive = [&](std::uint32_t scan, std::span<const Eigen::Vector2d> waypoints, const FollowResult& f) {
-    log->append_drive(io::LoggedDrive{scan, {waypoints.begin(), waypoints.end()}, f.reached, f.distance_m, f.stop_reason});
-  };
+  hooks.after_drive = [&](std::uint32_t scan, const DrivenPath& drive) { log->append_drive(io::LoggedDrive{scan, drive}); };
   hooks.after_scan = [&](const ScanRecord& r, const SessionState&) {
     if (o.progress) std::cout << progress_line(r) << std::endl;
   };
   RunRecord run = explore(session, Robot{rig.laser, rig.turret, rig.base}, hooks, replay);
   run.world = o.world;
+  run.config_toml = config_toml;
 
   if (o.write_model) io::write_ply(o.out / "model.ply", merged_model(session));
   write_maps(o.out, session, run);
@@ -239,7 +231,7 @@ RunRecord run_in_sim(const Config& config, const ExploreOptions& o, const std::v
 
 // One simulated exploration with outputs in `out` (created if missing).
 // Throws ConfigError / std::invalid_argument for bad input before anything is written.
-RunRecord run_simulated(const Config& config, const ExploreOptions& o) {
+RunRecord run_simulated(const RunConfig& config, const ExploreOptions& o) {
   ExploreOptions fresh = o;
   fresh.resume.clear();
   return run_in_sim(config, fresh, {});
@@ -261,7 +253,7 @@ const RegisterCommand explore_command{"explore", [](CLI::App& app) {
   cmd->add_option("--world", o->world, "simple | structured | cluttered | a mesh file (.obj, .ply)");
   cmd->add_option("--planner", o->planner, "nbv | greedy | frontier (default: planner.kind of the configuration)");
   cmd->add_option("--weights", o->weights, "w_A,w_Q,w_O,w_C of (1), e.g. 0.65,0.25,0.10,0.09");
-  cmd->add_option("--config", o->config_file, "TOML configuration (see engine/config/defaults.toml)");
+  cmd->add_option("--config", o->config_file, "TOML configuration (see engine/config/defaults.toml, docs/configuration.md)");
   cmd->add_option("--seed", o->seed, "seed of the world, the sensor noise and the planner");
   cmd->add_option("--max-scans", o->max_scans, "scan budget (stop.max_scans)");
   cmd->add_option("--out", o->out, "output folder");
@@ -278,7 +270,7 @@ const RegisterCommand explore_command{"explore", [](CLI::App& app) {
                    "give only --world, --threads, --quiet, --no-model with it\n";
       return exit_bad_input;
     }
-    Config config;
+    RunConfig config;
     try {
       config = build_config(*o);
     } catch (const std::exception& e) {
@@ -299,7 +291,7 @@ const RegisterCommand explore_command{"explore", [](CLI::App& app) {
       const RunRecord run = o->resume.empty() ? run_simulated(config, *o) : resume_simulated(*o);
       std::cout << "explore: " << run.scans.size() << " scans, coverage " << fixed(100.0 * run.coverage, 1)
                 << " %, quality " << fixed(run.quality, 4) << ", distance " << fixed(run.distance_m, 1)
-                << " m, stopped by " << run.stop_reason << "; outputs in "
+                << " m, stopped by " << to_string(run.stop_reason) << "; outputs in "
                 << (o->resume.empty() ? o->out : o->resume).string() << "\n";
     } catch (const ConfigError& e) {
       std::cerr << "vantage explore: " << e.what() << "\n";

@@ -22,7 +22,7 @@
 namespace vantage::cli {
 namespace {
 
-slam::PointCloud read_cloud(const std::string& path) {
+PointCloud read_cloud(const std::string& path) {
   const std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
   if (ext == ".pcd") return io::read_pcd(path).points;
   if (ext == ".vtk") return io::read_vtk_points(path);
@@ -31,7 +31,7 @@ slam::PointCloud read_cloud(const std::string& path) {
     io::UosOptions o;
     o.require_pose = false;
     const PointBuffer p = io::read_uos_points(path, o);
-    slam::PointCloud c;
+    PointCloud c;
     c.x.assign(p.x.begin(), p.x.end());
     c.y.assign(p.y.begin(), p.y.end());
     c.z.assign(p.z.begin(), p.z.end());
@@ -78,7 +78,7 @@ static const RegisterCommand register_register{"register", [](CLI::App& app) {
   return [o]() -> int {
     slam::IcpParams p;
     Eigen::Isometry3d T0 = Eigen::Isometry3d::Identity();
-    slam::PointCloud src, tgt;
+    PointCloud src, tgt;
     try {
       if (!(o->voxel_m > 0.0)) throw std::invalid_argument("--voxel: must be > 0");
       p.source_voxel.voxel_m = p.target_voxel.voxel_m = o->voxel_m;

@@ -15,7 +15,7 @@
 #include "drivers/sim/sim_laser.hpp"
 #include "drivers/sim/world_args.hpp"
 #include "engine/cli/command.hpp"
-#include "engine/scan.hpp"
+#include "engine/model/scan.hpp"
 #include "io/ply/ply.hpp"
 
 namespace vantage::cli {
@@ -95,7 +95,7 @@ static const RegisterCommand register_scan{"scan", [](CLI::App& app) {
       if (o->step != "0.5" && o->step != "0.25")
         throw std::invalid_argument("--step '" + o->step + "': expected 0.5 or 0.25");
       laser.beam_step_deg = turret.step_deg = std::stod(o->step);
-      turret.full_turn = o->full_turn;
+      turret.sweep_deg = o->full_turn ? 360.0 : 180.0;
       pose = sim::parse_planar_pose(o->pose, "--pose", true);
       world.emplace(sim::open_world(o->world, o->seed, o->area, o->start));
       base.emplace(*world, sim::BaseParams{}, o->seed);

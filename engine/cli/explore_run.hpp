@@ -7,8 +7,8 @@
 #include <optional>
 #include <string>
 
-#include "engine/config/config.hpp"
-#include "engine/explore/run_record.hpp"
+#include "engine/model/run_record.hpp"
+#include "engine/simulation/run_config.hpp"
 
 namespace vantage::cli {
 
@@ -27,10 +27,10 @@ struct ExploreOptions {
 };
 
 // Defaults, then the file, then the flags; throws ConfigError / io::FileError.
-Config build_config(const ExploreOptions& o);
+RunConfig build_config(const ExploreOptions& o);
 
 // One simulated exploration with its outputs in o.out.
-RunRecord run_simulated(const Config& config, const ExploreOptions& o);
+RunRecord run_simulated(const RunConfig& config, const ExploreOptions& o);
 
 // Continues the crashed run in o.resume (its session log: replay, then the
 // simulated robot carries on) and writes the outputs there.

@@ -40,9 +40,10 @@ RunRecord explore(Session& session, Robot robot, const ExploreHooks& hooks, std:
                            std::to_string(session.scans().size()) + " scans");
   const Config& config = session.config();
   RunRecord run;
-  run.planner = config.planner.kind;
+  run.planner = to_string(config.planner.kind);
   run.seed = config.seed;
-  run.weights = {config.planner.w_A, config.planner.w_Q, config.planner.w_O, config.planner.w_C};
+  const planning::UtilityParams& w = config.planner.utility;
+  run.weights = {w.w_A, w.w_Q, w.w_O, w.w_C};
   run.config_toml = to_toml(config);
   const double start = hooks.clock ? hooks.clock() : 0.0;
   auto elapsed = [&] { return hooks.clock ? hooks.clock() - start : 0.0; };
@@ -52,7 +53,7 @@ RunRecord explore(Session& session, Robot robot, const ExploreHooks& hooks, std:
 
   for (std::uint64_t k = session.scans().size();; ++k) {
     ScanRecord rec;
-    timer.stop();
+    timer.lap();
     const LoggedStop* logged = k < replay.size() ? &replay[k] : nullptr;
     PosePrior prior;
     RawScan raw;
@@ -62,11 +63,11 @@ RunRecord explore(Session& session, Robot robot, const ExploreHooks& hooks, std:
     }
     const PosePrior& prior_used = logged ? logged->prior : prior;
     const RawScan& raw_used = logged ? logged->raw : raw;
-    rec.time.scan_s = timer.stop();
+    rec.time.scan_s = timer.lap();
     rec.time.drive_s = drive_s;
     if (!logged && hooks.before_ingest) hooks.before_ingest(raw_used, prior_used);
     const IngestReport ingest = session.ingest(raw_used, prior_used);
-    timer.stop();
+    timer.lap();
     rec.index = ingest.scan_id;
     rec.valid_points = ingest.valid_points;
     rec.registration = ingest.registration;
@@ -83,46 +84,44 @@ RunRecord explore(Session& session, Robot robot, const ExploreHooks& hooks, std:
     rec.quality = state.quality;
 
     // Stop tests that need no plan: covered (paper 4), budgets.
-    std::string stop;
-    if (state.coverage > config.stop.coverage) stop = "coverage";
-    else if (static_cast<std::int64_t>(session.scans().size()) >= config.stop.max_scans) stop = "scan_budget";
-    else if (config.stop.max_time_s > 0.0 && hooks.clock && elapsed() >= config.stop.max_time_s) stop = "time_budget";
+    StopReason stop = StopReason::none;
+    if (state.coverage > config.stop.coverage) stop = StopReason::coverage;
+    else if (static_cast<std::int64_t>(session.scans().size()) >= config.stop.max_scans) stop = StopReason::scan_budget;
+    else if (config.stop.max_time_s > 0.0 && hooks.clock && elapsed() >= config.stop.max_time_s)
+      stop = StopReason::time_budget;
 
-    if (stop.empty()) {
+    if (stop == StopReason::none) {
       const Plan plan = session.plan();
-      rec.time.plan_s = timer.stop();
+      rec.time.plan_s = timer.lap();
       rec.plan = plan_record(plan);
-      const StopReason why = stop_reason(plan, state.coverage, session.planner());
-      if (why == StopReason::no_target) stop = "no_target";
-      else if (why == StopReason::low_utility) stop = "utility";
-      else if (why == StopReason::covered) stop = "coverage";
-      if (stop.empty()) {
-        std::vector<Eigen::Vector2d> waypoints;
-        for (const auto& p : plan.path) waypoints.emplace_back(p.x(), p.y());
-        FollowResult moved;
-        if (logged && logged->driven) {
-          if (logged->waypoints != waypoints)
+      stop = stop_reason(plan, state.coverage, config.stop);
+      if (stop == StopReason::none) {
+        DrivenPath drive;
+        for (const auto& p : plan.path) drive.waypoints.emplace_back(p.x(), p.y());
+        if (logged && logged->drive) {
+          if (logged->drive->waypoints != drive.waypoints)
             throw std::runtime_error("replay: the path planned after scan " + std::to_string(k) +
                                      " differs from the logged one (another build or configuration?)");
-          moved = logged->drive;
+          drive.outcome = logged->drive->outcome;
         } else {
-          moved = robot.base.follow(waypoints);
-          if (hooks.after_drive) hooks.after_drive(rec.index, waypoints, moved);
+          drive.outcome = robot.base.follow(drive.waypoints);
+          if (hooks.after_drive) hooks.after_drive(rec.index, drive);
         }
-        distance += moved.distance_m;
-        drive_s = timer.stop();
-        rec.drive = {true, moved.reached, moved.distance_m, moved.stop_reason};
+        distance += drive.outcome.distance_m;
+        drive_s = timer.lap();
+        rec.driven = true;
+        rec.drive = drive.outcome;
         // The base refused the path or stopped short: the map says drivable,
         // the base says not. Later plans leave that target alone.
-        if (!moved.reached) {
+        if (!drive.outcome.reached) {
           session.refuse_target({rec.plan.target_x, rec.plan.target_y});
-          session.refuse_path(waypoints);
+          session.refuse_path(drive.waypoints);
         }
       }
     }
     run.scans.push_back(rec);
     if (hooks.after_scan) hooks.after_scan(run.scans.back(), state);
-    if (!stop.empty()) {
+    if (stop != StopReason::none) {
       run.stop_reason = stop;
       break;
     }

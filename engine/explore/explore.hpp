@@ -6,13 +6,14 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "drivers/base.hpp"
 #include "drivers/laser.hpp"
 #include "drivers/turret.hpp"
-#include "engine/explore/run_record.hpp"
+#include "engine/model/run_record.hpp"
 #include "engine/session/session.hpp"
 
 namespace vantage {
@@ -29,7 +30,7 @@ struct ExploreHooks {
   // place to write the crash-safe session log.
   std::function<void(const RawScan&, const PosePrior&)> before_ingest;
   // Called after the base followed a path (the place to log the drive).
-  std::function<void(std::uint32_t scan, std::span<const Eigen::Vector2d> waypoints, const FollowResult&)> after_drive;
+  std::function<void(std::uint32_t scan, const DrivenPath& drive)> after_drive;
   // Called once per scan when its record is complete (progress lines).
   std::function<void(const ScanRecord&, const SessionState&)> after_scan;
 };
@@ -39,12 +40,12 @@ struct ExploreHooks {
 struct LoggedStop {
   RawScan raw;
   PosePrior prior;
-  bool driven = false;
-  std::vector<Eigen::Vector2d> waypoints;
-  FollowResult drive;
+  std::optional<DrivenPath> drive;
 };
 
-// Runs the loop on `session` and returns the run's record. The first stops
+// Runs the loop on `session` and returns the run's record (config_toml: the
+// session's configuration; a caller with more, such as a simulator's [sim],
+// sets its own). The first stops
 // come from `replay` (a crashed run's log; the session must then be fresh):
 // their scans, priors and drive outcomes stand in for the robot's, the
 // session re-plans (same seed, same plans) and the path must be the logged

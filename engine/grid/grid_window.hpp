@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "kernels/planning/grid_geometry.hpp"
+#include "kernels/core/grid_geometry.hpp"
 
 namespace vantage {
 
@@ -15,7 +15,7 @@ struct GridWindow {
 };
 
 // Every cell that overlaps the square [x - reach, x + reach] x [y - reach, y + reach].
-inline GridWindow window_around(const planning::GridGeometry& geo, double x, double y, double reach_m) {
+inline GridWindow window_around(const GridGeometry& geo, double x, double y, double reach_m) {
   const auto clampi = [](double v, std::uint32_t hi) {
     return static_cast<std::uint32_t>(std::clamp(v, 0.0, static_cast<double>(hi)));
   };
@@ -27,7 +27,7 @@ inline GridWindow window_around(const planning::GridGeometry& geo, double x, dou
 
 // Calls visit(cell) for each cell whose centre is within radius_m of (x, y), row by row.
 template <class Visit>
-void for_cells_within(const planning::GridGeometry& geo, double x, double y, double radius_m, Visit&& visit) {
+void for_cells_within(const GridGeometry& geo, double x, double y, double radius_m, Visit&& visit) {
   const GridWindow w = window_around(geo, x, y, radius_m);
   for (std::uint32_t r = w.r0; r < w.r1; ++r)
     for (std::uint32_t c = w.c0; c < w.c1; ++c) {

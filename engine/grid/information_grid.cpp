@@ -10,14 +10,14 @@ namespace vantage {
 
 using planning::CellSums;
 
-planning::GridGeometry grid_covering(double min_x, double min_y, double max_x, double max_y,
+GridGeometry grid_covering(double min_x, double min_y, double max_x, double max_y,
                                      double cell_m) {
   if (!(cell_m > 0.0) || !(max_x > min_x) || !(max_y > min_y) || !std::isfinite(max_x - min_x) ||
       !std::isfinite(max_y - min_y))
     throw std::invalid_argument("information grid: bad bounds x [" + std::to_string(min_x) + ", " +
                                 std::to_string(max_x) + "] y [" + std::to_string(min_y) + ", " +
                                 std::to_string(max_y) + "] or cell size " + std::to_string(cell_m));
-  planning::GridGeometry g;
+  GridGeometry g;
   g.origin_x = min_x;
   g.origin_y = min_y;
   g.cell_m = cell_m;
@@ -49,7 +49,7 @@ planning::ScanInput scan_input(const Scan& scan) {
   return in;
 }
 
-InformationGrid::InformationGrid(const planning::GridGeometry& geometry,
+InformationGrid::InformationGrid(const GridGeometry& geometry,
                                  const planning::ProjectionParams& params)
     : geometry_(geometry), params_(params) {
   if (geometry_.size() == 0 || !(geometry_.cell_m > 0.0))

@@ -14,15 +14,22 @@
 
 #include <Eigen/Geometry>
 
-#include "engine/aligned.hpp"
+#include "engine/model/aligned.hpp"
 #include "engine/grid/occluder_scene.hpp"
-#include "engine/scan.hpp"
+#include "engine/model/scan.hpp"
 #include "kernels/planning/projection.hpp"
 
 namespace vantage {
 
+// The grid's extent and the sets of (13), (14).
+struct GridParams {
+  double cell_size_m = 0.5;  // Table I: 0.5 m x 0.5 m
+  double margin_m = 0.0;     // the grid spans the exploration area's bounding box plus this
+  planning::ProjectionParams projection;  // epsilon_f, epsilon_o
+};
+
 // A grid covering [min_x, max_x) x [min_y, max_y) in world metres.
-planning::GridGeometry grid_covering(double min_x, double min_y, double max_x, double max_y,
+GridGeometry grid_covering(double min_x, double min_y, double max_x, double max_y,
                                      double cell_m = 0.5);
 
 // The kernel input for a scan: its points, analysis and interest zones.
@@ -30,7 +37,7 @@ planning::ScanInput scan_input(const Scan& scan);
 
 class InformationGrid {
  public:
-  explicit InformationGrid(const planning::GridGeometry& geometry,
+  explicit InformationGrid(const GridGeometry& geometry,
                            const planning::ProjectionParams& params = {});
 
   // Projects a registered scan at scan.T_world_scan (step 5) and updates C_nc
@@ -44,7 +51,7 @@ class InformationGrid {
 
   bool contains(std::uint32_t scan_id) const { return summaries_.count(scan_id) != 0; }
   std::size_t scans() const { return summaries_.size(); }
-  const planning::GridGeometry& geometry() const { return geometry_; }
+  const GridGeometry& geometry() const { return geometry_; }
   planning::CellsView view() const;
   std::span<const float> navmap() const { return nav_; }  // C_nc per cell (15)
   const planning::ScanCells* summary(std::uint32_t scan_id) const;
@@ -61,7 +68,7 @@ class InformationGrid {
   void after_change();
   planning::CellsRef ref();
 
-  planning::GridGeometry geometry_;
+  GridGeometry geometry_;
   planning::ProjectionParams params_;
   AlignedVector<std::uint32_t> count_, n_pf_, n_po_, n_normal_;
   AlignedVector<float> h_min_, h_max_, sum_f_, sum_b_, sum_ap_, sum_z_;

@@ -19,7 +19,7 @@ void check(RTCDevice device, const char* what) {
 
 }  // namespace
 
-OccluderScene::OccluderScene(const planning::GridGeometry& grid, std::uint32_t tile_cells)
+OccluderScene::OccluderScene(const GridGeometry& grid, std::uint32_t tile_cells)
     : grid_(grid), tile_cells_(std::max<std::uint32_t>(tile_cells, 1)) {
   tiles_x_ = (grid_.cols + tile_cells_ - 1) / tile_cells_;
   tiles_y_ = (grid_.rows + tile_cells_ - 1) / tile_cells_;

@@ -16,7 +16,7 @@ namespace vantage {
 
 class OccluderScene {
  public:
-  explicit OccluderScene(const planning::GridGeometry& grid, std::uint32_t tile_cells = 32);
+  explicit OccluderScene(const GridGeometry& grid, std::uint32_t tile_cells = 32);
   ~OccluderScene();
   OccluderScene(const OccluderScene&) = delete;
   OccluderScene& operator=(const OccluderScene&) = delete;
@@ -32,7 +32,7 @@ class OccluderScene {
  private:
   void build_tile(const planning::CellsView& grid, std::uint32_t tile);
 
-  planning::GridGeometry grid_;
+  GridGeometry grid_;
   std::uint32_t tile_cells_, tiles_x_, tiles_y_;
   RTCDevice device_ = nullptr;
   RTCScene top_ = nullptr;

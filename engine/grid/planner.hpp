@@ -5,25 +5,18 @@
 
 #include <cstdint>
 #include <span>
-#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "engine/grid/information_grid.hpp"
-#include "engine/grid/planner_config.hpp"
+#include "engine/grid/planner_params.hpp"
+#include "engine/model/exploration_area.hpp"
+#include "engine/model/run_record.hpp"
 #include "kernels/planning/candidates.hpp"
 #include "kernels/planning/view_terms.hpp"
 
 namespace vantage {
-
-// The exploration area: a simple polygon in world x/y (counter-clockwise or
-// not). A cell belongs to it when its centre does.
-struct ExplorationArea {
-  std::vector<Eigen::Vector2d> polygon;
-  static ExplorationArea rectangle(double min_x, double min_y, double max_x, double max_y);
-  bool contains(double x, double y) const;
-};
 
 // What the session knows beyond the grid, as one byte per grid cell (empty:
 // no limit). explorable: 1 inside the exploration area; unknown cells outside
@@ -33,16 +26,13 @@ struct ExplorationArea {
 struct PlanLimits {
   std::span<const std::uint8_t> explorable;
   std::span<const std::uint8_t> blocked;
-  // World x/y of the scans taken so far: with view_spacing_m > 0 the nbv
-  // planner chooses among the candidates at least that far from all of them.
-  std::span<const Eigen::Vector2d> earlier_views;
 };
 
 // 1 for the cells whose centre lies inside the area.
-std::vector<std::uint8_t> area_mask(const planning::GridGeometry& grid, const ExplorationArea& area);
+std::vector<std::uint8_t> area_mask(const GridGeometry& grid, const ExplorationArea& area);
 // 1 for the cells whose centre lies within radius_m of one of `points` (world
 // x/y): e.g. the targets the base refused, or where it stopped short of its path.
-std::vector<std::uint8_t> disk_mask(const planning::GridGeometry& grid, std::span<const Eigen::Vector2d> points,
+std::vector<std::uint8_t> disk_mask(const GridGeometry& grid, std::span<const Eigen::Vector2d> points,
                                     double radius_m);
 
 struct Plan {
@@ -67,7 +57,6 @@ struct Plan {
   bool widened = false;
 
   std::uint64_t rays_cast = 0;       // occlusion rays over all candidates
-  std::uint64_t rays_embree = 0;     // of those, cast with Embree (the column walk decided the rest)
   std::uint64_t states_settled = 0;  // cost-search states popped
 };
 
@@ -75,7 +64,7 @@ struct Plan {
 // `plan_index` picks the random stream, so successive plans differ while the
 // same (seed, plan_index) always gives the same candidates. The frontier
 // baseline draws no candidates: its plan holds the chosen frontier cell only.
-Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const NbvPlannerConfig& config,
+Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const PlannerParams& params,
           std::uint64_t seed, std::uint64_t plan_index = 0, const PlanLimits& limits = {});
 
 // Cells of the area holding at least one point / all cells of the area.
@@ -86,10 +75,9 @@ double quality_score(const planning::CellsView& grid, const ExplorationArea& are
 double coverage(const planning::CellsView& grid, std::span<const std::uint8_t> area_cells);
 double quality_score(const planning::CellsView& grid, std::span<const std::uint8_t> area_cells);
 
-enum class StopReason { keep_going, covered, low_utility, no_target };
-// Paper 4: stop above stop_coverage, or when the winner's utility is below
-// stop_min_utility; also when no reachable target is left.
-StopReason stop_reason(const Plan& plan, double area_coverage, const NbvPlannerConfig& config);
-std::string to_string(StopReason r);
+// Paper 4: coverage above stop.coverage, or (nbv) the winner's utility below
+// stop.min_utility; also when no reachable target is left. StopReason::none
+// otherwise.
+StopReason stop_reason(const Plan& plan, double area_coverage, const StopParams& stop);
 
 }  // namespace vantage

@@ -1,3 +1,3 @@
 # Scan registration: ICP against the closest previous scans, loop closure, pose graph.
 vantage_library(NAME engine_registration PART_OF engine
-  DEPS vantage::engine_core vantage::kernels_slam Eigen3::Eigen)
+  DEPS vantage::model vantage::kernels_slam Eigen3::Eigen)

@@ -7,13 +7,13 @@
 namespace vantage {
 namespace {
 
-slam::CloudView cloud_of(const Scan& s) { return slam::CloudView{s.points.x, s.points.y, s.points.z}; }
+CloudView cloud_of(const Scan& s) { return CloudView{s.points.x, s.points.y, s.points.z}; }
 
 // Information of the relative prior between two stops, from their 1-sigma
 // uncertainties (used only without absolute priors, when ICP finds no edge,
 // to keep the graph connected).
-slam::Matrix6d prior_information(const PosePrior& a, const PosePrior& b) {
-  slam::Vector6d var;
+Matrix6d prior_information(const PosePrior& a, const PosePrior& b) {
+  Vector6d var;
   var << a.sigma_xy_m * a.sigma_xy_m + b.sigma_xy_m * b.sigma_xy_m,
       a.sigma_xy_m * a.sigma_xy_m + b.sigma_xy_m * b.sigma_xy_m,
       a.sigma_z_m * a.sigma_z_m + b.sigma_z_m * b.sigma_z_m,
@@ -38,22 +38,22 @@ bool consistent_with_prior(const Eigen::Isometry3d& T_world_candidate, const Eig
 
 // Absolute prior of scan k from its localization prior: x/y and yaw with the
 // prior's sigma, z with its sigma_z, roll and pitch no tighter than the floor.
-slam::NodePrior absolute_prior(std::uint32_t k, const PosePrior& p, double roll_pitch_floor_rad) {
+NodePrior absolute_prior(std::uint32_t k, const PosePrior& p, double roll_pitch_floor_rad) {
   const double rp = std::max(p.sigma_roll_pitch_rad, roll_pitch_floor_rad);
-  slam::Vector6d sigma;
+  Vector6d sigma;
   sigma << p.sigma_xy_m, p.sigma_xy_m, p.sigma_z_m, rp, rp, p.sigma_yaw_rad;
-  return slam::NodePrior{k, p.T_world_sensor, sigma.cwiseAbs2().cwiseMax(1e-12).cwiseInverse().asDiagonal()};
+  return NodePrior{k, p.T_world_sensor, sigma.cwiseAbs2().cwiseMax(1e-12).cwiseInverse().asDiagonal()};
 }
 
 }  // namespace
 
-slam::Matrix6d edge_information_from_icp(const Eigen::Isometry3d& T_target_source,
-                                         const slam::Matrix6d& icp_information) {
+Matrix6d edge_information_from_icp(const Eigen::Isometry3d& T_target_source,
+                                         const Matrix6d& icp_information) {
   // r = A d with d = [dt, dw] the ICP increment: r_t = dt - [t]x dw, r_w = dw.
   // Information in r: A^-T H A^-1, A^-1 = [[I, [t]x], [0, I]].
-  slam::Matrix6d Ainv = slam::Matrix6d::Identity();
+  Matrix6d Ainv = Matrix6d::Identity();
   Ainv.block<3, 3>(0, 3) = slam::skew(T_target_source.translation());
-  slam::Matrix6d info = Ainv.transpose() * icp_information * Ainv;
+  Matrix6d info = Ainv.transpose() * icp_information * Ainv;
   return 0.5 * (info + info.transpose());
 }
 
@@ -74,7 +74,7 @@ RegistrationReport ScanRegistrar::add(std::vector<Scan>& scans) {
   slam::IcpTarget target = slam::prepare_target(cloud_of(s), params_.icp);
   sources_.reserve(k + 1);  // so the final push_backs do not reallocate
   targets_.reserve(k + 1);
-  slam::PoseGraph next = graph_;
+  PoseGraph next = graph_;
   if (params_.absolute_priors) next.priors.push_back(absolute_prior(k, s.prior, params_.prior_roll_pitch_sigma_rad));
 
   Eigen::Isometry3d T_world_k = s.prior.T_world_sensor;
@@ -100,7 +100,7 @@ RegistrationReport ScanRegistrar::add(std::vector<Scan>& scans) {
       const Eigen::Isometry3d T_j_init = graph_.T_world_node[j].inverse() * T_world_k;
       slam::IcpResult r = slam::align(source, targets_[j], T_j_init, params_.icp);
       ++rep.attempts;
-      const bool loop = k - j >= params_.loop_min_gap;
+      const bool loop = params_.loop_closure && k - j >= params_.loop_min_gap;
       if (!r.success || r.fitness < (loop ? params_.loop_min_fitness : params_.min_fitness)) continue;
       if (!consistent_with_prior(graph_.T_world_node[j] * r.T_target_source, T_world_init, prev.prior, s.prior,
                                  params_.max_prior_sigmas))
@@ -114,14 +114,14 @@ RegistrationReport ScanRegistrar::add(std::vector<Scan>& scans) {
     next.T_world_node.push_back(T_world_k);
     next.fixed.push_back(0);
     for (const auto& e : rep.edges)
-      next.edges.push_back(slam::PoseEdge{e.from, e.to, e.icp.T_target_source,
+      next.edges.push_back(PoseEdge{e.from, e.to, e.icp.T_target_source,
                                           edge_information_from_icp(e.icp.T_target_source, e.icp.information)});
     // No overlap found: without absolute priors the prior's relative motion
     // keeps the graph connected. With them it would count both fixes twice
     // (it is their difference), and its x/y sigma leaves out the heading
     // error that turns the whole step (2 degrees on 38 m: 1.3 m).
     if (rep.edges.empty() && !params_.absolute_priors)
-      next.edges.push_back(slam::PoseEdge{k - 1, k, T_prev_k, prior_information(prev.prior, s.prior)});
+      next.edges.push_back(PoseEdge{k - 1, k, T_prev_k, prior_information(prev.prior, s.prior)});
     rep.registered = !rep.edges.empty();
     rep.loop_closed = std::any_of(rep.edges.begin(), rep.edges.end(), [](const auto& e) { return e.loop; });
   }

@@ -13,29 +13,35 @@
 #include <string>
 #include <vector>
 
-#include "engine/scan.hpp"
+#include "engine/model/scan.hpp"
 #include "kernels/slam/icp.hpp"
 #include "kernels/slam/pose_graph.hpp"
 
 namespace vantage {
 
 struct RegistrationParams {
+  bool enabled = true;  // false: the localization prior is the pose
   slam::IcpParams icp = [] {
-    slam::IcpParams p;  // the real-data set, with coarser voxels for full 0.5-degree turns
-    p.source_voxel.voxel_m = p.target_voxel.voxel_m = 0.25;
+    slam::IcpParams p;
+    // 0.2 m voxels: a full 0.5-degree turn (390k points) becomes ~10k.
+    // min_range_m / max_range_m are derived from the sensor's; target_voxel
+    // is derived equal to source_voxel.
+    p.source_voxel.voxel_m = p.target_voxel.voxel_m = 0.2;
     p.source_voxel.max_range_m = p.target_voxel.max_range_m = 20.0;
+    p.max_iterations = 40;
     // Settled at 2.5 % of the voxel edge: below it, matches switching between
-    // 0.2-0.25 m voxels kept the steps above 0.5 mm (and on some pairs 2 mm)
-    // for ever, a limit cycle ("did not converge" in 200 iterations on pairs
-    // within 5 mm of the truth), and the edge was lost.
+    // neighbouring voxels keep the steps above 0.5 mm for ever (a limit
+    // cycle), and the edge is lost (docs/slam.md).
     p.translation_tolerance_m = 5e-3;
     p.rotation_tolerance_rad = 5e-4;
     return p;
   }();
   std::size_t max_neighbours = 3;    // ICP against this many closest previous scans
-  double neighbour_radius_m = 12.0;  // ... within this distance of the new scan's initial pose
-  std::uint32_t loop_min_gap = 3;    // an edge to a scan this many or more steps back closes a loop
-  double min_fitness = 0.3;          // overlap needed to keep an edge (stops 12-15 m apart: 0.32-0.45)
+  double neighbour_radius_m = 10.0;  // ... within this distance of the new scan's initial pose
+  // An edge to a scan this many or more steps back closes a loop.
+  bool loop_closure = true;          // false: no edge is a loop closure
+  std::uint32_t loop_min_gap = 3;
+  double min_fitness = 0.3;          // overlap needed to keep an edge
   double loop_min_fitness = 0.5;     // stricter for loop closures
   // An edge that would move the new scan further from its prior-based start
   // than this many 1-sigma of the relative prior (x/y and yaw of both stops) is
@@ -53,8 +59,8 @@ struct RegistrationParams {
   // loop closure: ICP fixes the scans relative to each other, and only the
   // relaxation lets all DGPS fixes together place them in the world (else a
   // registered scan keeps the error of the fix its chain started from, until
-  // the next relaxation). Off by default until the Session's test allows
-  // earlier scans to move without a loop closure (docs/slam.md).
+  // the next relaxation). Off: earlier scans move only on a loop closure or
+  // when a scan could not be registered (docs/decisions.md).
   bool relax_every_scan = false;
   slam::PoseGraphParams graph{};
 };
@@ -85,21 +91,21 @@ class ScanRegistrar {
   // the registrar and every scan's T_world_scan are as before the call.
   RegistrationReport add(std::vector<Scan>& scans);
 
-  const slam::PoseGraph& graph() const { return graph_; }
+  const PoseGraph& graph() const { return graph_; }
   const RegistrationParams& params() const { return params_; }
 
  private:
   std::vector<std::uint32_t> candidates(const Eigen::Isometry3d& T_world_init, std::uint32_t k) const;
 
   RegistrationParams params_;
-  slam::PoseGraph graph_;
+  PoseGraph graph_;
   std::vector<slam::IcpTarget> targets_;               // per scan, its own frame
   std::vector<std::vector<Eigen::Vector3d>> sources_;  // per scan, downsampled
 };
 
 // Converts an ICP information (left increment [dt, dw] of T_target_source)
 // into the pose-graph residual coordinates of an edge target -> source.
-slam::Matrix6d edge_information_from_icp(const Eigen::Isometry3d& T_target_source,
-                                         const slam::Matrix6d& icp_information);
+Matrix6d edge_information_from_icp(const Eigen::Isometry3d& T_target_source,
+                                         const Matrix6d& icp_information);
 
 }  // namespace vantage

@@ -1,4 +1,4 @@
 # The Session: ingest (points, register, analyse, project, navmap), plan, state.
 vantage_library(NAME engine_session PART_OF engine
-  DEPS vantage::engine_core vantage::config vantage::engine_analysis vantage::engine_grid
-       vantage::engine_registration vantage::kernels_slam Eigen3::Eigen)
+  DEPS vantage::model vantage::config vantage::engine_analysis vantage::engine_grid
+       vantage::engine_registration Eigen3::Eigen)

@@ -8,11 +8,11 @@ namespace vantage {
 
 using Clock = std::function<double()>;
 
-// Seconds between construction and stop(); 0 without a clock.
+// Seconds since construction or the last lap(); 0 without a clock.
 class StageTimer {
  public:
   explicit StageTimer(const Clock& clock) : clock_(clock), start_(clock_ ? clock_() : 0.0) {}
-  double stop() {
+  double lap() {
     if (!clock_) return 0.0;
     const double now = clock_();
     const double dt = now - start_;

@@ -6,7 +6,6 @@
 #include <stdexcept>
 
 #include "engine/grid/grid_window.hpp"
-#include "engine/session/settings_bridge.hpp"
 
 namespace vantage {
 namespace {
@@ -15,7 +14,7 @@ namespace {
 // the planner's terms count only cells of the area: unexplored cells beyond
 // the site (where nothing ever returns) would otherwise pull every view to
 // the border (docs/session.md).
-planning::GridGeometry grid_for(const ExplorationArea& area, const Config& c) {
+GridGeometry grid_for(const ExplorationArea& area, const GridParams& grid) {
   if (area.polygon.size() < 3) throw std::invalid_argument("exploration area: needs at least 3 corners");
   Eigen::Vector2d lo = area.polygon.front(), hi = area.polygon.front();
   for (const auto& p : area.polygon) {
@@ -23,9 +22,8 @@ planning::GridGeometry grid_for(const ExplorationArea& area, const Config& c) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  const double margin = c.grid.margin_m;
-  return grid_covering(lo.x() - margin, lo.y() - margin, hi.x() + margin, hi.y() + margin,
-                       c.grid.cell_size_m);
+  const double margin = grid.margin_m;
+  return grid_covering(lo.x() - margin, lo.y() - margin, hi.x() + margin, hi.y() + margin, grid.cell_size_m);
 }
 
 // The robot's pose with its height moved onto the map's ground around it
@@ -37,7 +35,7 @@ planning::GridGeometry grid_for(const ExplorationArea& area, const Config& c) {
 // three explored cells: the pose as it is.
 Eigen::Isometry3d on_map_ground(const Eigen::Isometry3d& T_world_sensor, const planning::CellsView& g,
                                 double sensor_height_m, double radius_m) {
-  const planning::GridGeometry& geo = g.geometry;
+  const GridGeometry& geo = g.geometry;
   const Eigen::Vector3d p = T_world_sensor.translation();
   std::vector<float> h;
   for_cells_within(geo, p.x(), p.y(), radius_m, [&](std::uint32_t k) {
@@ -54,7 +52,7 @@ Eigen::Isometry3d on_map_ground(const Eigen::Isometry3d& T_world_sensor, const p
 // The cells of `path` (x, y polyline) from `skip_m` beyond its point closest
 // to `here` to `ahead_m` further along it, in order, the cell under `here`
 // left out.
-std::vector<std::uint32_t> cells_ahead(const planning::GridGeometry& geo, const std::vector<Eigen::Vector2d>& path,
+std::vector<std::uint32_t> cells_ahead(const GridGeometry& geo, const std::vector<Eigen::Vector2d>& path,
                                        const Eigen::Vector2d& here, double skip_m, double ahead_m) {
   std::vector<std::uint32_t> out;
   if (path.empty() || !(ahead_m > 0.0)) return out;
@@ -82,29 +80,28 @@ std::vector<std::uint32_t> cells_ahead(const planning::GridGeometry& geo, const 
       left -= step;
       const Eigen::Vector2d p = path[k] + (len > 0.0 ? s / len : 0.0) * d;
       const std::uint32_t c = geo.cell_at(p.x(), p.y());
-      if (c != planning::no_cell && c != own && std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
+      if (c != no_cell && c != own && std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
     }
   }
   return out;
 }
 
-const Config& validated(const Config& c) {
+Config validated_and_derived(const Config& c) {
   validate(c, "session configuration");
-  return c;
+  Config d = c;
+  derive(d);
+  return d;
 }
 
 }  // namespace
 
-Session::Session(const Config& config, ExplorationArea area, Clock clock, std::optional<SessionParams> params)
-    : config_(validated(config)),
-      params_(params ? *params : session_params(config)),
+Session::Session(const Config& config, ExplorationArea area, Clock clock)
+    : config_(validated_and_derived(config)),
       area_(std::move(area)),
       clock_(std::move(clock)),
-      analysis_(analysis_config(config)),
-      planner_(planner_config(config)),
-      grid_(grid_for(area_, config), projection_params(config)),
+      grid_(grid_for(area_, config_.grid), config_.grid.projection),
       explorable_(area_mask(grid_.geometry(), area_)),
-      registrar_(registration_params(config)) {}
+      registrar_(config_.slam) {}
 
 void Session::require_usable(const char* what) const {
   if (!failure_.empty())
@@ -118,17 +115,17 @@ IngestReport Session::ingest(const RawScan& raw, const PosePrior& prior) {
   StageTimer timer(clock_);
   const auto id = static_cast<std::uint32_t>(scans_.size());
   scans_.push_back(scan_from_raw(raw, id, prior));  // step 1; a bad raw scan throws here, leaving no trace
-  report.time.mesh_s = timer.stop();
+  report.time.mesh_s = timer.lap();
   try {
     report.registration = register_latest(report);  // step 3
-    report.time.register_s = timer.stop();
+    report.time.register_s = timer.lap();
     Scan& scan = scans_.back();
-    analyse_scan(scan, analysis_, workspace_);  // steps 2 and 4
-    report.time.analyse_s = timer.stop();
+    analyse_scan(scan, config_.analysis, workspace_);  // steps 2 and 4
+    report.time.analyse_s = timer.lap();
     grid_.project(scan);  // steps 5 and 6 (C_nc of the touched cells)
     // A loop closure moved earlier scans: their cells follow the new poses.
     for (const std::uint32_t j : report.reprojected) grid_.reproject(scans_[j], scans_[j].T_world_scan);
-    report.time.project_s = timer.stop();
+    report.time.project_s = timer.lap();
   } catch (const std::exception& e) {
     // The registrar (and perhaps the grid) already hold this scan: no way back.
     failure_ = "scan " + std::to_string(id) + ": " + e.what();
@@ -145,7 +142,7 @@ IngestReport Session::ingest(const RawScan& raw, const PosePrior& prior) {
 // new scan by point-to-plane ICP against its closest previous scans, adds the
 // edges to the pose graph and, on a loop closure, relaxes the graph and
 // writes the corrected pose into every scan. Scans whose pose changed are
-// listed for re-projection. With [slam] disabled the prior is the pose.
+// listed for re-projection. With slam.enabled false the prior is the pose.
 RegistrationRecord Session::register_latest(IngestReport& report) {
   RegistrationRecord r;
   Scan& scan = scans_.back();
@@ -175,22 +172,23 @@ RegistrationRecord Session::register_latest(IngestReport& report) {
 Plan Session::plan() {
   require_usable("plan");
   if (scans_.empty()) throw std::logic_error("Session::plan: no scan ingested yet");
+  const SessionParams& params = config_.session;
   const Eigen::Isometry3d T_world_sensor =
-      on_map_ground(scans_.back().T_world_scan, grid_.view(), planner_.sensor_height_m, params_.ground_radius_m);
+      on_map_ground(scans_.back().T_world_scan, grid_.view(), config_.sensor.height_m, params.ground_radius_m);
   // A refused target the robot stands near (it stopped just short) blocks
   // nothing: its disk would wall the robot in.
   std::vector<Eigen::Vector2d> away;
   const Eigen::Vector2d here = T_world_sensor.translation().head<2>();
   for (const auto& t : refused_)
-    if ((t - here).norm() > params_.refused_radius_m + grid_.geometry().cell_m) away.push_back(t);
+    if ((t - here).norm() > params.refused_radius_m + grid_.geometry().cell_m) away.push_back(t);
   const std::vector<std::uint8_t> refused_disks =
-      away.empty() ? std::vector<std::uint8_t>{} : disk_mask(grid_.geometry(), away, params_.refused_radius_m);
+      away.empty() ? std::vector<std::uint8_t>{} : disk_mask(grid_.geometry(), away, params.refused_radius_m);
   std::vector<std::uint8_t> blocked = refused_disks;
   if (!stopped_path_.empty()) {
     // The base backed up along the path before this scan: the step it
     // refused lies that far beyond the robot.
     for (const std::uint32_t c :
-         cells_ahead(grid_.geometry(), stopped_path_, here, params_.base_backup_m, params_.refused_step_m))
+         cells_ahead(grid_.geometry(), stopped_path_, here, params.base_backup_m, params.refused_step_m))
       if (std::find(refused_steps_.begin(), refused_steps_.end(), c) == refused_steps_.end()) refused_steps_.push_back(c);
     stopped_path_.clear();
   }
@@ -200,15 +198,12 @@ Plan Session::plan() {
     if (blocked.empty()) blocked.assign(grid_.geometry().size(), 0);
     blocked[c] = 1;
   }
-  std::vector<Eigen::Vector2d> views;  // earlier scan positions (planner.view_spacing_m)
-  if (planner_.view_spacing_m > 0.0)
-    for (const Scan& s : scans_) views.push_back(s.T_world_scan.translation().head<2>());
-  Plan p = vantage::plan(grid_, T_world_sensor, planner_, config_.seed, plans_, PlanLimits{explorable_, blocked, views});
+  Plan p = vantage::plan(grid_, T_world_sensor, config_.planner, config_.seed, plans_, PlanLimits{explorable_, blocked});
   if (!p.found && !refused_steps_.empty()) {
     // The refused steps wall the robot in: forget them and try every way again.
     refused_steps_.clear();
     blocked = refused_disks;
-    p = vantage::plan(grid_, T_world_sensor, planner_, config_.seed, plans_, PlanLimits{explorable_, blocked, views});
+    p = vantage::plan(grid_, T_world_sensor, config_.planner, config_.seed, plans_, PlanLimits{explorable_, blocked});
   }
   ++plans_;
   return p;
@@ -222,7 +217,7 @@ void Session::refuse_target(const Eigen::Vector2d& target_xy) {
 void Session::refuse_path(std::span<const Eigen::Vector2d> waypoints) {
   for (const auto& w : waypoints)
     if (!w.allFinite()) throw std::invalid_argument("Session::refuse_path: a waypoint is not finite");
-  if (params_.refused_step_m > 0.0) stopped_path_.assign(waypoints.begin(), waypoints.end());
+  if (config_.session.refused_step_m > 0.0) stopped_path_.assign(waypoints.begin(), waypoints.end());
 }
 
 SessionState Session::state() const {

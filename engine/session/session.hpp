@@ -8,7 +8,6 @@
 #include <cstdint>
 #include <memory>
 #include <span>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,14 +15,14 @@
 
 #include "engine/analysis/analyse_scan.hpp"
 #include "engine/config/config.hpp"
-#include "engine/explore/run_record.hpp"
 #include "engine/grid/information_grid.hpp"
 #include "engine/grid/planner.hpp"
-#include "engine/raw_scan.hpp"
+#include "engine/model/exploration_area.hpp"
+#include "engine/model/raw_scan.hpp"
+#include "engine/model/run_record.hpp"
+#include "engine/model/scan.hpp"
 #include "engine/registration/scan_registration.hpp"
-#include "engine/scan.hpp"
 #include "engine/session/clock.hpp"
-#include "engine/session/session_params.hpp"
 
 namespace vantage {
 
@@ -48,11 +47,10 @@ struct SessionState {
 
 class Session {
  public:
-  // `area` is the part of the world to cover; the grid spans it plus the
-  // scanner's range on every side. Throws ConfigError on a bad configuration.
-  // Without `params` they come from the configuration (session_params).
-  Session(const Config& config, ExplorationArea area, Clock clock = {},
-          std::optional<SessionParams> params = std::nullopt);
+  // `area` is the part of the world to cover; the grid spans its bounding
+  // box plus grid.margin_m. Throws ConfigError on a bad configuration. The
+  // Session keeps its own derived copy of `config` (derive()).
+  Session(const Config& config, ExplorationArea area, Clock clock = {});
 
   // Steps 1-6: points, registration against the previous scans (with loop
   // closure: earlier scans may move and are re-projected), analysis,
@@ -67,7 +65,7 @@ class Session {
   Plan plan();
 
   // The base could not follow the path to `target_xy` (world x, y): later
-  // plans neither choose nor cross the cells within refused_radius_m of it.
+  // plans neither choose nor cross the cells within planner.refused_radius_m of it.
   void refuse_target(const Eigen::Vector2d& target_xy);
   const std::vector<Eigen::Vector2d>& refused_targets() const { return refused_; }
   // The base stopped on this path (world x, y, robot first). The next plan,
@@ -77,11 +75,10 @@ class Session {
   const std::vector<std::uint32_t>& refused_step_cells() const { return refused_steps_; }
 
   SessionState state() const;
-  const Config& config() const { return config_; }
+  const Config& config() const { return config_; }  // as derived
   const ExplorationArea& area() const { return area_; }
   const std::vector<Scan>& scans() const { return scans_; }
   const InformationGrid& grid() const { return grid_; }
-  const NbvPlannerConfig& planner() const { return planner_; }
   const ScanRegistrar& registrar() const { return registrar_; }
 
  private:
@@ -89,11 +86,8 @@ class Session {
   void require_usable(const char* what) const;
 
   Config config_;
-  SessionParams params_;
   ExplorationArea area_;
   Clock clock_;
-  AnalysisConfig analysis_;
-  NbvPlannerConfig planner_;
   AnalysisWorkspace workspace_;
   InformationGrid grid_;
   std::vector<std::uint8_t> explorable_;  // cells of the area: A(t) and the frontier count no others

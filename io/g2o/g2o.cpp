@@ -54,7 +54,7 @@ G2oGraph read_g2o(const std::filesystem::path& path) {
   struct PendingEdge {
     std::size_t line;
     std::int64_t a, b;
-    slam::PoseEdge edge;
+    PoseEdge edge;
   };
   std::vector<PendingEdge> edges;
   std::vector<std::pair<std::size_t, std::int64_t>> fixes;

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "kernels/slam/pose_graph.hpp"
+#include "kernels/core/pose_graph_types.hpp"
 
 namespace vantage::io {
 
@@ -20,7 +20,7 @@ class G2oError : public std::runtime_error {
 };
 
 struct G2oGraph {
-  slam::PoseGraph graph;            // fixed: FIX lines, else the first vertex
+  PoseGraph graph;            // fixed: FIX lines, else the first vertex
   std::vector<std::int64_t> ids;    // node index -> vertex id in the file
 };
 

@@ -1,3 +1,4 @@
-# Map outputs: ROS map_server PGM + YAML, PNG (libpng), colour ramps.
+# Map outputs: ROS map_server PGM + YAML, PNG (libpng), colour ramps, over the
+# information grid's geometry (kernels/core/grid_geometry.hpp).
 vantage_library(NAME io_maps PART_OF io
-  DEPS vantage::io_ply PNG::PNG)
+  DEPS vantage::io_core vantage::kernels_core PNG::PNG)

@@ -27,7 +27,7 @@ inline Rgb quality_colour(double quality) { return cool_warm(quality); }
 std::array<double, 3> srgb_to_lab(Rgb c);
 Rgb lab_to_srgb(const std::array<double, 3>& lab);
 
-// A world grid (row 0 south, as planning::GridGeometry) as an image, north up:
+// A world grid (row 0 south, as GridGeometry) as an image, north up:
 // value v maps to quality_colour((v - lo) / (hi - lo)); NaN cells get `unknown`.
 RgbImage colourize_grid(std::span<const float> values, std::uint32_t cols, std::uint32_t rows, double lo,
                         double hi, Rgb unknown = {0, 0, 0});

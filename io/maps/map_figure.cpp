@@ -8,7 +8,7 @@
 
 namespace vantage::io {
 
-RgbImage map_figure(std::span<const float> values, const MapGrid& grid,
+RgbImage map_figure(std::span<const float> values, const GridGeometry& grid,
                     std::span<const std::array<double, 2>> path,
                     std::span<const std::array<double, 2>> scans, const MapFigureStyle& style) {
   if (style.scale == 0) throw MapError("map_figure: scale 0");

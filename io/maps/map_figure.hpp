@@ -9,17 +9,9 @@
 
 #include "io/maps/colour_map.hpp"
 #include "io/maps/image.hpp"
+#include "kernels/core/grid_geometry.hpp"
 
 namespace vantage::io {
-
-// Where the grid lies, as planning::GridGeometry (row 0 south, column 0 west).
-struct MapGrid {
-  std::uint32_t cols = 0;
-  std::uint32_t rows = 0;
-  double cell_m = 0.5;
-  double origin_x = 0.0;  // west edge, metres
-  double origin_y = 0.0;  // south edge, metres
-};
 
 struct MapFigureStyle {
   std::uint32_t scale = 4;          // pixels per cell
@@ -32,9 +24,10 @@ struct MapFigureStyle {
   int first_number = 1;             // label of the first scan
 };
 
-// values: one per cell (NaN = unknown); path and scans: world (x, y) in metres.
+// values: one per cell of `grid` (row 0 south, column 0 west; NaN = unknown);
+// path and scans: world (x, y) in metres.
 // Throws MapError when values do not match the grid.
-RgbImage map_figure(std::span<const float> values, const MapGrid& grid,
+RgbImage map_figure(std::span<const float> values, const GridGeometry& grid,
                     std::span<const std::array<double, 2>> path,
                     std::span<const std::array<double, 2>> scans, const MapFigureStyle& style = {});
 

@@ -40,13 +40,13 @@ std::string number(double v) {
 
 void check(const OccupancyGrid& g, const RosMapOptions& o, const std::string& name) {
   auto fail = [&](const std::string& what) { throw MapError(name + ": " + what); };
-  if (g.cols == 0 || g.rows == 0) fail("empty grid (" + std::to_string(g.cols) + " x " + std::to_string(g.rows) + ")");
-  if (g.occupancy.size() != static_cast<std::size_t>(g.cols) * g.rows) {
-    fail("occupancy has " + std::to_string(g.occupancy.size()) + " cells, grid is " + std::to_string(g.cols) +
-         " x " + std::to_string(g.rows));
+  if (g.geometry.cols == 0 || g.geometry.rows == 0) fail("empty grid (" + std::to_string(g.geometry.cols) + " x " + std::to_string(g.geometry.rows) + ")");
+  if (g.occupancy.size() != static_cast<std::size_t>(g.geometry.cols) * g.geometry.rows) {
+    fail("occupancy has " + std::to_string(g.occupancy.size()) + " cells, grid is " + std::to_string(g.geometry.cols) +
+         " x " + std::to_string(g.geometry.rows));
   }
-  if (!(g.cell_m > 0.0) || !std::isfinite(g.cell_m)) fail("cell_m " + number(g.cell_m) + " must be > 0");
-  if (!std::isfinite(g.origin_x) || !std::isfinite(g.origin_y)) fail("origin must be finite");
+  if (!(g.geometry.cell_m > 0.0) || !std::isfinite(g.geometry.cell_m)) fail("cell_m " + number(g.geometry.cell_m) + " must be > 0");
+  if (!std::isfinite(g.geometry.origin_x) || !std::isfinite(g.geometry.origin_y)) fail("origin must be finite");
   // Strict inside (0, 1), and a free pixel (254), an occupied one (0) and an
   // unknown one must each read back as such.
   if (!(o.free_thresh > pixel_occupancy(kFree) && o.free_thresh + 1.0 / 255.0 < o.occupied_thresh &&
@@ -57,7 +57,7 @@ void check(const OccupancyGrid& g, const RosMapOptions& o, const std::string& na
   for (std::size_t i = 0; i < g.occupancy.size(); ++i) {
     const float p = g.occupancy[i];
     if (!std::isnan(p) && !(p >= 0.0f && p <= 1.0f)) {
-      fail("cell (col " + std::to_string(i % g.cols) + ", row " + std::to_string(i / g.cols) + "): occupancy " +
+      fail("cell (col " + std::to_string(i % g.geometry.cols) + ", row " + std::to_string(i / g.geometry.cols) + "): occupancy " +
            number(p) + " outside [0, 1]");
     }
   }
@@ -94,11 +94,11 @@ double parse_double(const std::string& text, const std::string& file, const Yaml
 GrayImage occupancy_image(const OccupancyGrid& grid, const RosMapOptions& options) {
   check(grid, options, "occupancy grid");
   const std::uint8_t unknown = unknown_pixel(options);
-  GrayImage image(grid.cols, grid.rows, unknown);
-  for (std::uint32_t row = 0; row < grid.rows; ++row) {
-    const std::uint32_t y = grid.rows - 1 - row;  // north up
-    for (std::uint32_t col = 0; col < grid.cols; ++col) {
-      const float p = grid.occupancy[static_cast<std::size_t>(row) * grid.cols + col];
+  GrayImage image(grid.geometry.cols, grid.geometry.rows, unknown);
+  for (std::uint32_t row = 0; row < grid.geometry.rows; ++row) {
+    const std::uint32_t y = grid.geometry.rows - 1 - row;  // north up
+    for (std::uint32_t col = 0; col < grid.geometry.cols; ++col) {
+      const float p = grid.occupancy[static_cast<std::size_t>(row) * grid.geometry.cols + col];
       std::uint8_t v = unknown;
       if (std::isnan(p)) {
         v = unknown;
@@ -125,13 +125,13 @@ void write_ros_map(const std::filesystem::path& base, const OccupancyGrid& grid,
   std::string text;
   text += "image: " + pgm.filename().string() + "\n";
   text += std::string("mode: ") + (options.mode == MapMode::scale ? "scale" : "trinary") + "\n";
-  text += "resolution: " + number(grid.cell_m) + "\n";
-  text += "origin: [" + number(grid.origin_x) + ", " + number(grid.origin_y) + ", 0]\n";
+  text += "resolution: " + number(grid.geometry.cell_m) + "\n";
+  text += "origin: [" + number(grid.geometry.origin_x) + ", " + number(grid.geometry.origin_y) + ", 0]\n";
   text += "negate: 0\n";
   text += "occupied_thresh: " + number(options.occupied_thresh) + "\n";
   text += "free_thresh: " + number(options.free_thresh) + "\n";
   // The image first: a YAML on disk always names a complete image.
-  write_pgm(pgm, image, "vantage map, " + number(grid.cell_m) + " m/pixel, north up");
+  write_pgm(pgm, image, "vantage map, " + number(grid.geometry.cell_m) + " m/pixel, north up");
   AtomicFile<MapError> file(yaml);
   file.write(text);
   file.commit();

@@ -17,17 +17,14 @@
 #include <vector>
 
 #include "io/maps/image.hpp"
+#include "kernels/core/grid_geometry.hpp"
 
 namespace vantage::io {
 
-// A world grid like planning::GridGeometry: row 0 is the south row (at
-// origin_y), column 0 the west column; cell (col, row) = values[row*cols + col].
+// Occupancy over a world grid: row 0 is the south row (at origin_y), column 0
+// the west column; cell (col, row) = occupancy[row * cols + col].
 struct OccupancyGrid {
-  std::uint32_t cols = 0;
-  std::uint32_t rows = 0;
-  double cell_m = 0.5;
-  double origin_x = 0.0;  // world x of the west edge, metres
-  double origin_y = 0.0;  // world y of the south edge, metres
+  GridGeometry geometry;
   // Occupancy probability in [0, 1] (0 free, 1 occupied); NaN = unknown.
   std::vector<float> occupancy;
 };

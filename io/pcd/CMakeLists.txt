@@ -1,2 +1,2 @@
 # PCD point clouds (ASCII and binary).
-vantage_library(NAME io_pcd PART_OF io DEPS vantage::kernels_slam Eigen3::Eigen)
+vantage_library(NAME io_pcd PART_OF io DEPS vantage::kernels_core Eigen3::Eigen)

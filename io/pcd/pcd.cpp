@@ -214,7 +214,7 @@ PcdCloud read_pcd(const std::filesystem::path& path) {
   return cloud;
 }
 
-void write_pcd(const std::filesystem::path& path, const slam::PointCloud& cloud, PcdData data) {
+void write_pcd(const std::filesystem::path& path, const PointCloud& cloud, PcdData data) {
   const std::size_t n = cloud.size();
   if (cloud.y.size() != n || cloud.z.size() != n) throw PcdError(path.string() + ": x, y, z of different lengths");
   std::filesystem::path tmp = path;

@@ -1,2 +1,2 @@
-# PLY read / write (binary little-endian and ASCII) and the atomic output file.
-vantage_library(NAME io_ply PART_OF io)
+# PLY read / write (binary little-endian and ASCII).
+vantage_library(NAME io_ply PART_OF io DEPS vantage::io_core)

@@ -1,3 +1,3 @@
-# report.json / report.md / trajectory.csv and crash-safe whole-file writes.
+# report.json / report.md / trajectory.csv from the run record.
 vantage_library(NAME report PART_OF io
-  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
+  DEPS vantage::model vantage::io_core Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -7,7 +7,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "io/report/files.hpp"
+#include "io/core/files.hpp"
 
 namespace vantage::io {
 namespace {
@@ -78,7 +78,7 @@ nlohmann::json report_json(const RunRecord& run) {
                   {"distance_m", run.distance_m},
                   {"coverage", run.coverage},
                   {"quality_score", run.quality},
-                  {"stop_reason", run.stop_reason}};
+                  {"stop_reason", to_string(run.stop_reason)}};
   nlohmann::json scans = nlohmann::json::array();
   nlohmann::json per_scan = nlohmann::json::array();
   for (const auto& s : run.scans) {
@@ -107,10 +107,10 @@ nlohmann::json report_json(const RunRecord& run) {
                                        {"loop_closures", s.registration.loop_closures},
                                        {"correction_m", s.registration.correction_m}}},
                      {"plan", plan},
-                     {"drive", {{"attempted", s.drive.attempted},
+                     {"drive", {{"attempted", s.driven},
                                 {"reached", s.drive.reached},
                                 {"distance_m", s.drive.distance_m},
-                                {"stop_reason", s.drive.stop_reason}}}});
+                                {"stop_reason", s.drive.why_stopped}}}});
     nlohmann::json t = times_json(s.time);
     t["scan"] = s.index;
     per_scan.push_back(t);
@@ -127,7 +127,7 @@ std::string report_markdown(const RunRecord& run) {
   md << "World `" << run.world << "`, planner `" << run.planner << "`, seed " << run.seed
      << ", weights w_A " << exact(run.weights[0]) << ", w_Q " << exact(run.weights[1]) << ", w_O "
      << exact(run.weights[2]) << ", w_C " << exact(run.weights[3]) << ".\n\n";
-  md << "Stopped by: " << run.stop_reason << ".\n\n";
+  md << "Stopped by: " << to_string(run.stop_reason) << ".\n\n";
   md << "## Result (layout of the paper's Table III)\n\n";
   md << "| | Travel Distance | Quality Score | Coverage | Scans |\n|---|---|---|---|---|\n";
   md << "| " << run.planner << " | " << fixed(run.distance_m, 1) << " m | " << fixed(run.quality, 4)

@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/explore/run_record.hpp"
+#include "engine/model/run_record.hpp"
 
 namespace vantage::io {
 

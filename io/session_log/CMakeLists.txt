@@ -1,3 +1,3 @@
 # The crash-safe append-only session log (raw scans + priors, fsync'd, CRC-framed).
 vantage_library(NAME session_log PART_OF io
-  DEPS vantage::engine_core Eigen3::Eigen)
+  DEPS vantage::model Eigen3::Eigen)

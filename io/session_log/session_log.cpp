@@ -135,11 +135,12 @@ void decode_scan(Decoder& d, RawScan& raw, PosePrior& prior) {
 std::string encode_drive(const LoggedDrive& drive) {
   Encoder e;
   e.put(drive.after_scan);
-  e.put(static_cast<std::uint8_t>(drive.reached ? 1 : 0));
-  e.put(drive.distance_m);
-  e.put_array(drive.stop_reason.data(), drive.stop_reason.size());
+  const DriveOutcome& o = drive.drive.outcome;
+  e.put(static_cast<std::uint8_t>(o.reached ? 1 : 0));
+  e.put(o.distance_m);
+  e.put_array(o.why_stopped.data(), o.why_stopped.size());
   std::vector<double> xy;
-  for (const auto& w : drive.waypoints) xy.push_back(w.x()), xy.push_back(w.y());
+  for (const auto& w : drive.drive.waypoints) xy.push_back(w.x()), xy.push_back(w.y());
   e.put_array(xy.data(), xy.size());
   return std::move(e.bytes);
 }
@@ -148,21 +149,23 @@ void decode_drive(Decoder& d, LoggedDrive& drive) {
   drive.after_scan = d.get<std::uint64_t>("scan");
   const auto reached = d.get<std::uint8_t>("reached");
   if (reached > 1) d.fail("reached", "value " + std::to_string(reached) + " is not 0 or 1");
-  drive.reached = reached == 1;
-  drive.distance_m = d.get<double>("distance_m");
-  const std::uint64_t n = d.get<std::uint64_t>("stop_reason");
-  if (d.bytes.size() - d.pos < n) d.fail("stop_reason", "payload ends early");
-  drive.stop_reason.assign(d.bytes.data() + d.pos, n);
+  DriveOutcome& o = drive.drive.outcome;
+  o.reached = reached == 1;
+  o.distance_m = d.get<double>("distance_m");
+  const std::uint64_t n = d.get<std::uint64_t>("why_stopped");
+  if (d.bytes.size() - d.pos < n) d.fail("why_stopped", "payload ends early");
+  o.why_stopped.assign(d.bytes.data() + d.pos, n);
   d.pos += n;
   const std::uint64_t m = d.get<std::uint64_t>("waypoints");
   if (m % 2 != 0) d.fail("waypoints", "odd count " + std::to_string(m));
   if ((d.bytes.size() - d.pos) / sizeof(double) < m) d.fail("waypoints", "payload ends early");
-  drive.waypoints.resize(m / 2);
+  std::vector<Eigen::Vector2d>& waypoints = drive.drive.waypoints;
+  waypoints.resize(m / 2);
   for (std::size_t i = 0; i < m / 2; ++i) {
     double xy[2];
     std::memcpy(xy, d.bytes.data() + d.pos, sizeof(xy));
     d.pos += sizeof(xy);
-    drive.waypoints[i] = Eigen::Vector2d(xy[0], xy[1]);
+    waypoints[i] = Eigen::Vector2d(xy[0], xy[1]);
   }
   if (d.pos != d.bytes.size()) d.fail("end", std::to_string(d.bytes.size() - d.pos) + " unexpected trailing bytes");
 }

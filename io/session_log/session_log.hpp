@@ -9,7 +9,7 @@
 //            type, length and payload bytes
 //   type 1 = configuration (TOML text), exactly once, first
 //   type 3 = drive (after the scan it followed): u64 scan index, u8 reached,
-//            f64 distance_m, u64 n + char[n] stop_reason, u64 n + f64[2n]
+//            f64 distance_m, u64 n + char[n] why_stopped, u64 n + f64[2n]
 //            waypoints (x, y)
 //   type 2 = scan: u64 sequence, u64 stamp_ns, u32 rows, u32 cols,
 //            f64 first_beam_rad, beam_step_rad, min_range_m, max_range_m,
@@ -31,7 +31,8 @@
 
 #include <Eigen/Core>
 
-#include "engine/raw_scan.hpp"
+#include "engine/model/drive_outcome.hpp"
+#include "engine/model/raw_scan.hpp"
 
 namespace vantage::io {
 
@@ -50,10 +51,7 @@ struct SessionLogSummary {
 // What the base did with the path planned after scan `after_scan`.
 struct LoggedDrive {
   std::uint64_t after_scan = 0;
-  std::vector<Eigen::Vector2d> waypoints;  // world x, y, as handed to the base
-  bool reached = false;
-  double distance_m = 0.0;
-  std::string stop_reason;
+  DrivenPath drive;  // the waypoints as handed to the base, and its outcome
 };
 
 using ScanVisitor = std::function<void(const RawScan& raw, const PosePrior& prior)>;

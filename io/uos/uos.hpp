@@ -19,7 +19,7 @@
 
 #include <Eigen/Geometry>
 
-#include "engine/scan.hpp"
+#include "engine/model/scan.hpp"
 
 namespace vantage::io {
 
@@ -52,7 +52,7 @@ struct UosScan {
   // Neither levels the scan: 3DTK's world frame is scan 0's sensor frame, and
   // nothing records the scanner's tilt on the base (3.9-4.9 deg on the 3DTK
   // scans) or an IMU's up. Analyse such a scan with the ground plane
-  // estimated from it (AnalysisConfig::estimate_ground_plane, on for
+  // estimated from it (AnalysisParams::estimate_ground_plane, on for
   // `vantage analyse --scan`).
   // scan.profile_step_rad is the angle between neighbouring profiles measured
   // on the data (median over the middle beams; 0 when fewer than two valid

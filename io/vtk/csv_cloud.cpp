@@ -52,10 +52,10 @@ bool parse(const std::string& s, double& v) {
 
 }  // namespace
 
-slam::PointCloud read_csv_cloud(const std::filesystem::path& path) {
+PointCloud read_csv_cloud(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw VtkError(path.string() + ": cannot read the file");
-  slam::PointCloud cloud;
+  PointCloud cloud;
   std::size_t ix = 0, iy = 1, iz = 2, columns = 0, line_no = 0;
   bool first = true;
   for (std::string line; std::getline(in, line);) {

@@ -13,11 +13,11 @@
 #include <Eigen/Geometry>
 
 #include "io/vtk/vtk.hpp"
-#include "kernels/slam/point_cloud.hpp"
+#include "kernels/core/point_cloud.hpp"
 
 namespace vantage::io {
 
-slam::PointCloud read_csv_cloud(const std::filesystem::path& path);
+PointCloud read_csv_cloud(const std::filesystem::path& path);
 
 // name (first column, trimmed) -> transform; rows must be rigid (orthonormal
 // rotation, last row 0 0 0 1) within 1e-3, then re-orthonormalised.

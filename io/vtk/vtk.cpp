@@ -32,7 +32,7 @@ T big_endian(const char* p) {
 
 }  // namespace
 
-slam::PointCloud read_vtk_points(const std::filesystem::path& path) {
+PointCloud read_vtk_points(const std::filesystem::path& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) fail(path, "open", "cannot read the file");
   const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
@@ -75,7 +75,7 @@ slam::PointCloud read_vtk_points(const std::filesystem::path& path) {
     if (r.ec != std::errc() || r.ptr != count_token.data() + count_token.size())
       fail(path, where + " POINTS", "'" + count_token + "' is not a count");
     if (type != "float" && type != "double") fail(path, where + " POINTS", "type '" + type + "' is not float or double");
-    slam::PointCloud cloud;
+    PointCloud cloud;
     cloud.reserve(n);
     if (binary) {
       const std::size_t size = type == "float" ? 4 : 8;

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "kernels/slam/point_cloud.hpp"
+#include "kernels/core/point_cloud.hpp"
 
 namespace vantage::io {
 
@@ -17,6 +17,6 @@ class VtkError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-slam::PointCloud read_vtk_points(const std::filesystem::path& path);
+PointCloud read_vtk_points(const std::filesystem::path& path);
 
 }  // namespace vantage::io

@@ -18,13 +18,14 @@
 #include "kernels/analysis/ground_frame.hpp"
 #include "kernels/analysis/reachable_ground.hpp"
 #include "kernels/core/scan_view.hpp"
+#include "kernels/core/units.hpp"
 
 namespace vantage {
 
 struct GroundParams {
   double w_local = 0.66;                                          // w_l (Table I)
   double w_global = 0.33;                                         // w_g (Table I)
-  double climb_angle_rad = 20.0 * 3.14159265358979323846 / 180.0;  // theta (Table I)
+  double climb_angle_rad = deg_to_rad(20.0);  // theta (Table I)
   // Where the mesh is finer than this (sqrt P_Ar, within ~3.5 m of the sensor
   // at 0.5 deg) the 12 mm range noise tilts flat ground's normals 30-60
   // degrees (ObstacleParams' steep_min_spacing_m is the same scale), so |N_z|

@@ -23,6 +23,7 @@
 #include <optional>
 
 #include "kernels/core/scan_view.hpp"
+#include "kernels/core/units.hpp"
 
 namespace vantage {
 
@@ -34,8 +35,8 @@ struct GroundPlaneParams {
   double tukey_m = 0.15;      // biweight scale: samples farther off get no weight
   int iterations = 8;
   int min_inliers = 24;       // samples within tukey_m of the final plane
-  double max_tilt_rad = 15.0 * 3.14159265358979323846 / 180.0;  // else: not the ground
-  double flat_angle_rad = 25.0 * 3.14159265358979323846 / 180.0;  // fine-fit points
+  double max_tilt_rad = deg_to_rad(15.0);  // else: not the ground
+  double flat_angle_rad = deg_to_rad(25.0);  // fine-fit points
   int max_fine_points = 20000;  // evenly subsampled beyond this
   int sample_stride = 4;        // every 4th return is read (the cost stays ~1/4 of a full pass)
 };

@@ -28,6 +28,7 @@
 #include "kernels/analysis/ground_frame.hpp"
 #include "kernels/analysis/triangulate.hpp"
 #include "kernels/core/scan_view.hpp"
+#include "kernels/core/units.hpp"
 
 namespace vantage {
 
@@ -52,13 +53,13 @@ struct ObstacleParams {
   double w_global = 0.45;                                         // w_bg (Table I)
   double robot_height_m = 1.2;                                    // top of the band
   double below_ground_m = 0.25;                                   // band starts this far below
-  double flat_angle_rad = 20.0 * 3.14159265358979323846 / 180.0;  // "flat": theta (Table I)
+  double flat_angle_rad = deg_to_rad(20.0);  // "flat": theta (Table I)
   double ground_cell_m = 0.5;                                     // local-ground cell size
   double ground_extent_m = 100.0;                                 // cells beyond: no local ground
   // The local term B_l of (5); docs/analysis.md has the numbers of each.
   ObstacleReading reading = ObstacleReading::too_steep;
   // too_steep: B_l is 0 at flat_angle_rad (theta) and reaches 1 at this slope.
-  double steep_angle_rad = 30.0 * 3.14159265358979323846 / 180.0;
+  double steep_angle_rad = deg_to_rad(30.0);
   // too_steep: where the mesh is finer than this (sqrt P_Ar, within ~3.5 m of
   // the sensor at 0.5 deg) the 12 mm range noise tilts the faces 30-60 degrees
   // on flat ground, so the slope says nothing there and B_l = |N_xy|.

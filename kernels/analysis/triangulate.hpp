@@ -18,6 +18,7 @@
 
 #include "kernels/analysis/grid_mesh.hpp"
 #include "kernels/core/scan_view.hpp"
+#include "kernels/core/units.hpp"
 
 namespace vantage {
 
@@ -26,7 +27,7 @@ struct TriangulateParams {
   double gamma_min = 0.5;
   double gamma_max = 30.0;
   // dtheta: the larger of the beam step and the profile step (0.5 deg, Table I).
-  double angular_step_rad = 0.5 * 3.14159265358979323846 / 180.0;
+  double angular_step_rad = deg_to_rad(0.5);
   // The profiles close a full turn: quad row rows-1 joins the last profile to
   // the first (grid_mesh.hpp). A property of the scan, set per scan.
   bool full_turn = false;

@@ -7,7 +7,7 @@
 #include <limits>
 #include <span>
 
-#include "kernels/planning/grid_geometry.hpp"
+#include "kernels/core/grid_geometry.hpp"
 
 namespace vantage::planning {
 

@@ -20,7 +20,7 @@ struct ColumnMesh {
 // bottom faces, and the parts of each side face outside the neighbouring
 // column (faces inside the union of the columns cannot change an occlusion
 // answer). The surface closes the union, so a ray is stopped exactly when it
-// enters a column (column_sight.hpp relies on that).
+// enters a column.
 void column_mesh(const CellsView& grid, std::uint32_t col0, std::uint32_t row0, std::uint32_t col1,
                  std::uint32_t row1, ColumnMesh& out);
 

@@ -14,11 +14,12 @@
 #include <vector>
 
 #include "kernels/planning/cells.hpp"
+#include "kernels/core/units.hpp"
 
 namespace vantage::planning {
 
 struct PathCostParams {
-  double theta_max_rad = 20.0 * std::numbers::pi / 180.0;  // Table I / 3.1: climbable slope
+  double theta_max_rad = deg_to_rad(20.0);  // Table I / 3.1: climbable slope
   float min_navigability = 0.6f;  // 3.3.2: cells with C_nc <= 0.6 are not driven on
   // f_ga(turn) = 1 + turn_gain * (1 - cos(turn)) (Fig. 7, left): 1 straight on,
   // 1.15 at 45 deg, 1.5 at 90 deg, 2 for turning back.

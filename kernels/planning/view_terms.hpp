@@ -11,26 +11,20 @@
 #include <numbers>
 #include <span>
 
+#include "kernels/core/units.hpp"
 #include "kernels/planning/cells.hpp"
 
 namespace vantage::planning {
 
-// Which cells Q(t) (22) counts (planner.md, Q(t), "New cells").
-enum class QualityReading {
-  explored,   // DESIGN.md: positive gains of explored cells found visible
-  new_cells,  // those, plus each unexplored area cell t would reveal at its expected AP
-  score,      // the predicted change of the quality score (mean AP over explored area cells), floored at 0
-};
-
 struct ViewParams {
   double range_m = 20.0;                                 // r_e of (16): LMS-111 range
-  double res_p_rad = 0.5 * std::numbers::pi / 180.0;     // Table I, (19)
-  double res_t_rad = 0.5 * std::numbers::pi / 180.0;     // Table I, (19)
+  double res_p_rad = deg_to_rad(0.5);                    // Table I, (19)
+  double res_t_rad = deg_to_rad(0.5);                    // Table I, (19)
   double a_max_m2 = 0.0025;                              // Table I, (20)
   double omega_a = 0.93;                                 // Table I, (22)
   double omega_n = 0.07;                                 // Table I, (22)
   // The 270 deg fan is blind below 45 deg down (it looks into the mount).
-  double fan_min_elevation_rad = -45.0 * std::numbers::pi / 180.0;
+  double fan_min_elevation_rad = deg_to_rad(-45.0);
   // A ray stops this many cells (in x/y) short of its target, so the target
   // cell's own column and its grazing neighbour do not hide it.
   double ray_end_cells = 0.75;
@@ -39,34 +33,23 @@ struct ViewParams {
   // One byte per grid cell, 1 inside the exploration area: unknown cells
   // outside it add nothing to A (16) and cast no rays. Empty: every cell.
   std::span<const std::uint8_t> explorable;
-  // A ray with one end inside a column and the other outside is occluded
-  // without an Embree query (column_sight.hpp: the answer Embree gives).
-  // Off by default: since the rays go as incoherent streams, Embree answers
-  // them faster than the test costs (planner.md, Benchmark).
-  bool column_shortcut = false;
   // (16)-(17) count a visible unexplored cell as scanned. The fan's beams
   // reach the ground at a radial spacing of about r^2 res_t / h (height h
   // over locally planar ground: the same geometry as (19) at grazing
   // incidence), so beyond a few metres most cells fall between two beams.
   // On: each unexplored cell counts with the share of it the beams reach,
   // min(1, w / spacing), w = 4 A_c^(1/2) / pi the cell's mean width
-  // (planner.md, "Expected information gain"). Off: the literal count.
-  bool beam_spacing = false;
+  // (docs/planner.md, "Expected information gain"). Off: the literal count.
+  bool beam_spacing = true;
   double sensor_height_m = 1.0;  // h above the ground, for beam_spacing
   // (19) predicts the head-on point area r_e^2 sin res_p sin res_t, but (8)
   // measures it on the surface: at incidence angle i a point covers that
   // divided by cos i (ground seen from h up: cos i ~ h / r_e). On: PA_c is
   // divided by the cell's cosine of incidence, the EL_c of (21) from its
   // mean normals, or |dz| / r_e (level ground) for a cell without normals;
-  // the cosine is floored at min_incidence_cos (planner.md, Q(t)).
-  bool quality_incidence = false;
+  // the cosine is floored at min_incidence_cos (docs/planner.md, Q(t)).
+  bool quality_incidence = true;
   double min_incidence_cos = 0.01;
-  // new_cells: an unexplored area cell adds its expected AP (20)-(22) with
-  // mean AP 0, at its ground seen as level, times the share A(t) counts it
-  // with (beam share times seen points / 3). score: (gains + that - S R) /
-  // (N + R), S and N the current score and explored area cells, R the
-  // cells t is expected to reveal (planner.md).
-  QualityReading quality_reading = QualityReading::explored;
 };
 
 struct SensorAt {
@@ -75,14 +58,12 @@ struct SensorAt {
 
 struct ViewTerms {
   double A = 0;  // (18), DESIGN.md: (A_c C_se - n_il A_c / 3) / (pi r_e^2), floored at 0
-  double Q = 0;  // (22) over explored visible cells, positive gains only (quality_reading)
+  double Q = 0;  // (22) over explored visible cells, positive gains only
   double O = 0;  // (11) over visible cells
   std::uint32_t unexplored = 0;  // C_se of (16)
   std::uint32_t occluded = 0;    // n_il of (17)
   std::uint32_t visible = 0;     // explored cells found visible (the set delta of (11))
-  std::uint32_t rays = 0;         // occlusion rays the terms need (3.3.3)
-  std::uint32_t rays_embree = 0;  // of those, the ones cast with Embree; the others
-                                  // certainly cross a column's surface (column_sight.hpp)
+  std::uint32_t rays = 0;        // occlusion rays cast with Embree (3.3.3)
 };
 
 // (19) PA_c: expected area per point at distance r_e.

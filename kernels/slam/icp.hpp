@@ -15,7 +15,7 @@
 
 #include "kernels/slam/kdtree.hpp"
 #include "kernels/slam/normals.hpp"
-#include "kernels/slam/point_cloud.hpp"
+#include "kernels/core/point_cloud.hpp"
 #include "kernels/slam/se3.hpp"
 #include "kernels/slam/voxel_grid.hpp"
 

@@ -1,4 +1,4 @@
-// 6-DoF pose graph (paper §3.1.1, "back-propagate the error to previous
+// Relaxing a 6-DoF pose graph (paper §3.1.1, "back-propagate the error to previous
 // registered scans", after Nüchter et al. 2007): nodes are scan poses
 // T_world_node, edges relative measurements T_from_to with a 6x6 information.
 // Relaxed by Levenberg-Marquardt; the sparse normal equations are factored by
@@ -11,29 +11,10 @@
 
 #include <Eigen/Geometry>
 
+#include "kernels/core/pose_graph_types.hpp"
 #include "kernels/slam/se3.hpp"
 
 namespace vantage::slam {
-
-struct PoseEdge {
-  std::uint32_t from = 0, to = 0;
-  Eigen::Isometry3d T_from_to = Eigen::Isometry3d::Identity();  // measured
-  Matrix6d information = Matrix6d::Identity();  // order [x y z rx ry rz], see edge_residual
-};
-
-// Absolute (unary) prior on one node, e.g. from DGPS position and heading.
-struct NodePrior {
-  std::uint32_t node = 0;
-  Eigen::Isometry3d T_world_node = Eigen::Isometry3d::Identity();  // measured
-  Matrix6d information = Matrix6d::Identity();  // order [x y z (world), rx ry rz (node frame)], see prior_residual
-};
-
-struct PoseGraph {
-  std::vector<Eigen::Isometry3d> T_world_node;
-  std::vector<std::uint8_t> fixed;  // 1 = held constant (the gauge); empty = node 0 fixed
-  std::vector<PoseEdge> edges;
-  std::vector<NodePrior> priors;    // with priors the gauge may be left free (fixed all 0)
-};
 
 // Throws std::invalid_argument naming the edge or prior and the bad field.
 void validate(const PoseGraph& g);

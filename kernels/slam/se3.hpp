@@ -8,10 +8,12 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "kernels/core/pose_graph_types.hpp"
+
 namespace vantage::slam {
 
-using Vector6d = Eigen::Matrix<double, 6, 1>;
-using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using vantage::Matrix6d;
+using vantage::Vector6d;
 
 inline Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d m;

@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "kernels/slam/point_cloud.hpp"
+#include "kernels/core/point_cloud.hpp"
 
 namespace vantage::slam {
 

@@ -1,1 +1,1 @@
-vantage_test(NAME drivers_sim DEPS vantage::drivers_sim vantage::engine_core vantage::io_ply TBB::tbb)
+vantage_test(NAME drivers_sim DEPS vantage::drivers_sim vantage::model vantage::io_ply TBB::tbb)

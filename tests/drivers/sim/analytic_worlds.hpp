@@ -3,7 +3,8 @@
 
 #include "drivers/sim/shapes.hpp"
 #include "drivers/sim/world.hpp"
-#include "engine/point_buffer.hpp"
+#include "engine/model/point_buffer.hpp"
+#include "engine/model/surface_label.hpp"
 
 namespace vantage::sim::test {
 

@@ -10,6 +10,7 @@
 #include "drivers/sim/builtin_worlds.hpp"
 #include "drivers/sim/sim_base.hpp"
 #include "drivers/sim/sim_robot.hpp"
+#include "engine/model/surface_label.hpp"
 
 namespace vantage::sim {
 namespace {
@@ -36,8 +37,8 @@ TEST(SimBase, FollowsWaypointsOnHillyTerrainWithPitchAndRollFromTheGround) {
   SimBase base(w, {}, 9);
   EXPECT_NEAR(base.T_world_base().translation().norm(), 0.0, 0.05);
   const std::vector<Eigen::Vector2d> path = {{0, 0}, {4, 0}, {4, 4}, {-3, 4}};
-  const FollowResult r = base.follow(path);
-  ASSERT_TRUE(r.reached) << r.stop_reason;
+  const DriveOutcome r = base.follow(path);
+  ASSERT_TRUE(r.reached) << r.why_stopped;
   // Pure pursuit with a 1 m lookahead rounds the two right-angle corners: a
   // little shorter than the 15 m polyline, never longer.
   EXPECT_LT(r.distance_m, 4 + 4 + 7);
@@ -67,9 +68,9 @@ TEST(SimBase, StopsBeforeASlopeSteeperThanThetaAndBeforeAWall) {
   {
     SimBase base(w, stays, 1);
     const std::vector<Eigen::Vector2d> up_the_ramp = {{14, 0}};
-    const FollowResult r = base.follow(up_the_ramp);
+    const DriveOutcome r = base.follow(up_the_ramp);
     EXPECT_FALSE(r.reached);
-    EXPECT_NE(r.stop_reason.find("slope"), std::string::npos) << r.stop_reason;
+    EXPECT_NE(r.why_stopped.find("slope"), std::string::npos) << r.why_stopped;
     EXPECT_GT(base.T_world_base().translation().x(), 9.0);
     EXPECT_LT(base.T_world_base().translation().x(), 10.5);
     EXPECT_LT(tilt_rad(base.T_world_base()), 20.0 * deg);
@@ -77,9 +78,9 @@ TEST(SimBase, StopsBeforeASlopeSteeperThanThetaAndBeforeAWall) {
   {
     SimBase base(w, stays, 1);
     const std::vector<Eigen::Vector2d> into_the_wall = {{0, 15}};
-    const FollowResult r = base.follow(into_the_wall);
+    const DriveOutcome r = base.follow(into_the_wall);
     EXPECT_FALSE(r.reached);
-    EXPECT_NE(r.stop_reason.find("obstacle"), std::string::npos) << r.stop_reason;
+    EXPECT_NE(r.why_stopped.find("obstacle"), std::string::npos) << r.why_stopped;
     EXPECT_LT(base.T_world_base().translation().y(), 9.8);
     EXPECT_GT(base.T_world_base().translation().y(), 8.5);
   }
@@ -99,10 +100,10 @@ TEST(SimBase, BacksUpAlongItsTrackWhenItStops) {
   const World w = ramp_and_wall_world();
   SimBase base(w, {}, 1);  // backup_m 1 m
   const std::vector<Eigen::Vector2d> into_the_wall = {{0, 3}, {0, 15}};
-  const FollowResult r = base.follow(into_the_wall);
+  const DriveOutcome r = base.follow(into_the_wall);
   EXPECT_FALSE(r.reached);
-  EXPECT_NE(r.stop_reason.find("obstacle"), std::string::npos) << r.stop_reason;
-  EXPECT_NE(r.stop_reason.find("backed up 1.00 m"), std::string::npos) << r.stop_reason;
+  EXPECT_NE(r.why_stopped.find("obstacle"), std::string::npos) << r.why_stopped;
+  EXPECT_NE(r.why_stopped.find("backed up 1.00 m"), std::string::npos) << r.why_stopped;
   const double y = base.T_world_base().translation().y();
   EXPECT_GT(y, 8.5 - 1.0);
   EXPECT_LT(y, 9.8 - 1.0 + 1e-9);
@@ -113,9 +114,9 @@ TEST(SimBase, BacksUpAlongItsTrackWhenItStops) {
   // A base placed at a new stop has no track to back up along.
   base.place(0.0, 9.35, 0.5 * std::numbers::pi);
   const std::vector<Eigen::Vector2d> on = {{0, 15}};
-  const FollowResult blocked = base.follow(on);
+  const DriveOutcome blocked = base.follow(on);
   EXPECT_EQ(blocked.distance_m, 0.0);
-  EXPECT_EQ(blocked.stop_reason.find("backed up"), std::string::npos) << blocked.stop_reason;
+  EXPECT_EQ(blocked.why_stopped.find("backed up"), std::string::npos) << blocked.why_stopped;
 }
 
 // The planner's path starts where the map puts the robot, up to the pose
@@ -129,14 +130,14 @@ TEST(SimBase, SteersForThePathAheadNotForAWaypointBesideIt) {
   {
     SimBase chasing = base;
     const std::vector<Eigen::Vector2d> to_it = {beside};
-    const FollowResult r = chasing.follow(to_it);
+    const DriveOutcome r = chasing.follow(to_it);
     EXPECT_FALSE(r.reached);
-    EXPECT_NE(r.stop_reason.find("obstacle"), std::string::npos) << r.stop_reason;
+    EXPECT_NE(r.why_stopped.find("obstacle"), std::string::npos) << r.why_stopped;
     EXPECT_EQ(r.distance_m, 0.0);
   }
   const std::vector<Eigen::Vector2d> along_the_wall = {beside, {-1, 9.7}, {-4, 9.7}};
-  const FollowResult r = base.follow(along_the_wall);
-  ASSERT_TRUE(r.reached) << r.stop_reason;
+  const DriveOutcome r = base.follow(along_the_wall);
+  ASSERT_TRUE(r.reached) << r.why_stopped;
   EXPECT_EQ(base.T_world_base().translation().head<2>(), Eigen::Vector2d(-4, 9.7));
   EXPECT_LT(r.distance_m, 4.1);
 }
@@ -152,8 +153,8 @@ TEST(SimBase, DrivesAPathThatLoopsBackOnItself) {
                                              {1.0, 0.5},   {1.5, 0.0}, {2.0, 0.5}, {2.7, -0.2}};
   double length = 0;
   for (std::size_t k = 1; k < loop.size(); ++k) length += (loop[k] - loop[k - 1]).norm();
-  const FollowResult r = base.follow(loop);
-  ASSERT_TRUE(r.reached) << r.stop_reason;
+  const DriveOutcome r = base.follow(loop);
+  ASSERT_TRUE(r.reached) << r.why_stopped;
   EXPECT_LE(r.distance_m, length);
   EXPECT_EQ(base.T_world_base().translation().head<2>(), loop.back());
 }
@@ -162,11 +163,11 @@ TEST(SimBase, DrivesOverOneBridgeAndUnderTheOtherInTheClutteredWorld) {
   const World w = make_cluttered_world(5);
   SimBase base(w, {}, 2);
   const std::vector<Eigen::Vector2d> east = {{26, 0}};
-  const FollowResult over = base.follow(east);
-  ASSERT_TRUE(over.reached) << over.stop_reason;
+  const DriveOutcome over = base.follow(east);
+  ASSERT_TRUE(over.reached) << over.why_stopped;
   const std::vector<Eigen::Vector2d> west = {{-22, 0}};
-  const FollowResult under = base.follow(west);
-  ASSERT_TRUE(under.reached) << under.stop_reason;
+  const DriveOutcome under = base.follow(west);
+  ASSERT_TRUE(under.reached) << under.why_stopped;
   // Straight into the ravine (off the bridge) it stops.
   SimBase lost(w, {}, 2);
   const std::vector<Eigen::Vector2d> ravine = {{0, 8}, {26, 8}};

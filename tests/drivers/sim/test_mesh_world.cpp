@@ -10,7 +10,8 @@
 #include "drivers/sim/builtin_worlds.hpp"
 #include "drivers/sim/mesh_world.hpp"
 #include "drivers/sim/sim_laser.hpp"
-#include "engine/point_buffer.hpp"
+#include "engine/model/point_buffer.hpp"
+#include "engine/model/surface_label.hpp"
 #include "io/obj/obj.hpp"
 #include "io/ply/ply.hpp"
 

@@ -10,7 +10,8 @@
 #include "analytic_worlds.hpp"
 #include "drivers/sim/builtin_worlds.hpp"
 #include "drivers/sim/sim_laser.hpp"
-#include "engine/scan.hpp"
+#include "engine/model/scan.hpp"
+#include "engine/model/surface_label.hpp"
 
 namespace vantage::sim {
 namespace {
@@ -48,14 +49,14 @@ TEST(SimLaser, AngleLayoutMatchesTheLms111OnAHalfTurn) {
   ASSERT_EQ(half.size(), 360u);
   EXPECT_DOUBLE_EQ(half.front(), 0.0);
   EXPECT_NEAR(half.back(), 179.5 * deg, 1e-12);
-  EXPECT_EQ(sweep_angles({0.5, true}).size(), 720u);
+  EXPECT_EQ(sweep_angles({0.5, 360.0}).size(), 720u);
 
   LaserParams fine;
   fine.beam_step_deg = 0.25;
   const FanGeometry f2 = fan_geometry(fine);
   EXPECT_EQ(f2.cols, 1081u);
   EXPECT_NEAR(f2.first_beam_rad + (f2.cols - 1) * f2.beam_step_rad, 135.0 * deg, 1e-12);
-  EXPECT_EQ(sweep_angles({0.25, false}).size(), 720u);
+  EXPECT_EQ(sweep_angles({0.25, 180.0}).size(), 720u);
 
   LaserParams odd;
   odd.beam_step_deg = 0.7;  // does not divide 270
@@ -218,7 +219,7 @@ TEST(SimLaser, FineStepAndFullTurnKeepTheGeometry) {
   const World w = test::box_world();
   LaserParams lp;
   lp.beam_step_deg = 0.25;
-  const RawScan s = sweep(w, sensor_at(0, 0, 1.0), 3, lp, {0.25, true});
+  const RawScan s = sweep(w, sensor_at(0, 0, 1.0), 3, lp, {0.25, 360.0});
   EXPECT_EQ(s.fan.rows, 1440u);
   EXPECT_EQ(s.fan.cols, 1081u);
   // psi = 180 deg looks backwards along -x: beta = +90 there is the same ray as

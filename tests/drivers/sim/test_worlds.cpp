@@ -9,7 +9,8 @@
 
 #include "drivers/sim/builtin_worlds.hpp"
 #include "drivers/sim/sim_laser.hpp"
-#include "engine/point_buffer.hpp"
+#include "engine/model/point_buffer.hpp"
+#include "engine/model/surface_label.hpp"
 
 namespace vantage::sim {
 namespace {

@@ -12,6 +12,7 @@
 #include "drivers/sim/sim_base.hpp"
 #include "drivers/sim/sim_laser.hpp"
 #include "engine/analysis/analyse_scan.hpp"
+#include "engine/model/surface_label.hpp"
 
 namespace vantage::test {
 
@@ -62,7 +63,7 @@ inline Scan simulate(const sim::World& world, double x, double y, double yaw, st
   return scan_from_raw(raw, 0, prior);
 }
 
-inline LabelScores score(const sim::World& world, const Scan& scan, const AnalysisConfig& cfg,
+inline LabelScores score(const sim::World& world, const Scan& scan, const AnalysisParams& cfg,
                          double eps_f = 0.65, double eps_o = 0.83) {
   LabelScores s;
   const auto& p = scan.points;

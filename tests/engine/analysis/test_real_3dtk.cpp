@@ -177,7 +177,7 @@ LocalGround local_ground(const PointBuffer& p, const LocalGroundParams& lp = {})
 enum class Mount {
   level,       // sensor z = the base's up, sensor height from the test's plane (former setting)
   from_test,   // robot_up and sensor height from the test's own plane (not independent)
-  estimated,   // AnalysisConfig::estimate_ground_plane: the engine's own plane, no input from the test
+  estimated,   // AnalysisParams::estimate_ground_plane: the engine's own plane, no input from the test
   registered,  // robot_up = world up seen through the registered pose (.frames), sensor height as level
 };
 
@@ -205,7 +205,7 @@ void check_scan(unsigned index, Mount mount, Expected expected) {
   Scan& scan = uos.scan;
   ASSERT_EQ(scan.points.rows * scan.points.cols, 81360u);
   const Plane plane = ground_plane_fit(scan.points);
-  AnalysisConfig cfg;
+  AnalysisParams cfg;
   if (mount == Mount::estimated) {
     cfg.estimate_ground_plane = true;
   } else {
@@ -294,7 +294,7 @@ TEST(Real3dtk, EstimatedMountIsTheSameAtEveryStop) {
   for (unsigned index = 0; index < 3; ++index) {
     VANTAGE_REQUIRE_DATA(path, "scans/3dtk_ordered/scan00" + std::to_string(index) + ".3d");
     Scan scan = io::read_uos_scan(path).scan;
-    AnalysisConfig cfg;
+    AnalysisParams cfg;
     cfg.estimate_ground_plane = true;
     cfg.sensor_height_m = 0.0;  // a fallback would show as 0 m
     analyse_scan(scan, cfg);
@@ -346,7 +346,7 @@ TEST(Real3dtk, Scan002WithRegisteredPose) { check_scan(2, Mount::registered, {0.
 void check_local_ground_on_sim(const char* name, double x, double y, double yaw) {
   const sim::World world = sim::make_builtin_world(name, 1);
   Scan scan = test::simulate(world, x, y, yaw, 100);
-  const AnalysisConfig cfg;
+  const AnalysisParams cfg;
   analyse_scan(scan, cfg);
   const LocalGround local = local_ground(scan.points);
   Scan judged = scan;

@@ -34,8 +34,8 @@ constexpr const char* kVariantNames[kVariants] = {
     "ledges not read",
     "first default (literal, no margin, zeros, own cell, no ledges)"};
 
-AnalysisConfig variant(Variant v) {
-  AnalysisConfig c;
+AnalysisParams variant(Variant v) {
+  AnalysisParams c;
   ObstacleParams& o = c.obstacle;
   if (v == kUpright) o.reading = ObstacleReading::upright;
   if (v == kLiteral || v == kFormer) o.reading = ObstacleReading::upright_facing;
@@ -66,7 +66,7 @@ WorldScores run_world(const char* name, std::uint64_t world_seed, std::initializ
                 s.x, s.y, s.yaw);
     for (int v = 0; v < kVariants; ++v) {
       if (only_asserted && v != kDefault && v != kNoLedges) continue;
-      const AnalysisConfig cfg = variant(static_cast<Variant>(v));
+      const AnalysisParams cfg = variant(static_cast<Variant>(v));
       analyse_scan(scan, cfg);
       const test::LabelScores a = test::score(world, scan, cfg);
       if (v == kDefault) {
@@ -76,7 +76,7 @@ WorldScores run_world(const char* name, std::uint64_t world_seed, std::initializ
       std::printf("  obstacle %s: %s\n", kVariantNames[v], a.obstacle.str().c_str());
       total.obstacle[v] += a.obstacle;
     }
-    AnalysisConfig plane_only;
+    AnalysisParams plane_only;
     plane_only.ground.reachable.on = false;
     analyse_scan(scan, plane_only);
     const test::Confusion g = test::score(world, scan, plane_only).ground;
@@ -224,7 +224,7 @@ TEST(SimLabels, SimulatedLaserReportsTheTurretStep) {
   for (const bool full : {false, true}) {
     sim::TurretParams turret;
     turret.step_deg = 1.0;
-    turret.full_turn = full;
+    turret.sweep_deg = full ? 360.0 : 180.0;
     const RawScan raw = sim::simulate_sweep(world, Eigen::Isometry3d::Identity(), sim::LaserParams{},
                                             sim::sweep_angles(turret), 1, 0);
     EXPECT_NEAR(raw.profile_step_rad, 3.14159265358979323846 / 180.0, 1e-12);
@@ -241,7 +241,7 @@ TEST(SimLabels, SimulatedFullTurnIsBitIdenticalAtOneAndTwoThreads) {
   sim::SimBase base(world, sim::BaseParams{}, 3);
   base.place(-4.0, 1.0, 0.5);
   sim::TurretParams turret;
-  turret.full_turn = true;
+  turret.sweep_deg = 360.0;
   PosePrior prior;
   prior.T_world_sensor = base.T_world_sensor();
   const Scan input = scan_from_raw(

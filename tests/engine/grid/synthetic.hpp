@@ -7,7 +7,7 @@
 
 #include <Eigen/Geometry>
 
-#include "engine/scan.hpp"
+#include "engine/model/scan.hpp"
 
 namespace vantage::test {
 

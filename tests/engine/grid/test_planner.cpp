@@ -29,10 +29,10 @@ struct Site {
   }
 };
 
-NbvPlannerConfig weights(double a, double q, double o, double c = 0.09) {
-  NbvPlannerConfig cfg;
-  cfg.w_A = a, cfg.w_Q = q, cfg.w_O = o, cfg.w_C = c;
-  cfg.candidate_radius_m = 14.0;
+PlannerParams weights(double a, double q, double o, double c = 0.09) {
+  PlannerParams cfg;
+  cfg.utility.w_A = a, cfg.utility.w_Q = q, cfg.utility.w_O = o, cfg.utility.w_C = c;
+  cfg.candidates.radius_m = 14.0;
   return cfg;
 }
 
@@ -60,8 +60,8 @@ TEST(Planner, WeightsPickTheObviousWinner) {
 TEST(Planner, EveryTermFiniteNonNegativeAndTheWinnerReachable) {
   Site site;
   for (const auto form : {planning::UtilityForm::geometric, planning::UtilityForm::additive}) {
-    NbvPlannerConfig cfg = weights(0.43, 0.35, 0.22);  // Table II, Exp. I
-    cfg.utility = form;
+    PlannerParams cfg = weights(0.43, 0.35, 0.22);  // Table II, Exp. I
+    cfg.utility.form = form;
     const Plan p = plan(site.grid, site.robot, cfg, 3);
     ASSERT_TRUE(p.found);
     ASSERT_EQ(p.candidates.size(), 300u);
@@ -74,7 +74,7 @@ TEST(Planner, EveryTermFiniteNonNegativeAndTheWinnerReachable) {
       EXPECT_GE(p.C[i], 0.0);
       if (p.reachable[i]) {
         EXPECT_TRUE(std::isfinite(p.C[i]));
-        EXPECT_GE(p.A[i], cfg.term_floor);
+        EXPECT_GE(p.A[i], cfg.utility.term_floor);
       }
     }
     const std::size_t w = static_cast<std::size_t>(p.winner);
@@ -101,7 +101,7 @@ TEST(Planner, EveryTermFiniteNonNegativeAndTheWinnerReachable) {
 
 TEST(Planner, SameSeedSameWinnerAtOneAndTwoThreads) {
   Site site;
-  const NbvPlannerConfig cfg = weights(0.65, 0.25, 0.10);
+  const PlannerParams cfg = weights(0.65, 0.25, 0.10);
   Plan one, two, other;
   {
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
@@ -120,9 +120,9 @@ TEST(Planner, SameSeedSameWinnerAtOneAndTwoThreads) {
   EXPECT_NE(one.candidates[0].x, other.candidates[0].x);  // another seed, other candidates
 }
 
-TEST(Planner, BaselinesUseTheSameInterface) {
+TEST(Planner, GreedyPicksTheLargestGainAndFrontierTheNearestFrontier) {
   Site site;
-  NbvPlannerConfig cfg = weights(0.65, 0.25, 0.10);
+  PlannerParams cfg = weights(0.65, 0.25, 0.10);
   cfg.kind = PlannerKind::greedy;
   const Plan greedy = plan(site.grid, site.robot, cfg, 5);
   ASSERT_TRUE(greedy.found);
@@ -136,7 +136,8 @@ TEST(Planner, BaselinesUseTheSameInterface) {
   // The nearest frontier is the east edge of the explored square, about 15 m away.
   EXPECT_NEAR(winner(frontier).x, 14.75, 0.01);
   EXPECT_NEAR(winner(frontier).y, 0.0, 1.0);
-  EXPECT_EQ(frontier.winner, static_cast<int>(frontier.candidates.size()) - 1);
+  EXPECT_EQ(frontier.candidates.size(), 1u);  // the frontier cell is its one candidate
+  EXPECT_EQ(frontier.winner, 0);
 }
 
 // The session's limits: a refused target's disk is never driven into, so the
@@ -145,8 +146,8 @@ TEST(Planner, BaselinesUseTheSameInterface) {
 // candidates.
 TEST(Planner, LimitsRefusedCellsAndTheExplorationArea) {
   Site site;
-  const NbvPlannerConfig cfg = weights(1.0, 0.05, 0.05);
-  const planning::GridGeometry& geo = site.grid.view().geometry;
+  const PlannerParams cfg = weights(1.0, 0.05, 0.05);
+  const GridGeometry& geo = site.grid.view().geometry;
   const Plan free = plan(site.grid, site.robot, cfg, 7);
   ASSERT_TRUE(free.found);
   const Eigen::Vector2d refused(winner(free).x, winner(free).y);
@@ -174,46 +175,12 @@ TEST(Planner, LimitsRefusedCellsAndTheExplorationArea) {
     gain_free += free.raw[i].A;
   }
   EXPECT_GT(gain_free, 0.0);
-  NbvPlannerConfig frontier = cfg;
+  PlannerParams frontier = cfg;
   frontier.kind = PlannerKind::frontier;
   const Plan nearest = plan(site.grid, site.robot, frontier, 7);
   ASSERT_TRUE(nearest.found);
   EXPECT_EQ(nearest.candidates.size(), 1u);  // only the frontier cell is evaluated
   EXPECT_FALSE(plan(site.grid, site.robot, frontier, 7, 0, PlanLimits{square, {}}).found);
-}
-
-// view_spacing_m: an earlier scan where the free winner is keeps the nbv
-// winner 6 m away (same candidates and terms; u = 0 inside the spacing);
-// when no reachable candidate is that far, the choice is the free one; greedy
-// does not look at it.
-TEST(Planner, ViewSpacingKeepsTheWinnerAwayFromEarlierScans) {
-  Site site;
-  NbvPlannerConfig cfg = weights(1.0, 0.05, 0.05);
-  const Plan free = plan(site.grid, site.robot, cfg, 7);
-  ASSERT_TRUE(free.found);
-  const std::vector<Eigen::Vector2d> views{{winner(free).x, winner(free).y}};
-  EXPECT_EQ(plan(site.grid, site.robot, cfg, 7, 0, PlanLimits{{}, {}, views}).winner, free.winner);  // off
-  cfg.view_spacing_m = 6.0;
-  const Plan spaced = plan(site.grid, site.robot, cfg, 7, 0, PlanLimits{{}, {}, views});
-  ASSERT_TRUE(spaced.found);
-  ASSERT_EQ(spaced.candidates.size(), free.candidates.size());
-  EXPECT_GE(std::hypot(winner(spaced).x - views[0].x(), winner(spaced).y - views[0].y()), 6.0);
-  std::size_t inside = 0;
-  for (std::size_t i = 0; i < spaced.candidates.size(); ++i) {
-    EXPECT_EQ(spaced.raw[i].A, free.raw[i].A) << i;
-    EXPECT_EQ(spaced.reachable[i], free.reachable[i]) << i;
-    if (spaced.reachable[i] && std::hypot(spaced.candidates[i].x - views[0].x(), spaced.candidates[i].y - views[0].y()) < 6.0) {
-      EXPECT_EQ(spaced.u[i], 0.0) << i;
-      ++inside;
-    }
-  }
-  EXPECT_GT(inside, 0u);
-  cfg.view_spacing_m = 100.0;  // every candidate is near an earlier scan
-  EXPECT_EQ(plan(site.grid, site.robot, cfg, 7, 0, PlanLimits{{}, {}, views}).winner, free.winner);
-  cfg.view_spacing_m = 6.0;
-  cfg.kind = PlannerKind::greedy;
-  const Plan greedy = plan(site.grid, site.robot, cfg, 7);
-  EXPECT_EQ(plan(site.grid, site.robot, cfg, 7, 0, PlanLimits{{}, {}, views}).winner, greedy.winner);
 }
 
 // The ground is explored up to x = 36, the unknown space lies beyond: no
@@ -225,7 +192,7 @@ TEST(Planner, ADrawThatGainsNothingIsWidenedToTheSearchWindow) {
   s.ground(-15, 36, -15, 15, 0.0, 0.9f);
   grid.project(s.make(1, test::pose(0, 0, 1.0)));
   const Eigen::Isometry3d robot = test::pose(0, 0, 1.0);
-  NbvPlannerConfig cfg = weights(0.65, 0.25, 0.10);
+  PlannerParams cfg = weights(0.65, 0.25, 0.10);
   const Plan wide = plan(grid, robot, cfg, 4);
   cfg.candidate_widen_gain = 0.0;
   const Plan disk = plan(grid, robot, cfg, 4);
@@ -240,8 +207,8 @@ TEST(Planner, ADrawThatGainsNothingIsWidenedToTheSearchWindow) {
   }
   for (std::size_t i = disk.candidates.size(); i < wide.candidates.size(); ++i) {
     const double d = std::hypot(wide.candidates[i].x, wide.candidates[i].y);
-    EXPECT_GE(d, cfg.candidate_radius_m) << i;
-    EXPECT_LE(d, cfg.search_window_m) << i;
+    EXPECT_GE(d, cfg.candidates.radius_m) << i;
+    EXPECT_LE(d, cfg.path.window_m) << i;
   }
   EXPECT_LT(winner(disk).x, 14.0);
   EXPECT_GT(winner(wide).x, 15.0) << "towards the unknown space";
@@ -266,7 +233,7 @@ TEST(Planner, WalledInCellsAddNothingToTheGain) {
     for (double z = 0.0; z <= 6.0; z += 0.25)
       for (const double y : {-2.9, 2.9}) s.points.push_back({{x, y, z}, {0, y > 0 ? -1.0 : 1.0, 0}, 0.0f, 0.95f, 0.9f});
   grid.project(s.make(1, test::pose(0, 0, 1.0)));
-  const planning::GridGeometry& geo = grid.geometry();
+  const GridGeometry& geo = grid.geometry();
   std::vector<std::uint8_t> roof(geo.size(), 0), no_roof(geo.size(), 1);
   int roof_cells = 0;
   for (std::uint32_t c = 0; c < geo.size(); ++c) {
@@ -280,9 +247,9 @@ TEST(Planner, WalledInCellsAddNothingToTheGain) {
   }
   ASSERT_EQ(roof_cells, 100);
   std::vector<std::uint8_t> walled(geo.size(), 0);
-  NbvPlannerConfig cfg = weights(1.0, 0.05, 0.05);
+  PlannerParams cfg = weights(1.0, 0.05, 0.05);
   cfg.gain_skips_walled_in = false;
-  planning::walled_in_cells(grid.view(), walled_in_params(cfg), walled);
+  planning::walled_in_cells(grid.view(), cfg.walled_in, walled);
   EXPECT_EQ(walled, roof);  // the unknown east of x = 15 is open
 
   const Eigen::Isometry3d robot = test::pose(0, 0, 1.0);
@@ -314,7 +281,7 @@ TEST(Planner, ThePathStartsWhereTheRobotIs) {
   ASSERT_GE(p.path.size(), 3u);
   EXPECT_EQ(p.path.front().x(), 0.2);
   EXPECT_EQ(p.path.front().y(), -0.15);
-  const planning::GridGeometry& geo = site.grid.view().geometry;
+  const GridGeometry& geo = site.grid.view().geometry;
   const std::uint32_t second = geo.cell_at(p.path[1].x(), p.path[1].y());
   EXPECT_EQ(p.path[1].x(), geo.centre_x(second));
   EXPECT_EQ(p.path[1].y(), geo.centre_y(second));
@@ -324,23 +291,24 @@ TEST(Planner, ThePathStartsWhereTheRobotIs) {
 
 TEST(Planner, StopCriteria) {
   Site site;
-  const NbvPlannerConfig cfg = weights(0.65, 0.25, 0.10);
+  const PlannerParams cfg = weights(0.65, 0.25, 0.10);
+  const StopParams stop;
   const Plan p = plan(site.grid, site.robot, cfg, 1);
   const ExplorationArea explored = ExplorationArea::rectangle(-15, -15, 15, 15);
   const ExplorationArea all = ExplorationArea::rectangle(-15, -15, 30, 15);
   EXPECT_DOUBLE_EQ(coverage(site.grid.view(), explored), 1.0);
   EXPECT_NEAR(coverage(site.grid.view(), all), 30.0 / 45.0, 1e-9);
-  EXPECT_EQ(stop_reason(p, coverage(site.grid.view(), explored), cfg), StopReason::covered);
-  EXPECT_EQ(stop_reason(p, coverage(site.grid.view(), all), cfg), StopReason::keep_going);
-  EXPECT_GT(p.winner_absolute_utility, cfg.stop_min_utility);
-  NbvPlannerConfig strict = cfg;
-  strict.stop_min_utility = 2.0;  // nothing is ever that good
-  EXPECT_EQ(stop_reason(p, 0.5, strict), StopReason::low_utility);
+  EXPECT_EQ(stop_reason(p, coverage(site.grid.view(), explored), stop), StopReason::coverage);
+  EXPECT_EQ(stop_reason(p, coverage(site.grid.view(), all), stop), StopReason::none);
+  EXPECT_GT(p.winner_absolute_utility, stop.min_utility);
+  StopParams strict = stop;
+  strict.min_utility = 2.0;  // nothing is ever that good
+  EXPECT_EQ(stop_reason(p, 0.5, strict), StopReason::utility);
   // A robot boxed in by unknown space has no target.
   InformationGrid empty(grid_covering(-15, -15, 30, 15));
   const Plan none = plan(empty, site.robot, cfg, 1);
   EXPECT_FALSE(none.found);
-  EXPECT_EQ(stop_reason(none, 0.0, cfg), StopReason::no_target);
+  EXPECT_EQ(stop_reason(none, 0.0, stop), StopReason::no_target);
 }
 
 }  // namespace

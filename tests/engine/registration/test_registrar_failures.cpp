@@ -56,7 +56,7 @@ bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return std::memcmp(a.data(), b.data(), 16 * sizeof(double)) == 0;
 }
 
-bool same_graph(const slam::PoseGraph& a, const slam::PoseGraph& b) {
+bool same_graph(const PoseGraph& a, const PoseGraph& b) {
   if (a.T_world_node.size() != b.T_world_node.size() || a.edges.size() != b.edges.size() ||
       a.priors.size() != b.priors.size() || a.fixed != b.fixed)
     return false;
@@ -74,7 +74,7 @@ TEST(RegistrarFailures, ThrowMidIngestLeavesStateUnchangedAndLaterScansRegister)
   ScanRegistrar registrar;
   std::vector<Scan> scans;
   add_stops(registrar, scans, s, 0, 5);
-  const slam::PoseGraph graph_before = registrar.graph();
+  const PoseGraph graph_before = registrar.graph();
   std::vector<Eigen::Isometry3d> poses_before;
   for (const auto& sc : scans) poses_before.push_back(sc.T_world_scan);
 

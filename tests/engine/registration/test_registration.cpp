@@ -156,9 +156,9 @@ TEST(ScanRegistration, BitIdenticalPosesAtOneAndTwoThreads) {
 TEST(ScanRegistration, IcpInformationMapsIntoEdgeResidualCoordinates) {
   // A pure rotation uncertainty about the target origin appears, for an edge
   // whose translation is t, as a coupled translation-rotation uncertainty.
-  slam::Matrix6d H = slam::Matrix6d::Identity();
+  Matrix6d H = Matrix6d::Identity();
   const Eigen::Isometry3d T = slam::pose_from_xyzrpy(2.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-  const slam::Matrix6d info = edge_information_from_icp(T, H);
+  const Matrix6d info = edge_information_from_icp(T, H);
   EXPECT_NEAR((info - info.transpose()).norm(), 0.0, 1e-12);
   EXPECT_GT(std::abs(info(1, 5)), 0.1);  // y couples to yaw through t = (2, 0, 0)
   EXPECT_EQ(edge_information_from_icp(Eigen::Isometry3d::Identity(), H), H);

@@ -50,7 +50,7 @@ ExplorationArea test_area() { return ExplorationArea::rectangle(-15, -15, 15, 15
 
 Config test_config() {
   Config c;
-  c.planner.candidates = 100;
+  c.planner.candidates.count = 100;
   return c;
 }
 

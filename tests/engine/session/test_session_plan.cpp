@@ -44,7 +44,7 @@ std::vector<Stop> two_stops(double dz) {
 
 Config unregistered() {
   Config c;
-  c.planner.candidates = 100;
+  c.planner.candidates.count = 100;
   c.slam.enabled = false;  // the prior is the pose, so the height error stays in the map
   return c;
 }
@@ -58,9 +58,9 @@ std::size_t reachable(const Plan& p) {
 TEST(SessionPlan, ARobotWhosePoseIsTooHighCanStillLeave) {
   const auto stops = two_stops(0.4);
   const ExplorationArea area = ExplorationArea::rectangle(-15, -15, 15, 15);
-  SessionParams from_pose;
-  from_pose.ground_radius_m = 0.0;  // no cell in reach: the pose's own height, as before
-  Session before(unregistered(), area, {}, from_pose);
+  Config from_pose = unregistered();
+  from_pose.session.ground_radius_m = 0.0;  // no cell in reach: the pose's own height
+  Session before(from_pose, area);
   Session after(unregistered(), area);
   for (const Stop& s : stops) {
     before.ingest(s.raw, s.prior);
@@ -81,8 +81,8 @@ class RefusingBase final : public Base {
  public:
   explicit RefusingBase(sim::SimBase& base) : base_(base) {}
   PosePrior pose_prior() const override { return base_.pose_prior(); }
-  FollowResult follow(std::span<const Eigen::Vector2d> waypoints) override {
-    if (refusals_++ == 0) return FollowResult{false, 0.0, "stopped: obstacle ahead"};
+  DriveOutcome follow(std::span<const Eigen::Vector2d> waypoints) override {
+    if (refusals_++ == 0) return DriveOutcome{false, 0.0, "stopped: obstacle ahead"};
     return base_.follow(waypoints);
   }
 
@@ -101,17 +101,16 @@ RunRecord refused_once(double refused_radius_m, double refused_step_m = 1.0,
   sim::SimTurret turret;
   sim::MountedLaser laser(world, sim::LaserParams{}, 32, sim_base);
   Config c;
-  c.planner.candidates = 100;
+  c.planner.candidates.count = 100;
   c.stop.max_scans = 3;
   // The case is built so that without feedback the same place wins twice;
   // it was built with the paper's head-on Q, under which it still does.
-  c.planner.quality_incidence = false;
-  SessionParams sp;
-  sp.refused_radius_m = refused_radius_m;
-  sp.refused_step_m = refused_step_m;
-  Session session(c, ExplorationArea{world.area().polygon}, {}, sp);
+  c.planner.view.quality_incidence = false;
+  c.session.refused_radius_m = refused_radius_m;
+  c.session.refused_step_m = refused_step_m;
+  Session session(c, world.area());
   RunRecord run = explore(session, Robot{laser, turret, base});
-  const planning::GridGeometry& geo = session.grid().geometry();
+  const GridGeometry& geo = session.grid().geometry();
   if (steps != nullptr)
     for (const std::uint32_t cell : session.refused_step_cells()) steps->emplace_back(geo.centre_x(cell), geo.centre_y(cell));
   return run;
@@ -130,7 +129,7 @@ TEST(SessionPlan, ARefusedTargetIsNotChosenAgain) {
 
   const RunRecord with = refused_once(2.5);
   ASSERT_EQ(with.scans.size(), 3u);
-  ASSERT_TRUE(with.scans[0].drive.attempted);
+  ASSERT_TRUE(with.scans[0].driven);
   EXPECT_FALSE(with.scans[0].drive.reached);
   EXPECT_EQ(with.scans[0].drive.distance_m, 0.0);
   ASSERT_TRUE(with.scans[1].plan.found);
@@ -142,7 +141,7 @@ TEST(SessionPlan, ARefusedTargetIsNotChosenAgain) {
   EXPECT_DOUBLE_EQ(path.back()[1], with.scans[1].plan.target_y);
   EXPECT_LT(std::hypot(path.front()[0] - with.scans[1].T_world_scan.translation().x(),
                        path.front()[1] - with.scans[1].T_world_scan.translation().y()), 1.0);
-  EXPECT_TRUE(with.scans[1].drive.reached) << with.scans[1].drive.stop_reason;
+  EXPECT_TRUE(with.scans[1].drive.reached) << with.scans[1].drive.why_stopped;
   // Nor does the new path cross the refused disk (blocked cells, PlanLimits).
   for (const auto& w : path)
     EXPECT_GE(std::hypot(w[0] - with.scans[0].plan.target_x, w[1] - with.scans[0].plan.target_y), 2.5)

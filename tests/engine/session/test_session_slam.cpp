@@ -15,7 +15,6 @@
 #include "drivers/sim/builtin_worlds.hpp"
 #include "drivers/sim/sim_robot.hpp"
 #include "engine/session/session.hpp"
-#include "engine/session/settings_bridge.hpp"
 #include "kernels/slam/se3.hpp"
 #include "tests/support/pose_errors.hpp"
 #include "tests/support/grid_compare.hpp"
@@ -41,7 +40,7 @@ Drive drive(int n, double radius) {
   const Eigen::Vector2d centre = start - Eigen::Vector2d(radius, 0.0);
   Drive d;
   Config config;
-  config.planner.candidates = 100;
+  config.planner.candidates.count = 100;
   ExplorationArea area;
   area.polygon = world.area().polygon;
   d.session = std::make_unique<Session>(config, area);
@@ -106,7 +105,7 @@ TEST(SessionSlam, GridHoldsEveryScanAtItsFinalPose) {
   // Built afresh from the final poses, the grid must equal the Session's bit for bit.
   const Drive& d = twenty_stops();
   const Session& s = *d.session;
-  InformationGrid fresh(s.grid().geometry(), projection_params(s.config()));
+  InformationGrid fresh(s.grid().geometry(), s.config().grid.projection);
   for (const Scan& scan : s.scans()) fresh.project(scan);
   test::expect_identical_grids(s.grid(), fresh);
 }

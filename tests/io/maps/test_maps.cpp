@@ -97,11 +97,11 @@ int map_server_reads(std::uint8_t v, const RosMapInfo& info) {
 TEST(RosMap, TrinaryRoundTripNorthUp) {
   const fs::path dir = scratch("ros_trinary");
   OccupancyGrid g;
-  g.cols = 4;
-  g.rows = 3;
-  g.cell_m = 0.5;
-  g.origin_x = -12.25;
-  g.origin_y = 3.0 / 7.0;
+  g.geometry.cols = 4;
+  g.geometry.rows = 3;
+  g.geometry.cell_m = 0.5;
+  g.geometry.origin_x = -12.25;
+  g.geometry.origin_y = 3.0 / 7.0;
   const float nan = std::numeric_limits<float>::quiet_NaN();
   // Row 0 (south): free, occupied, unknown, between the thresholds (unknown).
   g.occupancy = {0.0f, 1.0f, nan, 0.4f,   // row 0
@@ -134,8 +134,8 @@ TEST(RosMap, TrinaryRoundTripNorthUp) {
 TEST(RosMap, UnknownStaysUnknownUnderOtherThresholds) {
   const fs::path dir = scratch("ros_thresholds");
   OccupancyGrid g;
-  g.cols = 3;
-  g.rows = 1;
+  g.geometry.cols = 3;
+  g.geometry.rows = 1;
   g.occupancy = {0.0f, std::numeric_limits<float>::quiet_NaN(), 1.0f};
   // Free up to C_nc > 0.6 (p < 0.4): map_saver's 205 (p = 0.196) would read as free.
   write_ros_map(dir / "m", g, RosMapOptions{.occupied_thresh = 0.65, .free_thresh = 0.4});
@@ -152,9 +152,9 @@ TEST(RosMap, UnknownStaysUnknownUnderOtherThresholds) {
 TEST(RosMap, ScaleModeKeepsTheProbability) {
   const fs::path dir = scratch("ros_scale");
   OccupancyGrid g;
-  g.cols = 16;
-  g.rows = 16;
-  g.cell_m = 0.25;
+  g.geometry.cols = 16;
+  g.geometry.rows = 16;
+  g.geometry.cell_m = 0.25;
   g.occupancy.resize(256);
   for (std::size_t i = 0; i < 256; ++i) g.occupancy[i] = static_cast<float>(rng::uniform(9, 0, i));
   write_ros_map(dir / "q", g, RosMapOptions{.mode = MapMode::scale});
@@ -172,16 +172,16 @@ TEST(RosMap, ScaleModeKeepsTheProbability) {
 TEST(RosMap, BadInputNamesFieldAndLine) {
   const fs::path dir = scratch("ros_bad");
   OccupancyGrid g;
-  g.cols = 2;
-  g.rows = 2;
+  g.geometry.cols = 2;
+  g.geometry.rows = 2;
   g.occupancy = {0.0f, 0.5f, 1.5f, 0.0f};
   expect_parts(error_of([&] { write_ros_map(dir / "m", g); }), {"m.yaml", "col 0, row 1", "1.5", "outside [0, 1]"});
   g.occupancy = {0.0f, 0.5f, 1.0f};
   expect_parts(error_of([&] { write_ros_map(dir / "m", g); }), {"3 cells", "2 x 2"});
   g.occupancy = {0.0f, 0.5f, 1.0f, 0.0f};
-  g.cell_m = 0.0;
+  g.geometry.cell_m = 0.0;
   expect_parts(error_of([&] { write_ros_map(dir / "m", g); }), {"cell_m"});
-  g.cell_m = 0.5;
+  g.geometry.cell_m = 0.5;
   expect_parts(error_of([&] { write_ros_map(dir / "m", g, RosMapOptions{.occupied_thresh = 0.1, .free_thresh = 0.2}); }),
                {"thresholds"});
   EXPECT_EQ(0u, files_in(dir));
@@ -380,7 +380,7 @@ TEST(Draw, LinesDiscsDigitsAndGridPixels) {
 
 TEST(Draw, MapFigureHasPathAndNumberedScans) {
   const fs::path dir = scratch("figure");
-  const MapGrid grid{.cols = 40, .rows = 30, .cell_m = 0.5, .origin_x = -10.0, .origin_y = -5.0};
+  const GridGeometry grid{.origin_x = -10.0, .origin_y = -5.0, .cell_m = 0.5, .cols = 40, .rows = 30};
   std::vector<float> q(grid.cols * grid.rows, std::numeric_limits<float>::quiet_NaN());
   for (std::uint32_t r = 0; r < 15; ++r) {
     for (std::uint32_t c = 0; c < grid.cols; ++c) q[r * grid.cols + c] = static_cast<float>(c) / grid.cols;

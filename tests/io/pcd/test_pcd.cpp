@@ -27,7 +27,7 @@ std::string error_of(const std::filesystem::path& p) {
 }
 
 TEST(Pcd, RoundTripsBinaryAndAscii) {
-  slam::PointCloud c;
+  PointCloud c;
   c.push_back(1.5f, -2.25f, 3.0f);
   c.push_back(0.1f, 0.2f, 0.3f);
   for (PcdData d : {PcdData::binary, PcdData::ascii}) {
@@ -80,7 +80,7 @@ TEST(Pcd, ErrorsNameFileLineAndField) {
 // Every prefix of a valid file either reads or throws PcdError: never a crash
 // and never another exception.
 TEST(Pcd, EveryTruncationIsACleanError) {
-  slam::PointCloud c;
+  PointCloud c;
   for (int i = 0; i < 5; ++i) c.push_back(0.5f * i, 1.0f, -2.0f);
   for (PcdData d : {PcdData::binary, PcdData::ascii}) {
     const auto full = temp("full.pcd");

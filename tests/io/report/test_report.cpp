@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/report/files.hpp"
+#include "io/core/files.hpp"
 #include "io/report/report.hpp"
 
 namespace vantage::io {
@@ -43,7 +43,7 @@ RunRecord sample_run(double time_scale) {
   run.distance_m = 4.0;
   run.coverage = 0.9;
   run.quality = 0.62;
-  run.stop_reason = "coverage";
+  run.stop_reason = StopReason::coverage;
   run.wall_s = 1.5 * time_scale;
   return run;
 }
@@ -162,8 +162,9 @@ TEST(Report, RecordsRegistrationAndLoopClosuresPerScan) {
 
 TEST(Report, RecordsWhatTheBaseDidWithEachPath) {
   RunRecord run = sample_run(1.0);
-  run.scans[1].drive = {true, false, 2.25, "tilt beyond the climbable angle"};
-  run.scans[2].drive = {true, true, 4.5, ""};
+  run.scans[1].driven = run.scans[2].driven = true;
+  run.scans[1].drive = {false, 2.25, "tilt beyond the climbable angle"};
+  run.scans[2].drive = {true, 4.5, ""};
   const nlohmann::json j = report_json(run);
   const nlohmann::json& refused = j.at("scans").at(1).at("drive");
   EXPECT_TRUE(refused.at("attempted").get<bool>());

@@ -175,7 +175,7 @@ TEST(SessionLog, MalformedScanRecordNamesTheField) {
 
 TEST(SessionLog, DriveRecordsRoundTripAndMustFollowTheirScan) {
   TempLog t;
-  const LoggedDrive drive{0, {{1.0, 2.0}, {1.5, 2.5}, {3.25, -4.0}}, false, 1.75, "stopped at (1.50, 2.50): ledge ahead"};
+  const LoggedDrive drive{0, {{{1.0, 2.0}, {1.5, 2.5}, {3.25, -4.0}}, {false, 1.75, "stopped at (1.50, 2.50): ledge ahead"}}};
   {
     auto w = SessionLogWriter::create(t.path, "cfg");
     w.append_scan(make_scan(0), make_prior(0));
@@ -190,10 +190,10 @@ TEST(SessionLog, DriveRecordsRoundTripAndMustFollowTheirScan) {
   EXPECT_EQ(scans, 2u);
   ASSERT_EQ(drives.size(), 1u);
   EXPECT_EQ(drives[0].after_scan, 0u);
-  EXPECT_EQ(drives[0].waypoints, drive.waypoints);
-  EXPECT_FALSE(drives[0].reached);
-  EXPECT_EQ(drives[0].distance_m, 1.75);
-  EXPECT_EQ(drives[0].stop_reason, drive.stop_reason);
+  EXPECT_EQ(drives[0].drive.waypoints, drive.drive.waypoints);
+  EXPECT_FALSE(drives[0].drive.outcome.reached);
+  EXPECT_EQ(drives[0].drive.outcome.distance_m, 1.75);
+  EXPECT_EQ(drives[0].drive.outcome.why_stopped, drive.drive.outcome.why_stopped);
   EXPECT_EQ(read_all(t.path).size(), 2u);  // readers of scans alone skip the drives
 
   {

@@ -1,2 +1,2 @@
 vantage_test(NAME kernels_analysis
-  DEPS vantage::kernels_analysis vantage::engine_analysis vantage::engine_core TBB::tbb)
+  DEPS vantage::kernels_analysis vantage::engine_analysis vantage::model TBB::tbb)

@@ -8,7 +8,7 @@
 #include <numbers>
 #include <vector>
 
-#include "engine/scan.hpp"
+#include "engine/model/scan.hpp"
 
 namespace vantage::test {
 

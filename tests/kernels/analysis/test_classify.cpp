@@ -43,7 +43,7 @@ TEST(Ground, FlatGroundAtTheRobotIsGroundNotObstacle) {
   analyse_scan(scan);
   const auto& p = scan.points;
   const auto kept = test::kept_triangle_counts(scan);
-  const AnalysisConfig cfg;
+  const AnalysisParams cfg;
   const float full = static_cast<float>(cfg.ground.w_local + cfg.ground.w_global);  // F_pl = F_pg = 1
   int checked = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -72,16 +72,16 @@ TEST(Ground, WallFacingTheSensorIsObstacleNotGround) {
   EXPECT_GT(checked, 100);
 }
 
-AnalysisConfig with_reading(ObstacleReading reading) {
-  AnalysisConfig c;
+AnalysisParams with_reading(ObstacleReading reading) {
+  AnalysisParams c;
   c.obstacle.reading = reading;
   return c;
 }
 
 // (5)'s local term alone: a face high above its ground is also a ledge
 // (read_ledges), which would set B_l = 1 whatever the reading says.
-AnalysisConfig reading_only(ObstacleReading reading) {
-  AnalysisConfig c = with_reading(reading);
+AnalysisParams reading_only(ObstacleReading reading) {
+  AnalysisParams c = with_reading(reading);
   c.obstacle.read_ledges = false;
   return c;
 }
@@ -159,7 +159,7 @@ std::vector<Plane> ground_then_slope(double slope, double x0) {
 TEST(Ground, AHillsideTheRobotReachesIsGroundBeyondWhereThePlaneUnderItEnds) {
   const std::vector<Plane> planes = ground_then_slope(deg(12.0), 3.0);
   Scan reachable = front_scan(planes), plane_only = reachable;
-  AnalysisConfig off;
+  AnalysisParams off;
   off.ground.reachable.on = false;
   analyse_scan(reachable);
   analyse_scan(plane_only, off);
@@ -209,8 +209,8 @@ TEST(Obstacle, FortyDegreeFaceAtRobotHeightIsAnObstacleWhenTooSteep) {
   Scan scan = front_scan(ground_then_slope(deg(40.0), x0));
   analyse_scan(scan, reading_only(ObstacleReading::upright));
   const std::vector<float> upright(scan.points.obstacle.begin(), scan.points.obstacle.end());
-  const AnalysisConfig cfg = reading_only(ObstacleReading::too_steep);  // the default reading
-  ASSERT_EQ(AnalysisConfig{}.obstacle.reading, ObstacleReading::too_steep);
+  const AnalysisParams cfg = reading_only(ObstacleReading::too_steep);  // the default reading
+  ASSERT_EQ(AnalysisParams{}.obstacle.reading, ObstacleReading::too_steep);
   analyse_scan(scan, cfg);
   const auto& p = scan.points;
   const int checked = for_slope_interior(scan, x0, cfg.obstacle.steep_min_spacing_m, false, [&](std::size_t i) {
@@ -224,7 +224,7 @@ TEST(Obstacle, FortyDegreeFaceAtRobotHeightIsAnObstacleWhenTooSteep) {
 // Every interior slope point (see for_slope_interior) has B = expected under
 // the default reading (without ledges: the slope's top rises past a step).
 void expect_slope_obstacle(double slope_deg, double x0, bool finer, double expected,
-                           const AnalysisConfig& cfg = reading_only(ObstacleReading::too_steep)) {
+                           const AnalysisParams& cfg = reading_only(ObstacleReading::too_steep)) {
   Scan scan = front_scan(ground_then_slope(deg(slope_deg), x0));
   analyse_scan(scan, cfg);
   const auto& p = scan.points;
@@ -252,11 +252,11 @@ TEST(Obstacle, TooSteepRampBetweenTheClimbableAngleAndSteep) {
 // chord point is missing (the fan's edge, the foot or the top of the face)
 // B_l stays sin 40, so B lies between the two and is 1 on most points.
 TEST(Obstacle, TooSteepReadsChordsWhereTheMeshIsFinerThanTheNoise) {
-  AnalysisConfig no_chords = reading_only(ObstacleReading::too_steep);
+  AnalysisParams no_chords = reading_only(ObstacleReading::too_steep);
   no_chords.obstacle.steep_chord_m = 0.0;
   expect_slope_obstacle(40.0, 1.5, true, std::sin(deg(40.0)), no_chords);
   Scan scan = front_scan(ground_then_slope(deg(40.0), 1.5));
-  const AnalysisConfig cfg = reading_only(ObstacleReading::too_steep);
+  const AnalysisParams cfg = reading_only(ObstacleReading::too_steep);
   analyse_scan(scan, cfg);
   int full = 0;
   const int checked = for_slope_interior(scan, 1.5, cfg.obstacle.steep_min_spacing_m, true, [&](std::size_t i) {
@@ -318,8 +318,8 @@ TEST(Obstacle, BridgeDeckOverheadIsNoObstacle) {
   }
 }
 
-AnalysisConfig without(bool creases, bool raised_cells) {
-  AnalysisConfig c;
+AnalysisParams without(bool creases, bool raised_cells) {
+  AnalysisParams c;
   c.obstacle.read_creases = creases;
   c.obstacle.skip_raised_cells = raised_cells;
   return c;
@@ -335,7 +335,7 @@ TEST(Obstacle, WallFootReadsTheSteepSideOfTheCrease) {
   const std::vector<float> mean_only(scan.points.obstacle.begin(), scan.points.obstacle.end());
   analyse_scan(scan);
   const auto& p = scan.points;
-  const AnalysisConfig cfg;
+  const AnalysisParams cfg;
   int foot = 0, missed_before = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (!is_valid(p.flags[i]) || std::fabs(p.x[i] - 8.0f) > 1e-3f || std::fabs(p.y[i]) > 2.0f) continue;
@@ -399,7 +399,7 @@ Scan plate_scan(double height_m) {
 }
 
 // B of the plate's interior top points (all six neighbours on the top).
-std::vector<float> plate_top_obstacle(Scan& scan, double height_m, const AnalysisConfig& cfg) {
+std::vector<float> plate_top_obstacle(Scan& scan, double height_m, const AnalysisParams& cfg) {
   analyse_scan(scan, cfg);
   const auto& p = scan.points;
   const auto kept = test::kept_triangle_counts(scan);
@@ -414,10 +414,10 @@ std::vector<float> plate_top_obstacle(Scan& scan, double height_m, const Analysi
 
 TEST(Obstacle, ARockTopBesideTheRobotIsALedgeHoweverFlat) {
   ASSERT_NEAR(0.7 - std::tan(deg(20.0)) * std::sqrt(2.0) * 0.5, 0.443, 1e-3);
-  AnalysisConfig no_ledges;
+  AnalysisParams no_ledges;
   no_ledges.obstacle.read_ledges = false;
   Scan rock = plate_scan(0.7);
-  const auto with = plate_top_obstacle(rock, 0.7, AnalysisConfig{});
+  const auto with = plate_top_obstacle(rock, 0.7, AnalysisParams{});
   const auto without = plate_top_obstacle(rock, 0.7, no_ledges);
   ASSERT_GT(with.size(), 50u);
   ASSERT_EQ(with.size(), without.size());
@@ -426,7 +426,7 @@ TEST(Obstacle, ARockTopBesideTheRobotIsALedgeHoweverFlat) {
     EXPECT_LT(without[k], 0.01f) << "top point " << k;
   }
   Scan kerb = plate_scan(0.2);
-  const auto low = plate_top_obstacle(kerb, 0.2, AnalysisConfig{});
+  const auto low = plate_top_obstacle(kerb, 0.2, AnalysisParams{});
   ASSERT_GT(low.size(), 50u);
   for (std::size_t k = 0; k < low.size(); ++k) EXPECT_LT(low[k], 1e-3f) << "kerb point " << k;
 }
@@ -447,15 +447,15 @@ TEST(Obstacle, NoisyFlatGroundGainsNoObstaclesFromCreases) {
     p.x[i] *= scale, p.y[i] *= scale, p.z[i] *= scale;
     p.range[i] = static_cast<float>(p.range[i] + noise);
   }
-  auto marked = [&](const AnalysisConfig& cfg) {
+  auto marked = [&](const AnalysisParams& cfg) {
     analyse_scan(scan, cfg);
     int n = 0;
     for (std::size_t i = 0; i < p.size(); ++i) n += is_valid(p.flags[i]) && p.obstacle[i] >= 0.83f;
     return n;
   };
   const int mean_only = marked(without(false, true));
-  const int creases = marked(AnalysisConfig{});
-  AnalysisConfig small_faces;
+  const int creases = marked(AnalysisParams{});
+  AnalysisParams small_faces;
   small_faces.obstacle.crease_min_face_m = 0.02;
   const int noise_sized = marked(small_faces);
   // Measured: 13, 13 and 465.
@@ -467,7 +467,7 @@ TEST(Obstacle, NoisyFlatGroundGainsNoObstaclesFromCreases) {
 TEST(Quality, AreaScoreFollowsEquations8And24) {
   // A wall 10 m ahead; A_max for an ideal distance of 5 m (24).
   Scan scan = front_scan({Plane{{1, 0, 0}, 10.0}});
-  AnalysisConfig cfg;
+  AnalysisParams cfg;
   cfg.quality.max_point_area_m2 = max_point_area(5.0, step, step);
   EXPECT_NEAR(cfg.quality.max_point_area_m2, 25.0 * std::sin(step) * std::sin(step), 1e-12);
   analyse_scan(scan, cfg);
@@ -490,7 +490,7 @@ TEST(Quality, AreaScoreFollowsEquations8And24) {
 TEST(Quality, GrazingIncidenceLowersTheScore) {
   // Same point area, different incidence: (9) with |cos|.
   Scan scan = front_scan({test::ground_plane()});
-  AnalysisConfig cfg;
+  AnalysisParams cfg;
   cfg.quality.max_point_area_m2 = 1.0;  // AA = 1 everywhere: only (9) varies
   analyse_scan(scan, cfg);
   const auto& p = scan.points;
@@ -523,10 +523,10 @@ TEST(Ground, FineMeshReadsTheSlopeOverChords) {
     const float s = 1.0f + 0.012f / p.range[i];
     p.x[i] *= s, p.y[i] *= s, p.z[i] *= s, p.range[i] *= s;
   }
-  AnalysisConfig cfg;
+  AnalysisParams cfg;
   cfg.ground.w_local = 1.0;
   cfg.ground.w_global = 0.0;
-  AnalysisConfig mesh_normal = cfg;
+  AnalysisParams mesh_normal = cfg;
   mesh_normal.ground.normal_min_spacing_m = 0.0;
   analyse_scan(scan, mesh_normal);
   const std::vector<float> before(p.ground.begin(), p.ground.end());

@@ -37,7 +37,7 @@ TEST(GroundPlane, RecoversATiltedMountBesideAWall) {
   // Through analyse_scan: the frame of (2) takes the plane, and the tilted
   // ground near the robot becomes ground (with the level mount it would be
   // h = d tan 6 deg off the plane: F_pl = 1 - tan 6 / sin 20 = 0.69 at best).
-  AnalysisConfig cfg;
+  AnalysisParams cfg;
   cfg.estimate_ground_plane = true;
   analyse_scan(scan, cfg);
   const GroundFrame frame = ground_frame(scan, cfg);

@@ -218,7 +218,7 @@ TEST(Triangulate, FullTurnHasNoSeam) {
   ASSERT_TRUE(scan.full_turn);
   EXPECT_NEAR(scan.profile_step_rad, step, 1e-12);
   AnalysisWorkspace ws;
-  analyse_scan(scan, AnalysisConfig{}, ws);
+  analyse_scan(scan, AnalysisParams{}, ws);
   const std::uint32_t cols = scan.points.cols;
   EXPECT_EQ(triangles_joining(scan, 719, 0), 2 * static_cast<int>(cols - 1));  // every beam returns
   EXPECT_EQ(triangles_joining(scan, 359, 360), 2 * static_cast<int>(cols - 1));
@@ -288,7 +288,7 @@ TEST(Triangulate, PartialTurnHasNoWrap) {
 TEST(Triangulate, ProfileStepComesFromTheScan) {
   Scan scan = box_scan(40, 0.0, test::deg(1.0));
   EXPECT_NEAR(scan.profile_step_rad, test::deg(1.0), 1e-12);
-  AnalysisConfig cfg;
+  AnalysisParams cfg;
   cfg.profile_step_rad = test::deg(0.1);
   EXPECT_NEAR(angular_step(scan, cfg), test::deg(1.0), 1e-12);  // max(beam 0.5, profile 1.0)
   scan.profile_step_rad = 0.0;

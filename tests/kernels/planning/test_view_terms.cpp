@@ -31,6 +31,7 @@ TEST(InformationGain, HandComputedSmallDisk) {
   const std::vector<float> ground = flat_unknown(g);
   ViewParams p;
   p.range_m = 0.8;
+  p.beam_spacing = false;  // the literal count
   const std::vector<SensorAt> s{{2.75, 2.75, 1.0}};
   std::vector<ViewTerms> out(1);
   view_terms(g, nullptr, ground, s, p, out);
@@ -57,6 +58,7 @@ TEST(InformationGain, BeamSpacingCountsTheShareOfACellTheBeamsReach) {
     only[h.at(x, 0.0)] = 1;
     ViewParams p;
     p.explorable = only;
+    p.beam_spacing = false;
     std::vector<ViewTerms> literal(1), spaced(1);
     view_terms(g, nullptr, ground, s, p, literal);
     p.beam_spacing = true;
@@ -116,7 +118,8 @@ TEST(QualityGain, HandComputedSingleCell) {
   const std::uint32_t c = h.at(10.25, 0.25);
   h.set(c, -0.01f, 0.01f, 10, 1.0f, 0.0f, 0.1f);
   const CellsView g = h.view();
-  const ViewParams p;
+  ViewParams p;
+  p.quality_incidence = false;  // head-on, as the paper
   EXPECT_NEAR(expected_point_area(10.301699, p), 0.0080817, 1e-7);
   EXPECT_NEAR(expected_area_quality(10.301699, p), 0.3093418, 1e-6);
   EXPECT_EQ(expected_area_quality(5.0, p), 1.0);  // PA_c < A_max
@@ -148,6 +151,7 @@ TEST(QualityGain, IncidenceDividesThePointAreaByTheCosine) {
   h.set(c, -0.01f, 0.01f, 10, 1.0f, 0.0f, 0.1f);
   h.set(far_c, -0.01f, 0.01f, 10, 1.0f, 0.0f, 0.1f);
   ViewParams p;
+  p.quality_incidence = false;
   const SensorAt s{0, 0, 1};
   EXPECT_NEAR(cell_quality_gain(h.view(), c, s, p), 0.8974222, 1e-5);
   EXPECT_NEAR(expected_point_area(3.409545, 0.293294, p), 0.00088527, 1e-7);  // off: head-on
@@ -167,56 +171,6 @@ TEST(QualityGain, IncidenceDividesThePointAreaByTheCosine) {
   h.n_normal[c] = 0;
   h.nn_zz[c] = 0.0f;
   EXPECT_NEAR(cell_quality_gain(h.view(), c, s, p), 0.7259240, 1e-5);
-}
-
-// quality_reading by hand (incidence on): an explored cell 3.25 m west at
-// AP 0.1 with up normals gains 0.726217 (as above, mirrored); an unexplored
-// area cell 3.25 m east, ground level 1 m below, all three points seen, is
-// expected at AP 0.825924 (level-ground cosine, EL_c = 0). explored: Q =
-// 0.726217; new_cells: 0.726217 + 0.825924 = 1.552141; score (S = 0.1 over
-// N = 1 cell, R = 1 revealed): (1.552141 - 0.1) / 2 = 0.726071. With the
-// explored cell at AP 0.9 (no gain) and the new one 10.25 m off (expected
-// AP 0.029945) the score would fall: Q = 0.
-TEST(QualityGain, ReadingsCountTheCellsAViewWouldReveal) {
-  test::HandGrid h(-5.0, -1.0, 36, 4);
-  const std::uint32_t seen = h.at(-3.25, 0.25), fresh = h.at(3.25, 0.25), far = h.at(10.25, 0.25);
-  h.set(seen, -0.01f, 0.01f, 10, 1.0f, 0.0f, 0.1f);
-  std::vector<std::uint8_t> area(h.view().size(), 0);
-  area[seen] = area[fresh] = 1;
-  ViewParams p;
-  p.quality_incidence = true;
-  p.explorable = area;
-  const std::vector<SensorAt> s{{0, 0, 1}};
-  auto q_of = [&](QualityReading reading) {
-    p.quality_reading = reading;
-    std::vector<ViewTerms> out(1);
-    view_terms(h.view(), nullptr, flat_unknown(h.view()), s, p, out);
-    return out[0].Q;
-  };
-  EXPECT_NEAR(q_of(QualityReading::explored), 0.7262173, 1e-5);
-  EXPECT_NEAR(q_of(QualityReading::new_cells), 1.5521413, 1e-5);
-  EXPECT_NEAR(q_of(QualityReading::score), 0.7260707, 1e-5);
-  {
-    // The score is a mean over area cells: an explored cell outside the area
-    // adds no gain to it, only the revealed cell's expected AP counts.
-    area[seen] = 0;
-    const double explored = q_of(QualityReading::explored), revealed_ap = q_of(QualityReading::new_cells) - explored;
-    const double score = q_of(QualityReading::score);
-    // No explored area cell (S = N = 0) and one revealed cell wholly seen
-    // (R = 1): the score's change is that cell's expected AP, 0.8259240.
-    EXPECT_NEAR(revealed_ap, 0.8259240, 1e-6);
-    EXPECT_NEAR(score, revealed_ap, 1e-6);  // not explored + revealed_ap = 1.552
-    EXPECT_NEAR(explored, 0.7262173, 1e-6);
-    area[seen] = 1;
-  }
-  // Cells outside the area are not revealed into the score.
-  area[fresh] = 0;
-  EXPECT_NEAR(q_of(QualityReading::new_cells), 0.7262173, 1e-5);
-  h.set(seen, -0.01f, 0.01f, 10, 1.0f, 0.0f, 0.9f);
-  area[far] = 1;
-  EXPECT_EQ(q_of(QualityReading::explored), 0.0);
-  EXPECT_NEAR(q_of(QualityReading::new_cells), 0.0299435, 1e-6);
-  EXPECT_EQ(q_of(QualityReading::score), 0.0);
 }
 
 // (11) by hand: two zones 5.25 m east, one facing the sensor (|cos| 0.998868),
@@ -269,17 +223,6 @@ TEST(Occlusion, WallHidesTheFarSideOnly) {
   EXPECT_LT(west.A, east.A);
   EXPECT_EQ(west.O, 0.0);  // the zone cell is behind the wall
   EXPECT_GT(east.O, 0.9);
-  // Every ray through Embree by default; the same answers with the column shortcut.
-  EXPECT_EQ(west.rays_embree, west.rays);
-  std::vector<ViewTerms> shortcut(2);
-  ViewParams with_shortcut;
-  with_shortcut.column_shortcut = true;
-  view_terms(g, scene.scene, ground, s, with_shortcut, shortcut);
-  for (int k = 0; k < 2; ++k) {
-    EXPECT_EQ(shortcut[k].occluded, out[k].occluded);
-    EXPECT_EQ(shortcut[k].O, out[k].O);
-    EXPECT_LE(shortcut[k].rays_embree, shortcut[k].rays);
-  }
   // Same candidates without the wall: nothing is occluded from either side.
   std::vector<ViewTerms> open(2);
   view_terms(g, nullptr, ground, s, ViewParams{}, open);

@@ -16,7 +16,7 @@
 #include "drivers/sim/mesh_world.hpp"
 #include "drivers/sim/sim_base.hpp"
 #include "drivers/sim/sim_laser.hpp"
-#include "engine/scan.hpp"
+#include "engine/model/scan.hpp"
 #include "io/ply/ply.hpp"
 
 namespace vantage::sim {

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <limits>
 
-namespace vantage::planning {
+namespace vantage {
 
 inline constexpr std::uint32_t no_cell = std::numeric_limits<std::uint32_t>::max();
 
@@ -35,4 +35,4 @@ struct GridGeometry {
   double centre_y(std::uint32_t cell) const { return origin_y + (row_of(cell) + 0.5) * cell_m; }
 };
 
-}  // namespace vantage::planning
+}  // namespace vantage

@@ -4,12 +4,9 @@
 
 namespace vantage {
 
-// Session-side choices; the refusal feedback comes from [planner] and
-// [robot] (settings_bridge.hpp: session_params), the ground radius has no
-// key yet.
 struct SessionParams {
   // The robot's ground for planning is the median h_min of the explored cells
-  // within this distance of it, not the pose's height (see plan()).
+  // within this distance of it, not the pose's height (Session::plan).
   double ground_radius_m = 1.25;
   // Cells within this distance of a target the base refused (or stopped
   // short of) are blocked for later plans (PlanLimits::blocked): no
@@ -20,8 +17,9 @@ struct SessionParams {
   // plans too: a base that cannot take the first metre of a path, e.g. into
   // a rise inside the robot's blind disk, is sent another way. 0: off.
   double refused_step_m = 1.0;
-  // How far the base backs up along its path after it stops (robot.backup_m):
-  // the refused step starts that far beyond where the next scan is taken.
+  // Derived from robot.backup_m: how far the base backs up along its path
+  // after it stops, so the refused step starts that far beyond where the
+  // next scan is taken.
   double base_backup_m = 1.0;
 };
 

@@ -1,4 +1,4 @@
-// An unorganized cloud as the SLAM kernels read it: x, y, z arrays (metres,
+// An unorganized cloud as the SLAM kernels and the cloud readers share it: x, y, z arrays (metres,
 // the cloud's own frame). Organized scans pass their PointsView arrays here.
 #pragma once
 
@@ -6,7 +6,7 @@
 #include <span>
 #include <vector>
 
-namespace vantage::slam {
+namespace vantage {
 
 struct CloudView {
   std::span<const float> x, y, z;
@@ -29,4 +29,4 @@ struct PointCloud {
   CloudView view() const { return CloudView{x, y, z}; }
 };
 
-}  // namespace vantage::slam
+}  // namespace vantage

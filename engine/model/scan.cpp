@@ -1,9 +1,11 @@
-#include "engine/scan.hpp"
+#include "engine/model/scan.hpp"
 
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include "kernels/core/points_from_ranges.hpp"
 
 namespace vantage {
 namespace {

@@ -10,17 +10,19 @@
 
 #include <Eigen/Geometry>
 
+#include "engine/model/drive_outcome.hpp"
+
 namespace vantage {
 
 // Wall-clock seconds per stage of one loop iteration (the layout of Table X).
 // These, and only these, differ between runs of the same seed.
 struct StageTimes {
   double scan_s = 0.0;      // driver: laser + turret
-  double mesh_s = 0.0;      // points + triangulation
+  double mesh_s = 0.0;      // points from ranges (the mesh is built in analyse_s)
   double register_s = 0.0;  // ICP, loop closure, pose graph
-  double analyse_s = 0.0;   // normals, F, B, AP, interest zones
-  double project_s = 0.0;   // grid projection
-  double navmap_s = 0.0;    // C_nc
+  double analyse_s = 0.0;   // mesh, normals, F, B, AP, interest zones
+  double project_s = 0.0;   // grid projection and re-projection, with C_nc of the cells touched
+  double navmap_s = 0.0;    // C_nc alone; 0 while project_s includes it
   double plan_s = 0.0;      // candidates + evaluation
   double drive_s = 0.0;     // driver: base follows the path
   double total() const {
@@ -39,13 +41,28 @@ struct PlanRecord {
   double path_length_m = 0.0;
 };
 
-// What the base did with the planned path.
-struct DriveRecord {
-  bool attempted = false;   // a path was handed to the base
-  bool reached = false;     // it arrived at the target
-  double distance_m = 0.0;  // driven on this leg
-  std::string stop_reason;  // why it stopped early (empty when reached)
+// Why an exploration ended (paper 4: covered, or the best utility too low),
+// spelled in reports as to_string gives it.
+enum class StopReason {
+  none,         // still going
+  coverage,     // more than stop.coverage of the area is covered
+  utility,      // the winner's utility fell below stop.min_utility
+  no_target,    // no reachable target is left
+  scan_budget,  // stop.max_scans scans taken
+  time_budget,  // stop.max_time_s spent
 };
+
+inline const char* to_string(StopReason r) {
+  switch (r) {
+    case StopReason::none: return "none";
+    case StopReason::coverage: return "coverage";
+    case StopReason::utility: return "utility";
+    case StopReason::no_target: return "no_target";
+    case StopReason::scan_budget: return "scan_budget";
+    case StopReason::time_budget: return "time_budget";
+  }
+  return "none";
+}
 
 struct RegistrationRecord {
   bool attempted = false;
@@ -66,7 +83,8 @@ struct ScanRecord {
   double quality = 0.0;     // quality score after this scan
   RegistrationRecord registration;
   PlanRecord plan;          // plan made after this scan (path to the next view)
-  DriveRecord drive;        // the base on that path; a refused target is not chosen again
+  bool driven = false;      // the base was sent along plan.path
+  DriveOutcome drive;       // what it did; a refused target is not chosen again
   StageTimes time;
 };
 
@@ -77,7 +95,7 @@ struct RunRecord {
   std::array<double, 4> weights{};  // w_A, w_Q, w_O, w_C
   std::string config_toml;          // the full effective configuration
   std::vector<ScanRecord> scans;
-  std::string stop_reason;          // coverage | utility | no_target | scan_budget | time_budget
+  StopReason stop_reason = StopReason::none;
   double distance_m = 0.0;
   double coverage = 0.0;
   double quality = 0.0;

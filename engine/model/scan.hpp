@@ -5,8 +5,8 @@
 
 #include <Eigen/Geometry>
 
-#include "engine/point_buffer.hpp"
-#include "engine/raw_scan.hpp"
+#include "engine/model/point_buffer.hpp"
+#include "engine/model/raw_scan.hpp"
 
 namespace vantage {
 

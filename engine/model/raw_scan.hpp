@@ -1,5 +1,6 @@
 // What a laser + turret driver hands the engine: ranges as the device reports
-// them, before any geometry. The engine turns it into points (kernels/core).
+// them, before any geometry. The engine turns it into points
+// (kernels/core/points_from_ranges.hpp).
 #pragma once
 
 #include <cstdint>
@@ -7,8 +8,8 @@
 
 #include <Eigen/Geometry>
 
-#include "engine/aligned.hpp"
-#include "kernels/core/points_from_ranges.hpp"
+#include "engine/model/aligned.hpp"
+#include "kernels/core/fan_geometry.hpp"
 
 namespace vantage {
 

@@ -1,4 +1,4 @@
-#include "io/report/files.hpp"
+#include "io/core/files.hpp"
 
 #include "io/core/atomic_file.hpp"
 

@@ -4,23 +4,10 @@
 
 #include <cstdint>
 
-#include "engine/aligned.hpp"
+#include "engine/model/aligned.hpp"
 #include "kernels/core/scan_view.hpp"
 
 namespace vantage {
-
-// Ground-truth surface labels the simulator attaches to each return (the real
-// sensor has none). Mesh-file worlds map OBJ groups to ids >= first_mesh_group.
-namespace surface_label {
-inline constexpr std::uint16_t none = 0;
-inline constexpr std::uint16_t terrain = 1;
-inline constexpr std::uint16_t building = 2;
-inline constexpr std::uint16_t vegetation = 3;  // tree crowns and foliage
-inline constexpr std::uint16_t trunk = 4;
-inline constexpr std::uint16_t rock = 5;
-inline constexpr std::uint16_t bridge = 6;      // deck and piers
-inline constexpr std::uint16_t first_mesh_group = 16;
-}  // namespace surface_label
 
 struct PointBuffer {
   std::uint32_t rows = 0;
@@ -29,13 +16,13 @@ struct PointBuffer {
   AlignedVector<float> x, y, z;
   AlignedVector<float> range;  // metres; 0 where not valid
   AlignedVector<std::uint8_t> flags;
-  // Filled by the analysis stage (issue: scan analysis); empty until then.
+  // Filled by the analysis stage; empty until then.
   AlignedVector<float> nx, ny, nz;
   AlignedVector<float> area;      // P_Ar (8), m^2
   AlignedVector<float> ground;    // F (4)
   AlignedVector<float> obstacle;  // B (7)
   AlignedVector<float> quality;   // AP (10)
-  // Simulator ground truth; empty for real data.
+  // Simulator ground truth (surface_label.hpp); empty for real data.
   AlignedVector<std::uint16_t> label;
 
   std::size_t size() const { return static_cast<std::size_t>(rows) * cols; }
