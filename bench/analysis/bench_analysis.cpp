@@ -44,7 +44,7 @@ struct Fixture {
   AnalysisParams config;
   AnalysisWorkspace ws;
   Fixture() { analyse_scan(scan, config, ws); }  // every buffer sized and filled once
-  GridMeshView grid() const { return GridMeshView{scan.points.rows, scan.points.cols, ws.slot_triangle}; }
+  analysis::GridMeshView grid() const { return analysis::GridMeshView{scan.points.rows, scan.points.cols, ws.slot_triangle}; }
 };
 
 Fixture& fixture() {
@@ -62,12 +62,12 @@ void two_threads(benchmark::State& state, auto&& body) {
 void BM_Triangulate(benchmark::State& state) {
   auto& f = fixture();
   auto& t = f.scan.triangles;
-  TriangulateParams params = f.config.mesh;
+  analysis::TriangulateParams params = f.config.mesh;
   params.angular_step_rad = angular_step(f.scan, f.config);
   params.full_turn = f.scan.full_turn;  // 720 profiles of 0.5 deg: the last joins the first
   two_threads(state, [&] {
-    count_triangles(f.scan.points.view(), f.ws.row_first, params.full_turn);
-    triangulate(f.scan.points.view(), params, f.ws.row_first, TriangleSpans{t.a, t.b, t.c, t.kept, f.ws.face_x, f.ws.face_y, f.ws.face_z}, f.ws.slot_triangle);
+    analysis::count_triangles(f.scan.points.view(), f.ws.row_first, params.full_turn);
+    analysis::triangulate(f.scan.points.view(), params, f.ws.row_first, analysis::TriangleSpans{t.a, t.b, t.c, t.kept, f.ws.face_x, f.ws.face_y, f.ws.face_z}, f.ws.slot_triangle);
     benchmark::ClobberMemory();
   });
   state.counters["triangles"] = static_cast<double>(t.size());
@@ -77,22 +77,22 @@ void BM_NormalsArea(benchmark::State& state) {
   auto& f = fixture();
   auto& p = f.scan.points;
   two_threads(state, [&] {
-    normals_and_area(p.view(), f.scan.triangles.view(), FacesView{f.ws.face_x, f.ws.face_y, f.ws.face_z}, f.grid(), NormalSpans{p.nx, p.ny, p.nz}, p.area);
+    analysis::normals_and_area(p.view(), f.scan.triangles.view(), analysis::FacesView{f.ws.face_x, f.ws.face_y, f.ws.face_z}, f.grid(), analysis::NormalSpans{p.nx, p.ny, p.nz}, p.area);
     benchmark::ClobberMemory();
   });
 }
 
-void ground_with(benchmark::State& state, const GroundParams& params) {
+void ground_with(benchmark::State& state, const analysis::GroundParams& params) {
   auto& f = fixture();
   auto& p = f.scan.points;
-  const GroundFrame frame = ground_frame(f.scan, f.config);
-  f.ws.reachable_cells.resize(reachable_ground_cells(params.reachable));
+  const analysis::GroundFrame frame = ground_frame(f.scan, f.config);
+  f.ws.reachable_cells.resize(analysis::reachable_ground_cells(params.reachable));
   f.ws.point_ring.resize(p.size());
   two_threads(state, [&] {
     // (2)-(4) with their reference, the walk over the reachable ground.
-    const ReachableGround reachable = reachable_ground(p.view(), frame, params.climb_angle_rad, params.reachable,
+    const analysis::ReachableGround reachable = analysis::reachable_ground(p.view(), frame, params.climb_angle_rad, params.reachable,
                                                        f.ws.reachable_cells, f.ws.point_ring);
-    ground_probability(p.view(), p.normals(), p.area, f.scan.triangles.view(), f.grid(), frame, reachable, params,
+    analysis::ground_probability(p.view(), p.normals(), p.area, f.scan.triangles.view(), f.grid(), frame, reachable, params,
                        f.ws.local, p.ground);
     benchmark::ClobberMemory();
   });
@@ -102,19 +102,19 @@ void BM_Ground(benchmark::State& state) { ground_with(state, fixture().config.gr
 
 // The baseline in the same run: h from the plane under the robot alone.
 void BM_GroundPlaneOnly(benchmark::State& state) {
-  GroundParams params = fixture().config.ground;
+  analysis::GroundParams params = fixture().config.ground;
   params.reachable.on = false;
   ground_with(state, params);
 }
 
-void obstacle_with(benchmark::State& state, const ObstacleParams& params) {
+void obstacle_with(benchmark::State& state, const analysis::ObstacleParams& params) {
   auto& f = fixture();
   auto& p = f.scan.points;
-  const GroundFrame frame = ground_frame(f.scan, f.config);
+  const analysis::GroundFrame frame = ground_frame(f.scan, f.config);
   two_threads(state, [&] {
-    const std::size_t side = local_ground_side(p.view(), frame, params);
-    const FacesView faces{f.ws.face_x, f.ws.face_y, f.ws.face_z};
-    obstacle_probability(p.view(), p.normals(), p.area, f.scan.triangles.view(), faces, f.grid(), frame, params,
+    const std::size_t side = analysis::local_ground_side(p.view(), frame, params);
+    const analysis::FacesView faces{f.ws.face_x, f.ws.face_y, f.ws.face_z};
+    analysis::obstacle_probability(p.view(), p.normals(), p.area, f.scan.triangles.view(), faces, f.grid(), frame, params,
                          side, f.ws.ground_cells, f.ws.local, p.obstacle);
     benchmark::ClobberMemory();
   });
@@ -124,7 +124,7 @@ void BM_Obstacle(benchmark::State& state) { obstacle_with(state, fixture().confi
 
 // The same without the ledge test (ObstacleParams::read_ledges), for its cost.
 void BM_ObstacleWithoutLedges(benchmark::State& state) {
-  ObstacleParams params = fixture().config.obstacle;
+  analysis::ObstacleParams params = fixture().config.obstacle;
   params.read_ledges = false;
   obstacle_with(state, params);
 }
@@ -133,7 +133,7 @@ void BM_Quality(benchmark::State& state) {
   auto& f = fixture();
   auto& p = f.scan.points;
   two_threads(state, [&] {
-    point_quality(p.view(), p.normals(), p.area, f.config.quality, p.quality);
+    analysis::point_quality(p.view(), p.normals(), p.area, f.config.quality, p.quality);
     benchmark::ClobberMemory();
   });
 }
@@ -142,9 +142,9 @@ void BM_InterestZones(benchmark::State& state) {
   auto& f = fixture();
   auto& z = f.scan.interest_zones;
   two_threads(state, [&] {
-    count_interest_zones(f.scan.triangles.view(), f.ws.zone_first);
-    interest_zones(f.scan.points.view(), f.scan.triangles.view(), f.ws.zone_first,
-                   InterestZoneSpans{z.cx, z.cy, z.cz, z.nx, z.ny, z.nz, z.triangle});
+    analysis::count_interest_zones(f.scan.triangles.view(), f.ws.zone_first);
+    analysis::interest_zones(f.scan.points.view(), f.scan.triangles.view(), f.ws.zone_first,
+                   analysis::InterestZoneSpans{z.cx, z.cy, z.cz, z.nx, z.ny, z.nz, z.triangle});
     benchmark::ClobberMemory();
   });
   state.counters["zones"] = static_cast<double>(z.size());
@@ -155,7 +155,7 @@ void BM_InterestZones(benchmark::State& state) {
 void BM_GroundPlane(benchmark::State& state) {
   auto& f = fixture();
   two_threads(state, [&] {
-    auto plane = estimate_ground_plane(f.scan.points.view(), f.scan.points.normals());
+    auto plane = analysis::estimate_ground_plane(f.scan.points.view(), f.scan.points.normals());
     benchmark::DoNotOptimize(plane);
   });
 }

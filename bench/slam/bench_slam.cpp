@@ -16,7 +16,6 @@
 #include "io/g2o/g2o.hpp"
 #include "kernels/slam/icp.hpp"
 #include "kernels/slam/pose_graph.hpp"
-#include "kernels/slam/voxel_hash_map.hpp"
 #include "kernels/core/parallel.hpp"
 
 #ifdef VANTAGE_HAVE_OPEN3D
@@ -98,12 +97,11 @@ const NnQueries& nn_queries() {
   return q;
 }
 
-template <class Build>
-void run_nn(benchmark::State& state, Build&& build) {
+void BM_NearestKdTree(benchmark::State& state) {
   const NnQueries& n = nn_queries();
   std::size_t hits = 0;
   for (auto _ : state) {
-    const auto index = build(n.target);
+    const slam::KdTree index(n.target);
     hits = par::reduce(
         n.queries.size(), 1024, std::size_t{0},
         [&](std::size_t b, std::size_t e) {
@@ -111,7 +109,7 @@ void run_nn(benchmark::State& state, Build&& build) {
           for (std::size_t i = b; i < e; ++i) {
             std::size_t j = 0;
             double d2 = 0.0;
-            h += index->nearest(n.queries[i], 0.25, j, d2) ? 1 : 0;
+            h += index.nearest(n.queries[i], 0.25, j, d2) ? 1 : 0;
           }
           return h;
         },
@@ -122,16 +120,8 @@ void run_nn(benchmark::State& state, Build&& build) {
   state.counters["queries"] = static_cast<double>(n.queries.size());
   state.counters["hits"] = static_cast<double>(hits);
 }
-
-void BM_NearestKdTree(benchmark::State& state) {
-  run_nn(state, [](const std::vector<Eigen::Vector3d>& t) { return std::make_unique<slam::KdTree>(t); });
-}
 BENCHMARK(BM_NearestKdTree)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
-void BM_NearestVoxelHashMap(benchmark::State& state) {
-  run_nn(state, [](const std::vector<Eigen::Vector3d>& t) { return std::make_unique<slam::VoxelHashMap>(t, 0.5); });
-}
-BENCHMARK(BM_NearestVoxelHashMap)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 void BM_ParkingGarage(benchmark::State& state) {
   const auto file = data / "posegraph/parking_garage/parking-garage.g2o";

@@ -19,10 +19,10 @@ namespace vantage {
 // robot (sensor height, climbable slope, robot height, step, angular steps)
 // are derived from them (engine/config, derive).
 struct AnalysisParams {
-  TriangulateParams mesh;      // gamma_min / gamma_max; angular step see below
-  GroundParams ground;
-  ObstacleParams obstacle;
-  QualityParams quality;
+  analysis::TriangulateParams mesh;      // gamma_min / gamma_max; angular step see below
+  analysis::GroundParams ground;
+  analysis::ObstacleParams obstacle;
+  analysis::QualityParams quality;
   double sensor_height_m = 1.0;  // sensor above the ground the robot stands on
   // The base's up axis in the sensor frame (mount calibration): the ground
   // under the robot is the plane across it, sensor_height_m below the sensor.
@@ -33,7 +33,7 @@ struct AnalysisParams {
   // Off by default: the simulated robot carries a known, upright mount. On for
   // scans without a mount calibration or IMU: `vantage analyse --scan` turns it on.
   bool estimate_ground_plane = false;
-  GroundPlaneParams ground_plane;
+  analysis::GroundPlaneParams ground_plane;
   // dtheta of the shape test is max(|fan.beam_step_rad|, the profile step), the
   // profile step being the scan's own (Scan::profile_step_rad) and this value
   // only when the scan has none (0). When the scan has no fan geometry (beam
@@ -57,7 +57,7 @@ struct AnalysisWorkspace {
 double angular_step(const Scan& scan, const AnalysisParams& config);
 
 // World up in the scan's sensor frame, and the sensor height: the frame of (2).
-GroundFrame ground_frame(const Scan& scan, const AnalysisParams& config);
+analysis::GroundFrame ground_frame(const Scan& scan, const AnalysisParams& config);
 
 // Fills scan.triangles, scan.interest_zones and the points' nx ny nz, area,
 // ground, obstacle and quality. Throws std::invalid_argument when the point

@@ -31,15 +31,15 @@ struct AnalyseOptions {
   bool full_turn = false;
   bool ascii = false;
   double sensor_height_m = 1.0;
-  double gamma_min = TriangulateParams{}.gamma_min;
-  double gamma_max = TriangulateParams{}.gamma_max;
+  double gamma_min = analysis::TriangulateParams{}.gamma_min;
+  double gamma_max = analysis::TriangulateParams{}.gamma_max;
 };
 
 // The mesh of an analysed scan: valid points only, faces re-indexed.
 io::PlyMesh analysed_mesh(const Scan& scan, const std::string& source) {
   const PointBuffer& p = scan.points;
   const Eigen::Isometry3d& T = scan.T_world_scan;
-  std::vector<std::uint32_t> vertex_of(p.size(), no_triangle);
+  std::vector<std::uint32_t> vertex_of(p.size(), analysis::no_triangle);
   std::vector<float> x, y, z, nx, ny, nz, ground, obstacle, quality, area;
   std::vector<std::uint16_t> label;
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -37,12 +37,12 @@ void bind_analysis(KeyTable& t, AnalysisParams& a) {
   t.real("analysis", "a_max_m2", a.quality.max_point_area_m2, Range{1e-6, 1.0}, "(8) A_max: maximum desired area per point, m^2 (Table I: 0.0001-0.02)");
   t.real("analysis", "gamma_min", a.mesh.gamma_min, Range{0.0, unbounded}, "triangle shape test: keep when gamma >= gamma_min (gamma = 2R / (mean range * step))");
   t.real("analysis", "gamma_max", a.mesh.gamma_max, Range{0.0, unbounded, true}, "triangle shape test: keep when gamma <= gamma_max");
-  ObstacleParams& o = a.obstacle;
+  analysis::ObstacleParams& o = a.obstacle;
   t.real("analysis", "obstacle_below_ground_m", o.below_ground_m, Range{0.0, 10.0}, "(5) the obstacle band starts this far below the local ground, metres");
   t.real("analysis", "obstacle_band_margin_m", o.band_margin_m, Range{0.0, 1.0}, "(5) the obstacle band's top (robot.height_m above the local ground) is raised by this, for the local ground lying below the ground at a point on a slope, metres");
   t.choice("analysis", "obstacle_reading", o.reading,
-           {{"too_steep", ObstacleReading::too_steep}, {"upright", ObstacleReading::upright},
-            {"upright_facing", ObstacleReading::upright_facing}},
+           {{"too_steep", analysis::ObstacleReading::too_steep}, {"upright", analysis::ObstacleReading::upright},
+            {"upright_facing", analysis::ObstacleReading::upright_facing}},
            "(5) local obstacle term: steeper than the climbable angle (default), |N_xy|, or the literal |N_xy| |P.N| (docs/decisions.md)");
   t.degrees("analysis", "steep_angle_deg", o.steep_angle_rad, Range{0.0, 90.0, true}, "too_steep: B_l ramps from 0 at robot.max_slope_deg to 1 at this slope, degrees");
   t.real("analysis", "steep_min_spacing_m", o.steep_min_spacing_m, Range{0.0, 1.0}, "too_steep: where the mesh is finer than this (range noise dominates the slope) the slope is read over chords, metres");
@@ -53,7 +53,7 @@ void bind_analysis(KeyTable& t, AnalysisParams& a) {
   t.boolean("analysis", "obstacle_ledges", o.read_ledges, "a point higher than robot.max_step_m above the lowest flat ground near it is an obstacle however flat");
   t.integer("analysis", "ledge_cells", o.ledge_cells, Range{1.0, 5.0}, "ledges: the ground near a point is the (2 n + 1)^2 grid cells around it");
   t.real("analysis", "ledge_ramp_m", o.ledge_ramp_m, Range{0.0, 1.0, true}, "ledges: B_l rises from 0 to 1 over this height above the step, metres");
-  GroundParams& g = a.ground;
+  analysis::GroundParams& g = a.ground;
   t.real("analysis", "ground_chord_spacing_m", g.normal_min_spacing_m, Range{0.0, 1.0}, "(2): where the mesh is finer than this, |N_z| is read over chords, metres");
   t.boolean("analysis", "ground_reachable", g.reachable.on, "(2): h is also measured from the ground the robot reaches, walked outward from its wheels, where the terrain bends away from the plane under it");
   t.real("analysis", "reachable_span_m", g.reachable.span_m, Range{0.0, 10.0}, "reachable ground: a ring is reached when the slope from ground reached at least this much nearer is climbable, metres");

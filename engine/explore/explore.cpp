@@ -32,6 +32,80 @@ PlanRecord plan_record(const Plan& p) {
   return r;
 }
 
+// Where each stop's scan and drive come from: a crashed run's log while it
+// lasts, then the robot. Only what the robot does reaches the hooks.
+class Stops {
+ public:
+  Stops(Robot robot, const ExploreHooks& hooks, std::span<const LoggedStop> replay)
+      : robot_(robot), hooks_(hooks), replay_(replay) {}
+
+  bool replayed(std::uint64_t k) const { return k < replay_.size(); }
+
+  // Stop k's scan and prior.
+  void scan(std::uint64_t k) {
+    if (replayed(k)) {
+      raw_ = &replay_[k].raw, prior_ = &replay_[k].prior;
+      return;
+    }
+    acquired_prior_ = robot_.base.pose_prior();
+    acquired_raw_ = robot_.laser.acquire_sweep(robot_.turret, k);
+    raw_ = &acquired_raw_, prior_ = &acquired_prior_;
+  }
+  // The robot's scan goes to before_ingest (the session log) before the session sees it.
+  void before_ingest(std::uint64_t k) const {
+    if (!replayed(k) && hooks_.before_ingest) hooks_.before_ingest(*raw_, *prior_);
+  }
+  const RawScan& raw() const { return *raw_; }
+  const PosePrior& prior() const { return *prior_; }
+
+  // What the base did with the path planned after stop k: the logged drive
+  // (the path must be the logged one), or the robot's, handed to after_drive.
+  DriveOutcome drive(std::uint64_t k, std::uint32_t scan_index, const DrivenPath& path) {
+    if (replayed(k) && replay_[k].drive) {
+      if (replay_[k].drive->waypoints != path.waypoints)
+        throw std::runtime_error("replay: the path planned after scan " + std::to_string(k) +
+                                 " differs from the logged one (another build or configuration?)");
+      return replay_[k].drive->outcome;
+    }
+    DrivenPath driven = path;
+    driven.outcome = robot_.base.follow(path.waypoints);
+    if (hooks_.after_drive) hooks_.after_drive(scan_index, driven);
+    return driven.outcome;
+  }
+
+ private:
+  Robot robot_;
+  const ExploreHooks& hooks_;
+  std::span<const LoggedStop> replay_;
+  RawScan acquired_raw_;
+  PosePrior acquired_prior_;
+  const RawScan* raw_ = nullptr;
+  const PosePrior* prior_ = nullptr;
+};
+
+ScanRecord scan_record(const IngestReport& ingest, const PosePrior& prior, const Session& session) {
+  ScanRecord rec;
+  rec.index = ingest.scan_id;
+  rec.valid_points = ingest.valid_points;
+  rec.registration = ingest.registration;
+  rec.time.mesh_s = ingest.time.mesh_s;
+  rec.time.register_s = ingest.time.register_s;
+  rec.time.analyse_s = ingest.time.analyse_s;
+  rec.time.project_s = ingest.time.project_s;
+  rec.time.navmap_s = ingest.time.navmap_s;
+  rec.T_world_prior = prior.T_world_sensor;
+  rec.T_world_scan = session.scans().back().T_world_scan;
+  return rec;
+}
+
+// The stop tests that need no plan: covered (paper 4), the budgets.
+StopReason stop_before_plan(const SessionState& state, const StopParams& stop, double elapsed_s, bool timed) {
+  if (state.coverage > stop.coverage) return StopReason::coverage;
+  if (static_cast<std::int64_t>(state.scans) >= stop.max_scans) return StopReason::scan_budget;
+  if (stop.max_time_s > 0.0 && timed && elapsed_s >= stop.max_time_s) return StopReason::time_budget;
+  return StopReason::none;
+}
+
 }  // namespace
 
 RunRecord explore(Session& session, Robot robot, const ExploreHooks& hooks, std::span<const LoggedStop> replay) {
@@ -48,74 +122,43 @@ RunRecord explore(Session& session, Robot robot, const ExploreHooks& hooks, std:
   const double start = hooks.clock ? hooks.clock() : 0.0;
   auto elapsed = [&] { return hooks.clock ? hooks.clock() - start : 0.0; };
   StageTimer timer(hooks.clock);
+  Stops stops(robot, hooks, replay);
   double distance = 0.0;
   double drive_s = 0.0;  // the drive that led to the next scan
 
   for (std::uint64_t k = session.scans().size();; ++k) {
-    ScanRecord rec;
     timer.lap();
-    const LoggedStop* logged = k < replay.size() ? &replay[k] : nullptr;
-    PosePrior prior;
-    RawScan raw;
-    if (logged == nullptr) {
-      prior = robot.base.pose_prior();
-      raw = robot.laser.acquire_sweep(robot.turret, k);
-    }
-    const PosePrior& prior_used = logged ? logged->prior : prior;
-    const RawScan& raw_used = logged ? logged->raw : raw;
-    rec.time.scan_s = timer.lap();
+    stops.scan(k);
+    const double scan_s = timer.lap();
+    stops.before_ingest(k);
+    const IngestReport ingest = session.ingest(stops.raw(), stops.prior());
+    timer.lap();
+    ScanRecord rec = scan_record(ingest, stops.prior(), session);
+    rec.time.scan_s = scan_s;
     rec.time.drive_s = drive_s;
-    if (!logged && hooks.before_ingest) hooks.before_ingest(raw_used, prior_used);
-    const IngestReport ingest = session.ingest(raw_used, prior_used);
-    timer.lap();
-    rec.index = ingest.scan_id;
-    rec.valid_points = ingest.valid_points;
-    rec.registration = ingest.registration;
-    rec.time.mesh_s = ingest.time.mesh_s;
-    rec.time.register_s = ingest.time.register_s;
-    rec.time.analyse_s = ingest.time.analyse_s;
-    rec.time.project_s = ingest.time.project_s;
-    rec.time.navmap_s = ingest.time.navmap_s;
-    rec.T_world_prior = prior_used.T_world_sensor;
-    rec.T_world_scan = session.scans().back().T_world_scan;
     rec.distance_m = distance;
-    SessionState state = session.state();
+    const SessionState state = session.state();
     rec.coverage = state.coverage;
     rec.quality = state.quality;
 
-    // Stop tests that need no plan: covered (paper 4), budgets.
-    StopReason stop = StopReason::none;
-    if (state.coverage > config.stop.coverage) stop = StopReason::coverage;
-    else if (static_cast<std::int64_t>(session.scans().size()) >= config.stop.max_scans) stop = StopReason::scan_budget;
-    else if (config.stop.max_time_s > 0.0 && hooks.clock && elapsed() >= config.stop.max_time_s)
-      stop = StopReason::time_budget;
-
+    StopReason stop = stop_before_plan(state, config.stop, elapsed(), static_cast<bool>(hooks.clock));
     if (stop == StopReason::none) {
       const Plan plan = session.plan();
       rec.time.plan_s = timer.lap();
       rec.plan = plan_record(plan);
       stop = stop_reason(plan, state.coverage, config.stop);
       if (stop == StopReason::none) {
-        DrivenPath drive;
-        for (const auto& p : plan.path) drive.waypoints.emplace_back(p.x(), p.y());
-        if (logged && logged->drive) {
-          if (logged->drive->waypoints != drive.waypoints)
-            throw std::runtime_error("replay: the path planned after scan " + std::to_string(k) +
-                                     " differs from the logged one (another build or configuration?)");
-          drive.outcome = logged->drive->outcome;
-        } else {
-          drive.outcome = robot.base.follow(drive.waypoints);
-          if (hooks.after_drive) hooks.after_drive(rec.index, drive);
-        }
-        distance += drive.outcome.distance_m;
-        drive_s = timer.lap();
+        DrivenPath path;
+        for (const auto& p : plan.path) path.waypoints.emplace_back(p.x(), p.y());
         rec.driven = true;
-        rec.drive = drive.outcome;
+        rec.drive = stops.drive(k, rec.index, path);
+        distance += rec.drive.distance_m;
+        drive_s = timer.lap();
         // The base refused the path or stopped short: the map says drivable,
         // the base says not. Later plans leave that target alone.
-        if (!drive.outcome.reached) {
+        if (!rec.drive.reached) {
           session.refuse_target({rec.plan.target_x, rec.plan.target_y});
-          session.refuse_path(drive.waypoints);
+          session.refuse_path(path.waypoints);
         }
       }
     }

@@ -9,12 +9,12 @@
 #include <Eigen/SVD>
 
 #include "io/core/read_file.hpp"
+#include "kernels/core/units.hpp"
 #include "io/uos/uos_frame.hpp"
 
 namespace vantage::io {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Walks a text file line by line, splitting on blanks; keeps the line number.
 class Lines {
@@ -263,8 +263,8 @@ UosScan read_uos_scan(const std::filesystem::path& path, const UosOptions& optio
   scan.points = read_uos_points(path, options);
   scan.fan.rows = scan.points.rows;
   scan.fan.cols = scan.points.cols;
-  scan.fan.first_beam_rad = options.first_beam_deg * kPi / 180.0;
-  scan.fan.beam_step_rad = options.beam_step_deg * kPi / 180.0;
+  scan.fan.first_beam_rad = deg_to_rad(options.first_beam_deg);
+  scan.fan.beam_step_rad = deg_to_rad(options.beam_step_deg);
   scan.fan.min_range_m = options.min_range_m;
   scan.fan.max_range_m = options.max_range_m;
   scan.profile_step_rad = measured_profile_step(scan.points);  // a nodding unit: never a full turn

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <array>
+#include <numbers>
 
 #include <Eigen/Geometry>
 
@@ -53,7 +54,7 @@ inline Eigen::Matrix3d rotation_from_3dtk_euler(const Eigen::Vector3d& theta_rad
 // `.pose` contents (cm, degrees) -> T_world_scan in our frames.
 inline Eigen::Isometry3d pose_to_T_world_scan(const Eigen::Vector3d& position_cm,
                                               const Eigen::Vector3d& angles_deg) {
-  const Eigen::Vector3d theta = angles_deg * (3.14159265358979323846 / 180.0);
+  const Eigen::Vector3d theta = angles_deg * (std::numbers::pi / 180.0);
   return transform_to_ours(rotation_from_3dtk_euler(theta), position_cm);
 }
 

@@ -10,7 +10,7 @@
 #include "kernels/analysis/ground_frame.hpp"
 #include "kernels/core/scan_view.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 
 // |N_z| of the chord normal at (r, c): the cross product of the chords to the
 // points k beams and k profiles either side, a slope measured over 2 k mesh
@@ -59,4 +59,4 @@ inline float fine_mesh_vertical(const PointsView& p, const GroundFrame& frame, s
   return chord_vertical(p, frame, r, c, k, 8.0f * min_length);
 }
 
-}  // namespace vantage
+}  // namespace vantage::analysis

@@ -18,7 +18,7 @@
 
 #include "kernels/core/scan_view.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 
 inline constexpr std::uint32_t no_triangle = std::numeric_limits<std::uint32_t>::max();
 
@@ -109,4 +109,4 @@ inline float neighbour_mean(const GridMeshView& mesh, const TrianglesView& tri,
   return n > 0 ? sum / static_cast<float>(n) : 0.0f;
 }
 
-}  // namespace vantage
+}  // namespace vantage::analysis

@@ -5,7 +5,7 @@
 #include "kernels/analysis/chord_normal.hpp"
 #include "kernels/core/parallel.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 void ground_probability(const PointsView& points, const NormalsView& normals, std::span<const float> point_area,
                         const TrianglesView& triangles, const GridMeshView& mesh,
                         const GroundFrame& frame, const ReachableGround& reachable, const GroundParams& params,
@@ -63,4 +63,4 @@ void ground_probability(const PointsView& points, const NormalsView& normals, st
   });
 }
 
-}  // namespace vantage
+}  // namespace vantage::analysis

@@ -20,7 +20,7 @@
 #include "kernels/core/scan_view.hpp"
 #include "kernels/core/units.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 
 struct GroundParams {
   double w_local = 0.66;                                          // w_l (Table I)
@@ -48,4 +48,4 @@ void ground_probability(const PointsView& points, const NormalsView& normals, st
                         const GroundFrame& frame, const ReachableGround& reachable, const GroundParams& params,
                         std::span<float> local, std::span<float> ground);
 
-}  // namespace vantage
+}  // namespace vantage::analysis

@@ -13,7 +13,7 @@
 
 #include "kernels/core/scan_view.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 
 struct GroundFrame {
   float up[3] = {0.0f, 0.0f, 1.0f};        // unit
@@ -73,4 +73,4 @@ inline float incidence_cosine(const PointsView& p, const NormalsView& n, std::si
 
 inline float clamp01(float v) { return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; }
 
-}  // namespace vantage
+}  // namespace vantage::analysis

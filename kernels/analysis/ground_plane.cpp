@@ -6,7 +6,7 @@
 #include <numbers>
 #include <vector>
 
-namespace vantage {
+namespace vantage::analysis {
 namespace {
 
 struct Sample {
@@ -131,4 +131,4 @@ std::optional<GroundPlane> estimate_ground_plane(const PointsView& points, const
                      static_cast<float>(height), inliers};
 }
 
-}  // namespace vantage
+}  // namespace vantage::analysis

@@ -25,7 +25,7 @@
 #include "kernels/core/scan_view.hpp"
 #include "kernels/core/units.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 
 struct GroundPlaneParams {
   double min_range_m = 0.5;   // closer returns are the robot itself
@@ -53,4 +53,4 @@ struct GroundPlane {
 std::optional<GroundPlane> estimate_ground_plane(const PointsView& points, const NormalsView& normals,
                                                  const GroundPlaneParams& params = {});
 
-}  // namespace vantage
+}  // namespace vantage::analysis

@@ -4,7 +4,7 @@
 
 #include "kernels/core/parallel.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 
 std::size_t count_interest_zones(const TrianglesView& triangles, std::span<std::uint32_t> block_first) {
   const std::size_t n = triangles.size();
@@ -64,4 +64,4 @@ void interest_zones(const PointsView& points, const TrianglesView& triangles,
   });
 }
 
-}  // namespace vantage
+}  // namespace vantage::analysis

@@ -10,7 +10,7 @@
 
 #include "kernels/core/scan_view.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 
 inline constexpr std::size_t interest_zone_grain = 8192;
 
@@ -33,4 +33,4 @@ inline std::size_t interest_zone_blocks(std::size_t triangles) {
 void interest_zones(const PointsView& points, const TrianglesView& triangles,
                     std::span<const std::uint32_t> block_first, const InterestZoneSpans& out);
 
-}  // namespace vantage
+}  // namespace vantage::analysis

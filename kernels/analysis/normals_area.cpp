@@ -4,7 +4,7 @@
 
 #include "kernels/core/parallel.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 
 void normals_and_area(const PointsView& points, const TrianglesView& triangles, const FacesView& faces,
                       const GridMeshView& mesh, const NormalSpans& normals, std::span<float> area) {
@@ -35,4 +35,4 @@ void normals_and_area(const PointsView& points, const TrianglesView& triangles, 
   });
 }
 
-}  // namespace vantage
+}  // namespace vantage::analysis

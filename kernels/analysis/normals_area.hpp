@@ -11,7 +11,7 @@
 #include "kernels/analysis/triangulate.hpp"
 #include "kernels/core/scan_view.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 
 struct NormalSpans {
   std::span<float> nx, ny, nz;
@@ -21,4 +21,4 @@ struct NormalSpans {
 void normals_and_area(const PointsView& points, const TrianglesView& triangles, const FacesView& faces,
                       const GridMeshView& mesh, const NormalSpans& normals, std::span<float> area);
 
-}  // namespace vantage
+}  // namespace vantage::analysis

@@ -9,7 +9,7 @@
 #include "kernels/analysis/chord_normal.hpp"
 #include "kernels/core/parallel.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 namespace {
 
 constexpr std::int32_t empty_cell = std::numeric_limits<std::int32_t>::max();
@@ -319,4 +319,4 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
   });
 }
 
-}  // namespace vantage
+}  // namespace vantage::analysis

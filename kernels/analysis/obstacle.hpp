@@ -30,7 +30,7 @@
 #include "kernels/core/scan_view.hpp"
 #include "kernels/core/units.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 
 // Readings of (5)'s local term B_l, with N_xy the normal's horizontal part.
 enum class ObstacleReading {
@@ -118,4 +118,4 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
                           const ObstacleParams& params, std::size_t side, std::span<std::int32_t> cells,
                           std::span<float> local, std::span<float> obstacle);
 
-}  // namespace vantage
+}  // namespace vantage::analysis

@@ -3,7 +3,7 @@
 #include "kernels/analysis/ground_frame.hpp"
 #include "kernels/core/parallel.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 
 void point_quality(const PointsView& points, const NormalsView& normals,
                    std::span<const float> area, const QualityParams& params,
@@ -22,4 +22,4 @@ void point_quality(const PointsView& points, const NormalsView& normals,
   });
 }
 
-}  // namespace vantage
+}  // namespace vantage::analysis

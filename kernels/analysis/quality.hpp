@@ -10,7 +10,7 @@
 
 #include "kernels/core/scan_view.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 
 // (24): the desired point area for an object at distance d_obj scanned with
 // angular steps res_p and res_t (radians).
@@ -33,4 +33,4 @@ void point_quality(const PointsView& points, const NormalsView& normals,
                    std::span<const float> area, const QualityParams& params,
                    std::span<float> quality);
 
-}  // namespace vantage
+}  // namespace vantage::analysis

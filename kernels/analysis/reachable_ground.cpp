@@ -8,7 +8,7 @@
 
 #include "kernels/core/parallel.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 
 std::size_t reachable_ground_cells(const ReachableGroundParams& params) {
   if (!params.on || params.sectors <= 0 || !(params.ring_m > 0.0) || !(params.max_distance_m > 0.0)) return 0;
@@ -118,4 +118,4 @@ ReachableGround reachable_ground(const PointsView& points, const GroundFrame& fr
   return view;
 }
 
-}  // namespace vantage
+}  // namespace vantage::analysis

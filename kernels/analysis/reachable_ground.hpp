@@ -27,7 +27,7 @@
 #include "kernels/analysis/ground_frame.hpp"
 #include "kernels/core/scan_view.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 
 struct ReachableGroundParams {
   bool on = true;                 // off: (2) measures h from the plane under the robot only
@@ -94,4 +94,4 @@ ReachableGround reachable_ground(const PointsView& points, const GroundFrame& fr
                                  const ReachableGroundParams& params, std::span<std::int32_t> cells,
                                  std::span<std::int32_t> point_ring);
 
-}  // namespace vantage
+}  // namespace vantage::analysis

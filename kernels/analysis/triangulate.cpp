@@ -5,7 +5,7 @@
 
 #include "kernels/core/parallel.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 namespace {
 
 constexpr std::size_t row_grain = 4;
@@ -153,4 +153,4 @@ void triangulate(const PointsView& points, const TriangulateParams& params,
   }
 }
 
-}  // namespace vantage
+}  // namespace vantage::analysis

@@ -20,7 +20,7 @@
 #include "kernels/core/scan_view.hpp"
 #include "kernels/core/units.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 
 struct TriangulateParams {
   // Chosen from simulated and real scans; docs/analysis.md gives the numbers.
@@ -79,4 +79,4 @@ void triangulate(const PointsView& points, const TriangulateParams& params,
                  std::span<const std::uint32_t> row_first, const TriangleSpans& out,
                  std::span<std::uint32_t> slot_triangle);
 
-}  // namespace vantage
+}  // namespace vantage::analysis

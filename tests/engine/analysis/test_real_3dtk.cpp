@@ -220,7 +220,7 @@ void check_scan(unsigned index, Mount mount, Expected expected) {
     for (int k = 0; k < 3; ++k) cfg.robot_up[k] = up[k];
   }
   analyse_scan(scan, cfg);
-  const GroundFrame frame = ground_frame(scan, cfg);
+  const analysis::GroundFrame frame = ground_frame(scan, cfg);
   const double angle = std::acos(std::min(1.0, std::fabs(double(frame.robot_up[0]) * plane.normal.x() +
                                                          double(frame.robot_up[1]) * plane.normal.y() +
                                                          double(frame.robot_up[2]) * plane.normal.z())));
@@ -290,7 +290,7 @@ TEST(Real3dtk, Scan002WithEstimatedPlane) { check_scan(2, Mount::estimated, {0.9
 // from the sensor, must come out the same at every stop: a check of the
 // estimate that needs no ground criterion at all.
 TEST(Real3dtk, EstimatedMountIsTheSameAtEveryStop) {
-  GroundFrame frames[3];
+  analysis::GroundFrame frames[3];
   for (unsigned index = 0; index < 3; ++index) {
     VANTAGE_REQUIRE_DATA(path, "scans/3dtk_ordered/scan00" + std::to_string(index) + ".3d");
     Scan scan = io::read_uos_scan(path).scan;
@@ -302,7 +302,7 @@ TEST(Real3dtk, EstimatedMountIsTheSameAtEveryStop) {
   }
   for (unsigned a = 0; a < 3; ++a)
     for (unsigned b = a + 1; b < 3; ++b) {
-      const GroundFrame &fa = frames[a], &fb = frames[b];
+      const analysis::GroundFrame &fa = frames[a], &fb = frames[b];
       const double dot = double(fa.robot_up[0]) * fb.robot_up[0] + double(fa.robot_up[1]) * fb.robot_up[1] +
                          double(fa.robot_up[2]) * fb.robot_up[2];
       const double angle = std::acos(std::min(1.0, dot)) * 180.0 / 3.14159265358979;

@@ -36,9 +36,9 @@ constexpr const char* kVariantNames[kVariants] = {
 
 AnalysisParams variant(Variant v) {
   AnalysisParams c;
-  ObstacleParams& o = c.obstacle;
-  if (v == kUpright) o.reading = ObstacleReading::upright;
-  if (v == kLiteral || v == kFormer) o.reading = ObstacleReading::upright_facing;
+  analysis::ObstacleParams& o = c.obstacle;
+  if (v == kUpright) o.reading = analysis::ObstacleReading::upright;
+  if (v == kLiteral || v == kFormer) o.reading = analysis::ObstacleReading::upright_facing;
   if (v == kNoMargin || v == kFormer) o.band_margin_m = 0.0;
   if (v == kZeroNeighbours || v == kFormer) o.in_band_neighbours_only = false;
   if (v == kNoCreases) o.read_creases = false;

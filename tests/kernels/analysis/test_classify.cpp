@@ -9,7 +9,7 @@
 #include "helpers.hpp"
 #include "scene.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 namespace {
 
 using test::deg;
@@ -551,4 +551,4 @@ TEST(Ground, FineMeshReadsTheSlopeOverChords) {
 }
 
 }  // namespace
-}  // namespace vantage
+}  // namespace vantage::analysis

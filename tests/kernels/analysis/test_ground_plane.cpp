@@ -12,7 +12,7 @@
 #include "engine/analysis/analyse_scan.hpp"
 #include "scene.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 namespace {
 
 using test::deg;
@@ -105,4 +105,4 @@ TEST(GroundPlane, NoGroundNoPlane) {
 }
 
 }  // namespace
-}  // namespace vantage
+}  // namespace vantage::analysis

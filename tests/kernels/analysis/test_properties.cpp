@@ -15,7 +15,7 @@
 #include "scene.hpp"
 #include "tests/support/bits.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 namespace {
 
 void expect_well_formed(const Scan& scan, const char* what) {
@@ -156,9 +156,9 @@ TEST(Properties, BitIdenticalAtOneAndTwoThreads) {
 }
 
 }  // namespace
-}  // namespace vantage
+}  // namespace vantage::analysis
 
-namespace vantage {
+namespace vantage::analysis {
 namespace {
 
 TEST(Properties, MismatchedArraysAreAClearError) {
@@ -177,4 +177,4 @@ TEST(Properties, MismatchedArraysAreAClearError) {
 }
 
 }  // namespace
-}  // namespace vantage
+}  // namespace vantage::analysis

@@ -15,7 +15,7 @@
 #include "helpers.hpp"
 #include "kernels/analysis/reachable_ground.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 namespace {
 
 constexpr double kTheta = 20.0 * 3.14159265358979323846 / 180.0;
@@ -128,9 +128,9 @@ TEST(ReachableGround, AScanWithNoReturnsLeavesThePlaneUnderTheRobot) {
 }
 
 }  // namespace
-}  // namespace vantage
+}  // namespace vantage::analysis
 
-namespace vantage {
+namespace vantage::analysis {
 namespace {
 
 // Bumpy ground on every side, walked at 1 and 2 threads: the same rings.
@@ -158,4 +158,4 @@ TEST(ReachableGround, BitIdenticalAtOneAndTwoThreads) {
 }
 
 }  // namespace
-}  // namespace vantage
+}  // namespace vantage::analysis

@@ -11,7 +11,7 @@
 #include "kernels/analysis/triangulate.hpp"
 #include "scene.hpp"
 
-namespace vantage {
+namespace vantage::analysis {
 namespace {
 
 const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -149,9 +149,9 @@ TEST(InterestZones, SliverAcrossADepthJumpIsDiscardedWithItsCentre) {
 }
 
 }  // namespace
-}  // namespace vantage
+}  // namespace vantage::analysis
 
-namespace vantage {
+namespace vantage::analysis {
 namespace {
 
 TEST(ShapeRatio, KernelTestAgreesWithLawOfSines) {
@@ -303,4 +303,4 @@ TEST(Triangulate, ProfileStepComesFromTheScan) {
 }
 
 }  // namespace
-}  // namespace vantage
+}  // namespace vantage::analysis

@@ -1,5 +1,6 @@
-// Nearest neighbours: the voxel hash map agrees with the kd-tree within its
-// voxel edge; voxel downsampling keeps one point per voxel.
+// Nearest neighbours: the kd-tree agrees with a brute-force search, on
+// random points and on points with many equal distances; voxel downsampling
+// keeps one point per voxel.
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -8,7 +9,6 @@
 #include "kernels/core/random.hpp"
 #include "kernels/slam/kdtree.hpp"
 #include "kernels/slam/voxel_grid.hpp"
-#include "kernels/slam/voxel_hash_map.hpp"
 
 namespace vantage::slam {
 namespace {
@@ -21,23 +21,51 @@ std::vector<Eigen::Vector3d> random_points(std::size_t n, std::uint64_t seed, do
   return p;
 }
 
-TEST(Nearest, VoxelHashMapMatchesKdTreeWithinOneVoxel) {
+// The nearest point within the gate by brute force: its squared distance,
+// or -1 when none is within it.
+double brute_force_nearest(const std::vector<Eigen::Vector3d>& target, const Eigen::Vector3d& q, double max_d2) {
+  double best = -1.0;
+  for (const auto& p : target) {
+    const double d2 = (p - q).squaredNorm();
+    if (d2 <= max_d2 && (best < 0.0 || d2 < best)) best = d2;
+  }
+  return best;
+}
+
+TEST(Nearest, KdTreeMatchesBruteForce) {
   const auto target = random_points(5000, 1, 5.0);
   const auto queries = random_points(2000, 2, 5.5);
   const KdTree tree(target);
-  const VoxelHashMap map(target, 0.5);
   std::size_t found = 0;
   for (const auto& q : queries) {
-    std::size_t i = 0, j = 0;
-    double d1 = 0.0, d2 = 0.0;
-    const bool a = tree.nearest(q, 0.25, i, d1);
-    const bool b = map.nearest(q, 0.25, j, d2);
-    ASSERT_EQ(a, b);
-    if (!a) continue;
+    std::size_t i = 0;
+    double d2 = 0.0;
+    const double expected = brute_force_nearest(target, q, 0.25);
+    ASSERT_EQ(tree.nearest(q, 0.25, i, d2), expected >= 0.0);
+    if (expected < 0.0) continue;
     ++found;
-    EXPECT_DOUBLE_EQ(d1, d2);
+    EXPECT_EQ(d2, expected);
+    EXPECT_EQ((target[i] - q).squaredNorm(), d2);
   }
-  EXPECT_GT(found, 1000u);
+  EXPECT_GT(found, 100u);  // the gate is exercised both ways
+  EXPECT_LT(found, queries.size());
+}
+
+// A lattice: every query at a cell centre is equally far from eight points.
+TEST(Nearest, KdTreeOnALatticeOfTies) {
+  std::vector<Eigen::Vector3d> lattice;
+  for (int x = 0; x < 10; ++x)
+    for (int y = 0; y < 10; ++y)
+      for (int z = 0; z < 10; ++z) lattice.emplace_back(x, y, z);
+  const KdTree tree(lattice);
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::Vector3d q(0.5 + k % 9, 0.5 + (k / 9) % 9, 0.5 + k % 7);
+    std::size_t i = 0;
+    double d2 = 0.0;
+    ASSERT_TRUE(tree.nearest(q, 1.0, i, d2));
+    EXPECT_DOUBLE_EQ(d2, 0.75);
+    EXPECT_DOUBLE_EQ((lattice[i] - q).squaredNorm(), 0.75);
+  }
 }
 
 TEST(Nearest, KnnIsSortedAndRespectsK) {
