@@ -51,8 +51,7 @@ class PathTrack {
     if (s >= length()) return points_.back();
     const auto k = static_cast<std::size_t>(std::upper_bound(arc_.begin(), arc_.end(), s) - arc_.begin()) - 1;
     const double span = arc_[k + 1] - arc_[k];
-    return span > 0.0 ? Eigen::Vector2d(points_[k] + (s - arc_[k]) / span * (points_[k + 1] - points_[k]))
-                      : points_[k];
+    return span > 0.0 ? Eigen::Vector2d(points_[k] + (s - arc_[k]) / span * (points_[k + 1] - points_[k])) : points_[k];
   }
 
  private:

@@ -44,7 +44,9 @@ struct Fixture {
   AnalysisParams config;
   AnalysisWorkspace ws;
   Fixture() { analyse_scan(scan, config, ws); }  // every buffer sized and filled once
-  analysis::GridMeshView grid() const { return analysis::GridMeshView{scan.points.rows, scan.points.cols, ws.slot_triangle}; }
+  analysis::GridMeshView grid() const {
+    return analysis::GridMeshView{scan.points.rows, scan.points.cols, ws.slot_triangle};
+  }
 };
 
 Fixture& fixture() {
@@ -67,7 +69,9 @@ void BM_Triangulate(benchmark::State& state) {
   params.full_turn = f.scan.full_turn;  // 720 profiles of 0.5 deg: the last joins the first
   two_threads(state, [&] {
     analysis::count_triangles(f.scan.points.view(), f.ws.row_first, params.full_turn);
-    analysis::triangulate(f.scan.points.view(), params, f.ws.row_first, analysis::TriangleSpans{t.a, t.b, t.c, t.kept, f.ws.face_x, f.ws.face_y, f.ws.face_z}, f.ws.slot_triangle);
+    analysis::triangulate(f.scan.points.view(), params, f.ws.row_first,
+                          analysis::TriangleSpans{t.a, t.b, t.c, t.kept, f.ws.face_x, f.ws.face_y, f.ws.face_z},
+                          f.ws.slot_triangle);
     benchmark::ClobberMemory();
   });
   state.counters["triangles"] = static_cast<double>(t.size());
@@ -77,7 +81,9 @@ void BM_NormalsArea(benchmark::State& state) {
   auto& f = fixture();
   auto& p = f.scan.points;
   two_threads(state, [&] {
-    analysis::normals_and_area(p.view(), f.scan.triangles.view(), analysis::FacesView{f.ws.face_x, f.ws.face_y, f.ws.face_z}, f.grid(), analysis::NormalSpans{p.nx, p.ny, p.nz}, p.area);
+    analysis::normals_and_area(p.view(), f.scan.triangles.view(),
+                               analysis::FacesView{f.ws.face_x, f.ws.face_y, f.ws.face_z}, f.grid(),
+                               analysis::NormalSpans{p.nx, p.ny, p.nz}, p.area);
     benchmark::ClobberMemory();
   });
 }
@@ -90,10 +96,10 @@ void ground_with(benchmark::State& state, const analysis::GroundParams& params) 
   f.ws.point_ring.resize(p.size());
   two_threads(state, [&] {
     // (2)-(4) with their reference, the walk over the reachable ground.
-    const analysis::ReachableGround reachable = analysis::reachable_ground(p.view(), frame, params.climb_angle_rad, params.reachable,
-                                                       f.ws.reachable_cells, f.ws.point_ring);
-    analysis::ground_probability(p.view(), p.normals(), p.area, f.scan.triangles.view(), f.grid(), frame, reachable, params,
-                       f.ws.local, p.ground);
+    const analysis::ReachableGround reachable = analysis::reachable_ground(
+        p.view(), frame, params.climb_angle_rad, params.reachable, f.ws.reachable_cells, f.ws.point_ring);
+    analysis::ground_probability(p.view(), p.normals(), p.area, f.scan.triangles.view(), f.grid(), frame, reachable,
+                                 params, f.ws.local, p.ground);
     benchmark::ClobberMemory();
   });
 }
@@ -114,8 +120,8 @@ void obstacle_with(benchmark::State& state, const analysis::ObstacleParams& para
   two_threads(state, [&] {
     const std::size_t side = analysis::local_ground_side(p.view(), frame, params);
     const analysis::FacesView faces{f.ws.face_x, f.ws.face_y, f.ws.face_z};
-    analysis::obstacle_probability(p.view(), p.normals(), p.area, f.scan.triangles.view(), faces, f.grid(), frame, params,
-                         side, f.ws.ground_cells, f.ws.local, p.obstacle);
+    analysis::obstacle_probability(p.view(), p.normals(), p.area, f.scan.triangles.view(), faces, f.grid(), frame,
+                                   params, side, f.ws.ground_cells, f.ws.local, p.obstacle);
     benchmark::ClobberMemory();
   });
 }
@@ -144,7 +150,7 @@ void BM_InterestZones(benchmark::State& state) {
   two_threads(state, [&] {
     analysis::count_interest_zones(f.scan.triangles.view(), f.ws.zone_first);
     analysis::interest_zones(f.scan.points.view(), f.scan.triangles.view(), f.ws.zone_first,
-                   analysis::InterestZoneSpans{z.cx, z.cy, z.cz, z.nx, z.ny, z.nz, z.triangle});
+                             analysis::InterestZoneSpans{z.cx, z.cy, z.cz, z.nx, z.ny, z.nz, z.triangle});
     benchmark::ClobberMemory();
   });
   state.counters["zones"] = static_cast<double>(z.size());
@@ -180,9 +186,9 @@ void BM_AnalyseSimulatedScan(benchmark::State& state) {
     turret.sweep_deg = 360.0;
     PosePrior prior;
     prior.T_world_sensor = base.T_world_sensor();
-    return scan_from_raw(sim::simulate_sweep(world, base.T_world_sensor(), sim::LaserParams{},
-                                             sim::sweep_angles(turret), 1, 0),
-                         0, prior);
+    return scan_from_raw(
+        sim::simulate_sweep(world, base.T_world_sensor(), sim::LaserParams{}, sim::sweep_angles(turret), 1, 0), 0,
+        prior);
   }();
   static AnalysisWorkspace ws;
   const AnalysisParams config;

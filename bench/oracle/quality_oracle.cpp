@@ -33,8 +33,8 @@
 #include "drivers/sim/sim_base.hpp"
 #include "drivers/sim/sim_laser.hpp"
 #include "drivers/sim/sim_robot.hpp"
-#include "engine/simulation/sim_rig.hpp"
 #include "engine/session/session.hpp"
+#include "engine/simulation/sim_rig.hpp"
 
 namespace vantage {
 namespace {
@@ -52,15 +52,23 @@ Options parse(int argc, char** argv) {
   Options o;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i], value = argv[i + 1];
-    if (key == "--world") o.world = value;
-    else if (key == "--seed") o.seed = std::stoull(value);
-    else if (key == "--scans") o.scans = std::stoi(value);
-    else if (key == "--step") o.step_m = std::stod(value);
-    else if (key == "--coverage") o.coverage_floor = std::stod(value);
-    else if (key == "--stops") o.stops_file = value;
-    else throw std::invalid_argument("quality_oracle: unknown option " + key);
+    if (key == "--world")
+      o.world = value;
+    else if (key == "--seed")
+      o.seed = std::stoull(value);
+    else if (key == "--scans")
+      o.scans = std::stoi(value);
+    else if (key == "--step")
+      o.step_m = std::stod(value);
+    else if (key == "--coverage")
+      o.coverage_floor = std::stod(value);
+    else if (key == "--stops")
+      o.stops_file = value;
+    else
+      throw std::invalid_argument("quality_oracle: unknown option " + key);
   }
-  if (argc % 2 == 0) throw std::invalid_argument("quality_oracle: option " + std::string(argv[argc - 1]) + " has no value");
+  if (argc % 2 == 0)
+    throw std::invalid_argument("quality_oracle: option " + std::string(argv[argc - 1]) + " has no value");
   if (o.scans < 1 || o.step_m <= 0.0) throw std::invalid_argument("quality_oracle: --scans >= 1 and --step > 0");
   return o;
 }
@@ -68,7 +76,7 @@ Options parse(int argc, char** argv) {
 // What one scan adds to the area's cells (sparse: only cells it reaches).
 struct StopScan {
   double x, y;
-  std::vector<std::uint32_t> cell;   // index among the area's cells
+  std::vector<std::uint32_t> cell;  // index among the area's cells
   std::vector<double> count, ap_sum;
 };
 
@@ -92,7 +100,10 @@ class Sums {
     double covered = covered_;
     for (std::size_t k = 0; k < s.cell.size(); ++k) {
       const std::uint32_t c = s.cell[k];
-      if (count_[c] > 0.0) mean_sum -= ap_[c] / count_[c]; else covered += 1.0;
+      if (count_[c] > 0.0)
+        mean_sum -= ap_[c] / count_[c];
+      else
+        covered += 1.0;
       mean_sum += (ap_[c] + s.ap_sum[k]) / (count_[c] + s.count[k]);
     }
     quality = covered > 0.0 ? mean_sum / covered : 0.0;
@@ -105,10 +116,16 @@ class Sums {
 
  private:
   void remove_cell(std::uint32_t c) {
-    if (count_[c] > 0.0) { mean_sum_ -= ap_[c] / count_[c]; covered_ -= 1.0; }
+    if (count_[c] > 0.0) {
+      mean_sum_ -= ap_[c] / count_[c];
+      covered_ -= 1.0;
+    }
   }
   void add_cell(std::uint32_t c) {
-    if (count_[c] > 0.0) { mean_sum_ += ap_[c] / count_[c]; covered_ += 1.0; }
+    if (count_[c] > 0.0) {
+      mean_sum_ += ap_[c] / count_[c];
+      covered_ += 1.0;
+    }
   }
   std::vector<double> count_, ap_;
   std::size_t area_cells_;
@@ -143,11 +160,13 @@ std::vector<Stop> read_stops(const std::string& file) {
     std::vector<std::string> field;
     std::stringstream row(line);
     for (std::string f; std::getline(row, f, ',');) field.push_back(f);
-    if (field.size() < 6) throw std::invalid_argument(file + ":" + std::to_string(n) + ": a scan row needs x, y, yaw_deg");
+    if (field.size() < 6)
+      throw std::invalid_argument(file + ":" + std::to_string(n) + ": a scan row needs x, y, yaw_deg");
     try {
       stops.push_back({std::stod(field[2]), std::stod(field[3]), std::stod(field[5]) * M_PI / 180.0});
     } catch (const std::exception&) {
-      throw std::invalid_argument(file + ":" + std::to_string(n) + ": x, y or yaw_deg is not a number in '" + line + "'");
+      throw std::invalid_argument(file + ":" + std::to_string(n) + ": x, y or yaw_deg is not a number in '" + line +
+                                  "'");
     }
   }
   if (stops.empty()) throw std::invalid_argument(file + ": no scan rows");
@@ -291,8 +310,8 @@ void report_stops(const Scanned& sc, const std::vector<std::size_t>& chosen, con
     sums.add(s, 1.0);
     const double hop = k == 0 ? 0.0 : std::hypot(s.x - sc.scans[chosen[k - 1]].x, s.y - sc.scans[chosen[k - 1]].y);
     std::printf("%4zu %7.2f %7.2f %7.2f %7.2f  %.4f  %.4f  %+.4f  %8zu  %.3f\n", k, s.x, s.y,
-                distance_to_edge(area, s.x, s.y), hop, sums.quality(), sums.coverage(), sums.quality() - last_q,
-                fresh, fresh ? fresh_ap / fresh : 0.0);
+                distance_to_edge(area, s.x, s.y), hop, sums.quality(), sums.coverage(), sums.quality() - last_q, fresh,
+                fresh ? fresh_ap / fresh : 0.0);
     last_q = sums.quality();
   }
   const double full_coverage = sums.coverage();
@@ -309,7 +328,8 @@ void report_stops(const Scanned& sc, const std::vector<std::size_t>& chosen, con
   for (std::uint32_t c = 0; c < sc.area_cells; ++c) {
     if (!sums.covered(c)) continue;
     double d = 1e300;
-    for (std::size_t k : chosen) d = std::min(d, (sc.cell_xy[c] - Eigen::Vector2d(sc.scans[k].x, sc.scans[k].y)).norm());
+    for (std::size_t k : chosen)
+      d = std::min(d, (sc.cell_xy[c] - Eigen::Vector2d(sc.scans[k].x, sc.scans[k].y)).norm());
     const std::size_t b = static_cast<std::size_t>(std::lower_bound(edges, edges + bins, d) - edges);
     n[b] += 1.0;
     ap[b] += sums.mean_ap(c);
@@ -317,8 +337,9 @@ void report_stops(const Scanned& sc, const std::vector<std::size_t>& chosen, con
   }
   std::printf("nearest stop  share   mean_ap  part_of_score\n");
   for (std::size_t b = 0; b < bins; ++b)
-    std::printf("%s%5.0f m  %5.1f %%   %.3f    %.4f\n", b + 1 == bins ? " >" : "<=", b + 1 == bins ? edges[b - 1] : edges[b],
-                100.0 * n[b] / covered, n[b] ? ap[b] / n[b] : 0.0, ap[b] / covered);
+    std::printf("%s%5.0f m  %5.1f %%   %.3f    %.4f\n",
+                b + 1 == bins ? " >" : "<=", b + 1 == bins ? edges[b - 1] : edges[b], 100.0 * n[b] / covered,
+                n[b] ? ap[b] / n[b] : 0.0, ap[b] / covered);
 }
 
 }  // namespace

@@ -15,8 +15,8 @@
 #include "drivers/sim/sim_laser.hpp"
 #include "drivers/sim/world.hpp"
 #include "engine/analysis/analyse_scan.hpp"
-#include "engine/grid/information_grid.hpp"
 #include "engine/config/config.hpp"
+#include "engine/grid/information_grid.hpp"
 #include "engine/grid/planner.hpp"
 #include "engine/model/point_buffer.hpp"
 #include "engine/model/surface_label.hpp"
@@ -38,7 +38,7 @@ struct Site {
 
   Site() {
     grid = std::make_unique<InformationGrid>(grid_covering(-30, -30, 30, 30, 0.5));
-    const double spots[10][2] = {{0, 0},   {8, 0},    {-8, 0},  {0, 8},    {0, -8},
+    const double spots[10][2] = {{0, 0},   {8, 0},    {-8, 0},   {0, 8},     {0, -8},
                                  {16, 10}, {-16, 10}, {16, -10}, {-16, -10}, {0, 18}};
     const sim::LaserParams laser;
     const std::vector<double> turret = sim::sweep_angles(sim::TurretParams{});
@@ -73,8 +73,7 @@ Site& site() {
 std::vector<planning::SensorAt> candidate_sensors(const Site& s, std::vector<std::uint32_t>* cells) {
   const planning::CellsView g = s.grid->view();
   std::vector<planning::Candidate> c;
-  planning::sample_candidates(g, s.robot.translation().x(), s.robot.translation().y(), seed, 0,
-                              s.config.candidates, c);
+  planning::sample_candidates(g, s.robot.translation().x(), s.robot.translation().y(), seed, 0, s.config.candidates, c);
   std::vector<planning::SensorAt> out;
   for (const auto& k : c) {
     out.push_back({k.x, k.y, g.h_min[k.cell] + s.config.view.sensor_height_m});

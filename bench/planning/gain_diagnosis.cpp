@@ -25,13 +25,13 @@
 #include <vector>
 
 #include "drivers/sim/mesh_world.hpp"
-#include "engine/simulation/sim_rig.hpp"
 #include "engine/explore/explore.hpp"
 #include "engine/grid/grid_window.hpp"
 #include "engine/grid/planner.hpp"
 #include "engine/model/point_buffer.hpp"
 #include "engine/model/surface_label.hpp"
 #include "engine/session/session.hpp"
+#include "engine/simulation/sim_rig.hpp"
 #include "kernels/planning/view_terms.hpp"
 #include "kernels/planning/walled_in.hpp"
 
@@ -82,10 +82,10 @@ Kind kind_at(const sim::World& world, double x, double y) {
 struct PlanRow {
   std::uint32_t scan = 0;
   double coverage = 0.0;
-  double predicted_cells = 0.0;                 // winner's A x disk cells (the plan's own number)
-  double predicted_windowed = 0.0;              // recomputed over the whole area, ground as plan() fills it
-  double predicted_with_zones = 0.0;            // the same with O evaluated too
-  std::array<double, kinds> predicted_by{};     // A recomputed over the area cells of one kind, x disk cells
+  double predicted_cells = 0.0;                    // winner's A x disk cells (the plan's own number)
+  double predicted_windowed = 0.0;                 // recomputed over the whole area, ground as plan() fills it
+  double predicted_with_zones = 0.0;               // the same with O evaluated too
+  std::array<double, kinds> predicted_by{};        // A recomputed over the area cells of one kind, x disk cells
   std::array<std::uint32_t, kinds> explored_by{};  // area cells the next scan really explored
   std::array<std::uint32_t, kinds> walled_by{};    // unknown area cells walled in (walled_in.hpp) at this plan
   bool reached = true;
@@ -123,14 +123,15 @@ int run(const Options& o) {
   // Cells found walled in at some plan, and of those the ones a later scan explored anyway.
   std::vector<std::uint8_t> ever_walled(geo.size(), 0);
   std::vector<PlanRow> rows;
-  const double disk_cells = std::numbers::pi * session.config().planner.view.range_m * session.config().planner.view.range_m /
-                            geo.cell_area();
+  const double disk_cells = std::numbers::pi * session.config().planner.view.range_m *
+                            session.config().planner.view.range_m / geo.cell_area();
   ExploreHooks hooks;
   hooks.after_scan = [&](const ScanRecord& r, const SessionState&) {
     const planning::CellsView g = session.grid().view();
     if (!rows.empty())  // what this scan added, for the plan that led here
       for (std::uint32_t c = 0; c < geo.size(); ++c)
-        if (in_area[c] && g.count[c] > 0 && !explored_before[c]) ++rows.back().explored_by[static_cast<std::size_t>(kind[c])];
+        if (in_area[c] && g.count[c] > 0 && !explored_before[c])
+          ++rows.back().explored_by[static_cast<std::size_t>(kind[c])];
     for (std::uint32_t c = 0; c < geo.size(); ++c) explored_before[c] = g.count[c] > 0 ? 1 : 0;
     if (!r.plan.found) return;
     PlanRow row;
@@ -193,8 +194,9 @@ int run(const Options& o) {
 
   // Coverage as it grew.
   std::printf("world %s seed %llu weights %s: %zu scans, coverage %.4f, quality %.4f, %.0f m, stopped by %s\n",
-              o.world.c_str(), static_cast<unsigned long long>(o.seed), o.weights.empty() ? "default" : o.weights.c_str(),
-              run.scans.size(), run.coverage, run.quality, run.distance_m, to_string(run.stop_reason));
+              o.world.c_str(), static_cast<unsigned long long>(o.seed),
+              o.weights.empty() ? "default" : o.weights.c_str(), run.scans.size(), run.coverage, run.quality,
+              run.distance_m, to_string(run.stop_reason));
   std::printf("coverage after scan:");
   for (const ScanRecord& r : run.scans) std::printf(" %u:%.3f", r.index, r.coverage);
   std::printf("\n");
@@ -221,7 +223,8 @@ int run(const Options& o) {
       const int col = static_cast<int>(geo.col_of(c)), row = static_cast<int>(geo.row_of(c));
       for (int dr = -1; dr <= 1 && inner; ++dr)
         for (int dc = -1; dc <= 1; ++dc) {
-          const std::uint32_t n = static_cast<std::uint32_t>(row + dr) * geo.cols + static_cast<std::uint32_t>(col + dc);
+          const std::uint32_t n =
+              static_cast<std::uint32_t>(row + dr) * geo.cols + static_cast<std::uint32_t>(col + dc);
           if (kind[n] != roof) inner = false;
         }
       roof_inner += inner ? 1 : 0;
@@ -231,10 +234,11 @@ int run(const Options& o) {
   const std::uint32_t left = left_by[roof] + left_by[vegetation] + left_by[open];
   std::printf("area cells %u: roof %u, vegetation %u, open %u\n", area_cells, area_by[roof], area_by[vegetation],
               area_by[open]);
-  std::printf("unexplored at the end %u (%.1f %% of the area): roof %u (%u with roof all round, %u roof cells explored), "
-              "vegetation %u, open %u (%u within %.0f m of a scan position, %u farther)\n",
-              left, 100.0 * left / area_cells, left_by[roof], roof_inner, explored_roof, left_by[vegetation],
-              left_by[open], open_in_range, range, open_out_of_range);
+  std::printf(
+      "unexplored at the end %u (%.1f %% of the area): roof %u (%u with roof all round, %u roof cells explored), "
+      "vegetation %u, open %u (%u within %.0f m of a scan position, %u farther)\n",
+      left, 100.0 * left / area_cells, left_by[roof], roof_inner, explored_roof, left_by[vegetation], left_by[open],
+      open_in_range, range, open_out_of_range);
   std::printf("coverage without the unexplored roof cells in the denominator: %.4f\n",
               static_cast<double>(area_cells - left) / static_cast<double>(area_cells - left_by[roof]));
   std::array<std::uint32_t, kinds> walled_ever{}, walled_then_explored{};
@@ -243,22 +247,24 @@ int run(const Options& o) {
     ++walled_ever[static_cast<std::size_t>(kind[c])];
     if (g.count[c] > 0) ++walled_then_explored[static_cast<std::size_t>(kind[c])];
   }
-  std::printf("area cells walled in at some plan: roof %u, vegetation %u, open %u; of them explored by the end: "
-              "roof %u, vegetation %u, open %u\n",
-              walled_ever[roof], walled_ever[vegetation], walled_ever[open], walled_then_explored[roof],
-              walled_then_explored[vegetation], walled_then_explored[open]);
+  std::printf(
+      "area cells walled in at some plan: roof %u, vegetation %u, open %u; of them explored by the end: "
+      "roof %u, vegetation %u, open %u\n",
+      walled_ever[roof], walled_ever[vegetation], walled_ever[open], walled_then_explored[roof],
+      walled_then_explored[vegetation], walled_then_explored[open]);
 
   // The last plans: predicted against really explored.
-  std::printf("\n| plan after scan | coverage | predicted cells (A x disk; recomputed: area only, with O's unknown cells) | of them roof / vegetation / open "
-              "| explored by the next scan: roof / vegetation / open | walled in: roof / open | reached |\n|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "\n| plan after scan | coverage | predicted cells (A x disk; recomputed: area only, with O's unknown cells) | of them roof / vegetation / open "
+      "| explored by the next scan: roof / vegetation / open | walled in: roof / open | reached |\n|---|---|---|---|---|---|---|\n");
   const std::size_t first = rows.size() > static_cast<std::size_t>(o.last) ? rows.size() - o.last : 0;
   std::array<double, kinds> pred_sum{}, got_sum{};
   for (std::size_t i = first; i < rows.size(); ++i) {
     const PlanRow& p = rows[i];
-    std::printf("| %u | %.3f | %.0f (%.0f, %.0f) | %.0f / %.0f / %.0f | %u / %u / %u | %u / %u | %s |\n", p.scan, p.coverage,
-                p.predicted_cells, p.predicted_windowed, p.predicted_with_zones, p.predicted_by[0], p.predicted_by[1], p.predicted_by[2], p.explored_by[0],
-                p.explored_by[1], p.explored_by[2], p.walled_by[0], p.walled_by[1] + p.walled_by[2],
-                p.reached ? "yes" : "no");
+    std::printf("| %u | %.3f | %.0f (%.0f, %.0f) | %.0f / %.0f / %.0f | %u / %u / %u | %u / %u | %s |\n", p.scan,
+                p.coverage, p.predicted_cells, p.predicted_windowed, p.predicted_with_zones, p.predicted_by[0],
+                p.predicted_by[1], p.predicted_by[2], p.explored_by[0], p.explored_by[1], p.explored_by[2],
+                p.walled_by[0], p.walled_by[1] + p.walled_by[2], p.reached ? "yes" : "no");
     for (int k = 0; k < kinds; ++k) pred_sum[k] += p.predicted_by[k], got_sum[k] += p.explored_by[k];
   }
   std::printf("sum over those plans: predicted");

@@ -30,10 +30,10 @@
 #include <vector>
 
 #include "drivers/sim/mesh_world.hpp"
-#include "engine/simulation/sim_rig.hpp"
 #include "engine/config/config.hpp"
 #include "engine/explore/explore.hpp"
 #include "engine/session/session.hpp"
+#include "engine/simulation/sim_rig.hpp"
 
 namespace {
 
@@ -84,7 +84,7 @@ struct Options {
   std::int64_t max_scans = 0;
   int threads = 1;
   bool summary = false;
-  bool pairs = false;  // ICP of each scan against the one before, from the truth and from the prior
+  bool pairs = false;                 // ICP of each scan against the one before, from the truth and from the prior
   double pair_tolerance_scale = 1.0;  // --pairs: the ICP step tolerances times this
   int pair_iterations = 0;            // --pairs: ICP iteration limit (0: the session's)
   // --replay: the run's scans once more through a fresh registrar with the
@@ -102,24 +102,42 @@ Options parse(int argc, char** argv) {
       if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
       return argv[++i];
     };
-    if (a == "--world") o.world = value();
-    else if (a == "--seed") o.seed = std::stoull(value());
-    else if (a == "--planner") o.planner = value();
-    else if (a == "--weights") o.weights = value();
-    else if (a == "--max-scans") o.max_scans = std::stoll(value());
-    else if (a == "--threads") o.threads = std::stoi(value());
-    else if (a == "--summary") o.summary = true;
-    else if (a == "--pairs") o.pairs = true;
-    else if (a == "--replay") o.replay = true;
-    else if (a == "--rp-min-fitness") o.rp_min_fitness = std::stod(value());
-    else if (a == "--rp-loop-min-fitness") o.rp_loop_min_fitness = std::stod(value());
-    else if (a == "--rp-radius") o.rp_radius = std::stod(value());
-    else if (a == "--rp-max-sigmas") o.rp_max_sigmas = std::stod(value());
-    else if (a == "--rp-relax") o.rp_relax = std::stoi(value());
-    else if (a == "--rp-neighbours") o.rp_neighbours = std::stoi(value());
-    else if (a == "--pair-tolerance-scale") o.pair_tolerance_scale = std::stod(value());
-    else if (a == "--pair-iterations") o.pair_iterations = std::stoi(value());
-    else throw std::invalid_argument("unknown option " + a);
+    if (a == "--world")
+      o.world = value();
+    else if (a == "--seed")
+      o.seed = std::stoull(value());
+    else if (a == "--planner")
+      o.planner = value();
+    else if (a == "--weights")
+      o.weights = value();
+    else if (a == "--max-scans")
+      o.max_scans = std::stoll(value());
+    else if (a == "--threads")
+      o.threads = std::stoi(value());
+    else if (a == "--summary")
+      o.summary = true;
+    else if (a == "--pairs")
+      o.pairs = true;
+    else if (a == "--replay")
+      o.replay = true;
+    else if (a == "--rp-min-fitness")
+      o.rp_min_fitness = std::stod(value());
+    else if (a == "--rp-loop-min-fitness")
+      o.rp_loop_min_fitness = std::stod(value());
+    else if (a == "--rp-radius")
+      o.rp_radius = std::stod(value());
+    else if (a == "--rp-max-sigmas")
+      o.rp_max_sigmas = std::stod(value());
+    else if (a == "--rp-relax")
+      o.rp_relax = std::stoi(value());
+    else if (a == "--rp-neighbours")
+      o.rp_neighbours = std::stoi(value());
+    else if (a == "--pair-tolerance-scale")
+      o.pair_tolerance_scale = std::stod(value());
+    else if (a == "--pair-iterations")
+      o.pair_iterations = std::stoi(value());
+    else
+      throw std::invalid_argument("unknown option " + a);
   }
   return o;
 }
@@ -158,8 +176,9 @@ int main(int argc, char** argv) try {
   double p2 = 0, r2 = 0, y2 = 0, rmax = 0, fit = 0;
   std::uint32_t loops = 0, registered = 0;
   if (!o.summary)
-    std::printf("scan  true x     true y    | prior xy  z       yaw    | reg xy    z       yaw    | rel xy  "
-                "| fitness loops\n");
+    std::printf(
+        "scan  true x     true y    | prior xy  z       yaw    | reg xy    z       yaw    | rel xy  "
+        "| fitness loops\n");
   for (std::size_t k = 0; k < scans.size(); ++k) {
     const PoseError ep = error_of(prior[k], truth[k]);
     const PoseError er = error_of(scans[k].T_world_scan, truth[k]);
@@ -171,19 +190,20 @@ int main(int argc, char** argv) try {
     if (reg.converged) ++registered, fit += reg.fitness;
     if (!o.summary)
       std::printf("%3zu  %8.2f  %8.2f  | %6.3f  %7.3f  %6.2f  | %6.3f  %7.3f  %6.2f  | %6.3f  | %5.3f  %u%s\n", k,
-                  truth[k].translation().x(), truth[k].translation().y(), ep.xy_m, ep.z_m, ep.yaw_deg, er.xy_m,
-                  er.z_m, er.yaw_deg, rel.xy_m, reg.fitness, reg.loop_closures, reg.converged || k == 0 ? "" : "  (prior)");
+                  truth[k].translation().x(), truth[k].translation().y(), ep.xy_m, ep.z_m, ep.yaw_deg, er.xy_m, er.z_m,
+                  er.yaw_deg, rel.xy_m, reg.fitness, reg.loop_closures, reg.converged || k == 0 ? "" : "  (prior)");
   }
   const double n = static_cast<double>(scans.size());
   std::vector<Eigen::Isometry3d> registered_poses;
   for (const Scan& s : scans) registered_poses.push_back(s.T_world_scan);
-  std::printf("%s seed %llu %s: %zu scans, coverage %.3f, quality %.4f, stop %s | xy RMS prior %.3f m, registered "
-              "%.3f m (max %.3f), shape %.3f m; yaw RMS registered %.2f deg; %u/%zu registered, mean "
-              "fitness %.3f, %u loop edges\n",
-              o.world.c_str(), static_cast<unsigned long long>(o.seed), run.planner.c_str(), scans.size(),
-              run.coverage, run.quality, to_string(run.stop_reason), std::sqrt(p2 / n), std::sqrt(r2 / n), rmax,
-              shape_rms_m(registered_poses, truth), std::sqrt(y2 / n), registered, scans.size() - 1,
-              registered > 0 ? fit / registered : 0.0, loops);
+  std::printf(
+      "%s seed %llu %s: %zu scans, coverage %.3f, quality %.4f, stop %s | xy RMS prior %.3f m, registered "
+      "%.3f m (max %.3f), shape %.3f m; yaw RMS registered %.2f deg; %u/%zu registered, mean "
+      "fitness %.3f, %u loop edges\n",
+      o.world.c_str(), static_cast<unsigned long long>(o.seed), run.planner.c_str(), scans.size(), run.coverage,
+      run.quality, to_string(run.stop_reason), std::sqrt(p2 / n), std::sqrt(r2 / n), rmax,
+      shape_rms_m(registered_poses, truth), std::sqrt(y2 / n), registered, scans.size() - 1,
+      registered > 0 ? fit / registered : 0.0, loops);
   if (o.replay) {
     RegistrationParams rp = session.config().slam;
     rp.icp.translation_tolerance_m *= o.pair_tolerance_scale;
@@ -205,7 +225,8 @@ int main(int argc, char** argv) try {
       for (const auto& e : rep.edges) loop_edges += e.loop ? 1u : 0u;
       if (!o.summary) {
         std::printf("replay %3u: %zu attempts, edges", rep.scan, rep.attempts);
-        for (const auto& e : rep.edges) std::printf(" %u (fitness %.3f%s)", e.from, e.icp.fitness, e.loop ? ", loop" : "");
+        for (const auto& e : rep.edges)
+          std::printf(" %u (fitness %.3f%s)", e.from, e.icp.fitness, e.loop ? ", loop" : "");
         std::printf("\n");
       }
     }
@@ -214,17 +235,19 @@ int main(int argc, char** argv) try {
       const PoseError e = error_of(again[k].T_world_scan, truth[k]);
       e2 += e.xy_m * e.xy_m, y2r += e.yaw_deg * e.yaw_deg, emax = std::max(emax, e.xy_m);
       if (!o.summary)
-        std::printf("replay %3zu: reg xy %6.3f  z %7.3f  yaw %6.2f  (dx %6.3f dy %6.3f; prior dx %6.3f dy %6.3f, sigma %.3f)\n", k, e.xy_m, e.z_m, e.yaw_deg,
-                    again[k].T_world_scan.translation().x() - truth[k].translation().x(),
-                    again[k].T_world_scan.translation().y() - truth[k].translation().y(),
-                    prior[k].translation().x() - truth[k].translation().x(),
-                    prior[k].translation().y() - truth[k].translation().y(), again[k].prior.sigma_xy_m);
+        std::printf(
+            "replay %3zu: reg xy %6.3f  z %7.3f  yaw %6.2f  (dx %6.3f dy %6.3f; prior dx %6.3f dy %6.3f, sigma %.3f)\n",
+            k, e.xy_m, e.z_m, e.yaw_deg, again[k].T_world_scan.translation().x() - truth[k].translation().x(),
+            again[k].T_world_scan.translation().y() - truth[k].translation().y(),
+            prior[k].translation().x() - truth[k].translation().x(),
+            prior[k].translation().y() - truth[k].translation().y(), again[k].prior.sigma_xy_m);
     }
     std::vector<Eigen::Isometry3d> replayed;
     for (const Scan& s : again) replayed.push_back(s.T_world_scan);
-    std::printf("replay: xy RMS %.3f m (max %.3f), shape %.3f m, yaw RMS %.2f deg, %u/%zu registered, %zu edges, %u loop edges\n",
-                std::sqrt(e2 / n), emax, shape_rms_m(replayed, truth), std::sqrt(y2r / n), kept, again.size() - 1, registrar.graph().edges.size(),
-                loop_edges);
+    std::printf(
+        "replay: xy RMS %.3f m (max %.3f), shape %.3f m, yaw RMS %.2f deg, %u/%zu registered, %zu edges, %u loop edges\n",
+        std::sqrt(e2 / n), emax, shape_rms_m(replayed, truth), std::sqrt(y2r / n), kept, again.size() - 1,
+        registrar.graph().edges.size(), loop_edges);
   }
   if (o.pairs) {
     // Each scan against the one before it, with the session's ICP settings,
@@ -245,8 +268,8 @@ int main(int argc, char** argv) try {
       const slam::IcpResult b = slam::align(source, target, T_prior, rp.icp);
       const PoseError ea = error_of(a.T_target_source, T_true), eb = error_of(b.T_target_source, T_true);
       std::printf("%2zu->%-2zu  %5.1f  |  %5.3f  %6.3f  %6.2f   |  %5.3f  %6.3f  %6.2f  %2d  %s\n", k, k - 1,
-                  T_true.translation().head<2>().norm(), a.fitness, ea.xy_m, ea.yaw_deg, b.fitness, eb.xy_m,
-                  eb.yaw_deg, b.iterations, b.message.c_str());
+                  T_true.translation().head<2>().norm(), a.fitness, ea.xy_m, ea.yaw_deg, b.fitness, eb.xy_m, eb.yaw_deg,
+                  b.iterations, b.message.c_str());
     }
   }
   return 0;

@@ -99,8 +99,8 @@ Open3dRun open3d_align(const open3d::geometry::PointCloud& source, const open3d:
 
 // Open3D reports no iteration count; its debug log has one line per ICP
 // iteration, so one more registration (untimed) counts them.
-int count_open3d_iterations(const open3d::geometry::PointCloud& source,
-                            const open3d::geometry::PointCloud& target, const IcpPair& pair, Open3dKernel kernel) {
+int count_open3d_iterations(const open3d::geometry::PointCloud& source, const open3d::geometry::PointCloud& target,
+                            const IcpPair& pair, Open3dKernel kernel) {
   auto& log = open3d::utility::Logger::GetInstance();
   const auto level = log.GetVerbosityLevel();
   int iterations = 0;

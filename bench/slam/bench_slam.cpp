@@ -14,9 +14,9 @@
 
 #include "bench/slam/icp_pairs.hpp"
 #include "io/g2o/g2o.hpp"
+#include "kernels/core/parallel.hpp"
 #include "kernels/slam/icp.hpp"
 #include "kernels/slam/pose_graph.hpp"
-#include "kernels/core/parallel.hpp"
 
 #ifdef VANTAGE_HAVE_OPEN3D
 #include "bench/slam/open3d_icp.hpp"
@@ -60,8 +60,7 @@ const bool icp_benchmarks_registered = [] {
       {"BM_IcpVelodynePair", "BM_Open3dIcpVelodynePair", "BM_Open3dIcpVelodynePair/l2",
        bench::IcpPairId::velodyne_pair},
       {"BM_IcpCarClouds", "BM_Open3dIcpCarClouds", "BM_Open3dIcpCarClouds/l2", bench::IcpPairId::car_clouds},
-      {"BM_Icp3dtkScans", "BM_Open3dIcp3dtkScans", "BM_Open3dIcp3dtkScans/l2",
-       bench::IcpPairId::threedtk_scans},
+      {"BM_Icp3dtkScans", "BM_Open3dIcp3dtkScans", "BM_Open3dIcp3dtkScans/l2", bench::IcpPairId::threedtk_scans},
   };
   const auto timed = [](benchmark::internal::Benchmark* b) {
     b->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
@@ -122,7 +121,6 @@ void BM_NearestKdTree(benchmark::State& state) {
 }
 BENCHMARK(BM_NearestKdTree)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
-
 void BM_ParkingGarage(benchmark::State& state) {
   const auto file = data / "posegraph/parking_garage/parking-garage.g2o";
   if (!std::filesystem::exists(file)) {
@@ -131,8 +129,8 @@ void BM_ParkingGarage(benchmark::State& state) {
   }
   const io::G2oGraph g = io::read_g2o(file);
   slam::PoseGraphParams params;
-  params.factorisation = state.range(0) == 0 ? slam::CholmodFactorisation::simplicial
-                                             : slam::CholmodFactorisation::supernodal;
+  params.factorisation =
+      state.range(0) == 0 ? slam::CholmodFactorisation::simplicial : slam::CholmodFactorisation::supernodal;
   state.SetLabel(state.range(0) == 0 ? "simplicial LDL^T" : "supernodal LL^T");
   slam::PoseGraphResult r;
   for (auto _ : state) {

@@ -11,8 +11,8 @@
 
 #include "drivers/sim/builtin_worlds.hpp"
 #include "drivers/sim/sim_laser.hpp"
-#include "engine/registration/scan_registration.hpp"
 #include "engine/model/scan.hpp"
+#include "engine/registration/scan_registration.hpp"
 #include "io/pcd/pcd.hpp"
 #include "io/uos/uos.hpp"
 #include "io/vtk/csv_cloud.hpp"
@@ -38,8 +38,8 @@ Eigen::Isometry3d read_rigid_4x4(const std::filesystem::path& file) {
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c)
       if (!(in >> M(r, c)))
-        throw std::runtime_error(file.string() + ": entry (" + std::to_string(r) + "," +
-                                 std::to_string(c) + ") of the 4x4 matrix is missing or not a number");
+        throw std::runtime_error(file.string() + ": entry (" + std::to_string(r) + "," + std::to_string(c) +
+                                 ") of the 4x4 matrix is missing or not a number");
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = Eigen::Quaterniond(Eigen::Matrix3d(M.topLeftCorner<3, 3>())).normalized().toRotationMatrix();
   T.translation() = M.topRightCorner<3, 1>();
@@ -79,8 +79,7 @@ IcpPair car_clouds(const std::filesystem::path& dir) {
   p.target = io::read_csv_cloud(dir / "car_cloud400.csv");
   const auto poses = io::read_csv_transforms(dir / "carCloudList.csv");
   for (const char* name : {"car_cloud400.csv", "car_cloud401.csv"})
-    if (!poses.contains(name))
-      throw std::runtime_error((dir / "carCloudList.csv").string() + ": no row for " + name);
+    if (!poses.contains(name)) throw std::runtime_error((dir / "carCloudList.csv").string() + ": no row for " + name);
   p.T_target_source_start = Eigen::Isometry3d::Identity();
   p.T_target_source_reference = poses.at("car_cloud400.csv").inverse() * poses.at("car_cloud401.csv");
   return p;
@@ -143,8 +142,7 @@ const IcpPair* icp_pair_or_skip(IcpPairId id, benchmark::State& state) {
   return pair;
 }
 
-void set_error_counters(benchmark::State& state, const IcpPair& pair,
-                        const Eigen::Isometry3d& T_target_source) {
+void set_error_counters(benchmark::State& state, const IcpPair& pair, const Eigen::Isometry3d& T_target_source) {
   state.counters["error_cm"] = 100 * slam::translation_error_m(T_target_source, pair.T_target_source_reference);
   state.counters["error_deg"] = slam::rotation_error_rad(T_target_source, pair.T_target_source_reference) / deg;
 }

@@ -7,18 +7,18 @@
 
 #include <Eigen/Geometry>
 
-#include "kernels/slam/icp.hpp"
 #include "kernels/core/point_cloud.hpp"
+#include "kernels/slam/icp.hpp"
 
 namespace vantage::bench {
 
 enum class IcpPairId { full_turn_scans, velodyne_pair, car_clouds, threedtk_scans };
 
 struct IcpPair {
-  PointCloud source, target;                 // each in its own sensor frame
-  Eigen::Isometry3d T_target_source_start;         // the starting guess
-  Eigen::Isometry3d T_target_source_reference;     // what the error is measured against
-  slam::IcpParams params;                          // ours; the peer copies voxel and gates
+  PointCloud source, target;                    // each in its own sensor frame
+  Eigen::Isometry3d T_target_source_start;      // the starting guess
+  Eigen::Isometry3d T_target_source_reference;  // what the error is measured against
+  slam::IcpParams params;                       // ours; the peer copies voxel and gates
 };
 
 // Loaded once per pair; nullptr when the pair's data set is absent.
@@ -27,7 +27,6 @@ const IcpPair* icp_pair(IcpPairId id);
 const IcpPair* icp_pair_or_skip(IcpPairId id, benchmark::State& state);
 
 // error_cm / error_deg of T_target_source against the pair's reference.
-void set_error_counters(benchmark::State& state, const IcpPair& pair,
-                        const Eigen::Isometry3d& T_target_source);
+void set_error_counters(benchmark::State& state, const IcpPair& pair, const Eigen::Isometry3d& T_target_source);
 
 }  // namespace vantage::bench

@@ -65,25 +65,23 @@ std::pair<double, double> ground_span(const std::function<double(double, double)
 }
 
 // A tree: trunk (label trunk) and an irregular crown that occludes (vegetation).
-void add_tree(TriangleMesh& mesh, const std::function<double(double, double)>& h, const Vector2d& at,
-              double trunk_m, double crown_radius_m, std::uint64_t seed, std::uint64_t stream) {
+void add_tree(TriangleMesh& mesh, const std::function<double(double, double)>& h, const Vector2d& at, double trunk_m,
+              double crown_radius_m, std::uint64_t seed, std::uint64_t stream) {
   const double g = h(at.x(), at.y());
   add_cylinder(mesh, {at.x(), at.y(), g - 0.3}, 0.22, trunk_m + 0.3 + 0.8, 10, label::trunk);
   const Vector3d centre(at.x(), at.y(), g + trunk_m + 0.8 * crown_radius_m);
-  add_ellipsoid(mesh, centre, {crown_radius_m, crown_radius_m, 0.85 * crown_radius_m}, 18, 10,
-                label::vegetation, [=](double theta, double phi) {
-                  return 1.0 + 0.12 * value_noise(seed, stream, 3.0 * theta, 3.0 * phi, 1.0);
-                });
+  add_ellipsoid(
+      mesh, centre, {crown_radius_m, crown_radius_m, 0.85 * crown_radius_m}, 18, 10, label::vegetation,
+      [=](double theta, double phi) { return 1.0 + 0.12 * value_noise(seed, stream, 3.0 * theta, 3.0 * phi, 1.0); });
 }
 
 // An irregular, half-buried rock.
-void add_rock(TriangleMesh& mesh, const std::function<double(double, double)>& h, const Vector2d& at,
-              double radius_m, std::uint64_t seed, std::uint64_t stream) {
+void add_rock(TriangleMesh& mesh, const std::function<double(double, double)>& h, const Vector2d& at, double radius_m,
+              std::uint64_t seed, std::uint64_t stream) {
   const double g = h(at.x(), at.y());
-  add_ellipsoid(mesh, {at.x(), at.y(), g + 0.15 * radius_m}, {radius_m, 0.8 * radius_m, 0.65 * radius_m},
-                12, 8, label::rock, [=](double theta, double phi) {
-                  return 1.0 + 0.25 * value_noise(seed, stream, 2.0 * theta, 2.0 * phi, 1.0);
-                });
+  add_ellipsoid(
+      mesh, {at.x(), at.y(), g + 0.15 * radius_m}, {radius_m, 0.8 * radius_m, 0.65 * radius_m}, 12, 8, label::rock,
+      [=](double theta, double phi) { return 1.0 + 0.25 * value_noise(seed, stream, 2.0 * theta, 2.0 * phi, 1.0); });
 }
 
 // Picks a point in the square [-half, half]^2 at least `clear_m` from every
@@ -119,8 +117,7 @@ World make_simple_world(std::uint64_t seed) {
   Draw draw{seed, 0x51};
   std::vector<Hill> hills;
   for (int k = 0; k < 3; ++k)
-    hills.push_back({{draw.uniform(-25, 25), draw.uniform(-25, 25)}, draw.uniform(1.5, 4.0),
-                     draw.uniform(8.0, 14.0)});
+    hills.push_back({{draw.uniform(-25, 25), draw.uniform(-25, 25)}, draw.uniform(1.5, 4.0), draw.uniform(8.0, 14.0)});
   const auto raw = [=](double x, double y) {
     double z = 0.35 * value_noise(seed, 0x52, x, y, 7.0);
     for (const auto& hl : hills) z += hl.at(x, y);
@@ -142,8 +139,8 @@ World make_simple_world(std::uint64_t seed) {
   const double t_angle = b_angle + draw.uniform(0.6 * pi, 1.4 * pi), t_dist = draw.uniform(8, 12);
   add_tree(mesh, h, {t_dist * std::cos(t_angle), t_dist * std::sin(t_angle)}, 2.5, 2.5, seed, 0x53);
 
-  return World("simple", std::move(mesh), ExplorationArea::rectangle(-28, -28, 28, 28),
-               start_at_origin(0.0), builtin_label_names());
+  return World("simple", std::move(mesh), ExplorationArea::rectangle(-28, -28, 28, 28), start_at_origin(0.0),
+               builtin_label_names());
 }
 
 World make_structured_world(std::uint64_t seed) {
@@ -184,16 +181,15 @@ World make_structured_world(std::uint64_t seed) {
       add_prism(mesh, f, -0.3, draw.uniform(4, 20), true, label::building);
     }
   }
-  return World("structured", std::move(mesh), ExplorationArea::rectangle(-38, -38, 38, 38),
-               start_at_origin(0.0), builtin_label_names());
+  return World("structured", std::move(mesh), ExplorationArea::rectangle(-38, -38, 38, 38), start_at_origin(0.0),
+               builtin_label_names());
 }
 
 World make_cluttered_world(std::uint64_t seed) {
   Draw draw{seed, 0x71};
   std::vector<Hill> hills;
   for (int k = 0; k < 4; ++k)
-    hills.push_back({{draw.uniform(-30, 30), draw.uniform(-30, 30)}, draw.uniform(1.0, 2.5),
-                     draw.uniform(6.0, 10.0)});
+    hills.push_back({{draw.uniform(-30, 30), draw.uniform(-30, 30)}, draw.uniform(1.0, 2.5), draw.uniform(6.0, 10.0)});
   // Steep mounds (slopes well over 20 degrees) away from the start and the track.
   std::vector<Hill> mounds;
   for (int k = 0; k < 3; ++k) {
@@ -206,8 +202,7 @@ World make_cluttered_world(std::uint64_t seed) {
   const double ravine_x = draw.uniform(14, 16), ravine_depth = 3.5;
   const auto base = [=](double x, double y) {
     const double track = smoothstep(2.0, 4.0, std::abs(y));  // 0 on the track along y = 0
-    double z = (0.1 + 0.2 * track) * value_noise(seed, 0x72, x, y, 2.0) +
-               0.06 * value_noise(seed, 0x73, x, y, 0.7);
+    double z = (0.1 + 0.2 * track) * value_noise(seed, 0x72, x, y, 2.0) + 0.06 * value_noise(seed, 0x73, x, y, 0.7);
     for (const auto& hl : hills) z += hl.at(x, y);
     for (const auto& m : mounds) z += m.at(x, y);
     return z;
@@ -242,8 +237,8 @@ World make_cluttered_world(std::uint64_t seed) {
         add_prism(mesh, Footprint{{x, s * (w - 0.05)}, 0.0, 0.04, 0.04}, z, z + 1.0, false, label::bridge);
       }
     for (int s = -1; s <= 1; s += 2)
-      add_prism(mesh, Footprint{{ravine_x, s * (w - 0.05)}, 0.0, 4.0, 0.04}, z0d + 0.95,
-                0.5 * (z0d + z1d) + 1.05, true, label::bridge);
+      add_prism(mesh, Footprint{{ravine_x, s * (w - 0.05)}, 0.0, 4.0, 0.04}, z0d + 0.95, 0.5 * (z0d + z1d) + 1.05, true,
+                label::bridge);
     for (int s = -1; s <= 1; s += 2) {
       const double px = ravine_x + s * 1.5;
       const double zt = z0d + (z1d - z0d) * (px - x0) / (x1 - x0) - t;
@@ -282,8 +277,8 @@ World make_cluttered_world(std::uint64_t seed) {
     const double r = draw.uniform(0.4, 1.5);
     if (auto at = keep.place(draw, 33, r + 0.5)) add_rock(mesh, h, *at, r, seed, 0x90 + static_cast<std::uint64_t>(k));
   }
-  return World("cluttered", std::move(mesh), ExplorationArea::rectangle(-33, -33, 33, 33),
-               start_at_origin(0.0), builtin_label_names());
+  return World("cluttered", std::move(mesh), ExplorationArea::rectangle(-33, -33, 33, 33), start_at_origin(0.0),
+               builtin_label_names());
 }
 
 const std::vector<std::string>& builtin_world_names() {

@@ -150,8 +150,7 @@ World make_world(std::string_view name_or_file, std::uint64_t seed) {
   if (ext != ".obj" && ext != ".ply")
     throw std::invalid_argument("unknown world '" + std::string(name_or_file) +
                                 "' (expected simple, structured, cluttered or a .obj/.ply file)");
-  if (!std::filesystem::exists(path))
-    throw std::invalid_argument(path.string() + ": no such file");
+  if (!std::filesystem::exists(path)) throw std::invalid_argument(path.string() + ": no such file");
   return load_mesh_world(path);
 }
 

@@ -33,8 +33,7 @@ void add_heightfield(TriangleMesh& mesh, double x_min, double y_min, double cell
     for (int i = 0; i < nx; ++i) mesh.add_quad(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1), label);
 }
 
-void add_prism(TriangleMesh& mesh, const Footprint& f, double z_bottom, double z_top, bool lid,
-               std::uint16_t label) {
+void add_prism(TriangleMesh& mesh, const Footprint& f, double z_bottom, double z_top, bool lid, std::uint16_t label) {
   std::uint32_t lo[4], hi[4];
   for (int k = 0; k < 4; ++k) {
     const Eigen::Vector2d c = f.corner(k);
@@ -48,8 +47,7 @@ void add_prism(TriangleMesh& mesh, const Footprint& f, double z_bottom, double z
   if (lid) mesh.add_quad(hi[0], hi[1], hi[2], hi[3], label);
 }
 
-void add_gable_roof(TriangleMesh& mesh, const Footprint& f, double z_eave, double rise_m,
-                    std::uint16_t label) {
+void add_gable_roof(TriangleMesh& mesh, const Footprint& f, double z_eave, double rise_m, std::uint16_t label) {
   std::uint32_t e[4];
   for (int k = 0; k < 4; ++k) {
     const Eigen::Vector2d c = f.corner(k);
@@ -60,14 +58,14 @@ void add_gable_roof(TriangleMesh& mesh, const Footprint& f, double z_eave, doubl
   const Eigen::Vector2d r1 = 0.5 * (f.corner(1) + f.corner(2));
   const auto a = mesh.add_vertex(Eigen::Vector3d(r0.x(), r0.y(), z_eave + rise_m).cast<float>());
   const auto b = mesh.add_vertex(Eigen::Vector3d(r1.x(), r1.y(), z_eave + rise_m).cast<float>());
-  mesh.add_quad(e[0], e[1], b, a, label);  // slope on the -y side
-  mesh.add_quad(e[2], e[3], a, b, label);  // slope on the +y side
+  mesh.add_quad(e[0], e[1], b, a, label);   // slope on the -y side
+  mesh.add_quad(e[2], e[3], a, b, label);   // slope on the +y side
   mesh.add_triangle(e[3], e[0], a, label);  // gable ends
   mesh.add_triangle(e[1], e[2], b, label);
 }
 
-void add_cylinder(TriangleMesh& mesh, const Eigen::Vector3d& base, double radius_m, double height_m,
-                  int segments, std::uint16_t label) {
+void add_cylinder(TriangleMesh& mesh, const Eigen::Vector3d& base, double radius_m, double height_m, int segments,
+                  std::uint16_t label) {
   const auto first = static_cast<std::uint32_t>(mesh.vertices.size());
   for (int k = 0; k < segments; ++k) {
     const double a = 2.0 * std::numbers::pi * k / segments;
@@ -84,9 +82,8 @@ void add_cylinder(TriangleMesh& mesh, const Eigen::Vector3d& base, double radius
   }
 }
 
-void add_ellipsoid(TriangleMesh& mesh, const Eigen::Vector3d& centre, const Eigen::Vector3d& radii,
-                   int slices, int stacks, std::uint16_t label,
-                   const std::function<double(double, double)>& radial_scale) {
+void add_ellipsoid(TriangleMesh& mesh, const Eigen::Vector3d& centre, const Eigen::Vector3d& radii, int slices,
+                   int stacks, std::uint16_t label, const std::function<double(double, double)>& radial_scale) {
   const auto point = [&](double theta, double phi) {
     const double s = radial_scale ? radial_scale(theta, phi) : 1.0;
     const double ux = std::sin(theta) * std::cos(phi), uy = std::sin(theta) * std::sin(phi);
@@ -101,9 +98,7 @@ void add_ellipsoid(TriangleMesh& mesh, const Eigen::Vector3d& centre, const Eige
     for (int p = 0; p < slices; ++p)
       mesh.add_vertex(point(std::numbers::pi * t / stacks, 2.0 * std::numbers::pi * p / slices));
   const auto south = mesh.add_vertex(point(std::numbers::pi, 0.0));
-  const auto at = [&](int t, int p) {
-    return ring0 + static_cast<std::uint32_t>((t - 1) * slices + (p % slices));
-  };
+  const auto at = [&](int t, int p) { return ring0 + static_cast<std::uint32_t>((t - 1) * slices + (p % slices)); };
   for (int p = 0; p < slices; ++p) {
     mesh.add_triangle(north, at(1, p), at(1, p + 1), label);
     mesh.add_triangle(south, at(stacks - 1, p + 1), at(stacks - 1, p), label);

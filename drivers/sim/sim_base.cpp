@@ -28,9 +28,7 @@ std::string at_xy(const Eigen::Vector2d& p) {
 
 }  // namespace
 
-double tilt_rad(const Eigen::Isometry3d& T) {
-  return std::acos(std::clamp(T.linear()(2, 2), -1.0, 1.0));
-}
+double tilt_rad(const Eigen::Isometry3d& T) { return std::acos(std::clamp(T.linear()(2, 2), -1.0, 1.0)); }
 
 SimBase::SimBase(const World& world, BaseParams params, std::uint64_t seed)
     : world_(&world), params_(params), seed_(seed) {
@@ -70,8 +68,7 @@ SimBase::SimBase(const World& world, BaseParams params, std::uint64_t seed)
   yaw_ = yaw;
 }
 
-std::optional<Eigen::Isometry3d> SimBase::rest_on_ground(double x, double y, double yaw,
-                                                         double z_from) const {
+std::optional<Eigen::Isometry3d> SimBase::rest_on_ground(double x, double y, double yaw, double z_from) const {
   const Eigen::Vector3d f(std::cos(yaw), std::sin(yaw), 0.0), l(-std::sin(yaw), std::cos(yaw), 0.0);
   const double hl = 0.5 * params_.wheelbase_m, hw = 0.5 * params_.track_m;
   double z[4];  // front-left, front-right, rear-left, rear-right
@@ -96,12 +93,10 @@ std::optional<Eigen::Isometry3d> SimBase::rest_on_ground(double x, double y, dou
 
 void SimBase::place(double x, double y, double yaw_rad) {
   const auto ground = ground_at(*world_, x, y, params_.sensor_height_m + 0.5);
-  if (!ground)
-    throw std::invalid_argument("world " + world_->name() + ": no ground at " + at_xy({x, y}));
+  if (!ground) throw std::invalid_argument("world " + world_->name() + ": no ground at " + at_xy({x, y}));
   const double z = ground->point.z();
   auto pose = rest_on_ground(x, y, yaw_rad, z + 0.5);
-  if (!pose)
-    throw std::invalid_argument("world " + world_->name() + ": a wheel has no ground at " + at_xy({x, y}));
+  if (!pose) throw std::invalid_argument("world " + world_->name() + ": a wheel has no ground at " + at_xy({x, y}));
   T_world_base_ = *pose;
   yaw_ = wrap_pi(yaw_rad);
   track_.clear();
@@ -211,9 +206,9 @@ void SimBase::step_to(const Eigen::Isometry3d& pose, double yaw_rad, double s) {
   odometer_m_ += s;
   // Odometry drift: a random walk, variance proportional to distance (k^2 s).
   const double sq = std::sqrt(s);
-  drift_xy_ += p.drift_xy_per_sqrt_m * sq *
-               Eigen::Vector2d(rng::normal(seed_, drift_stream, 3 * steps_),
-                               rng::normal(seed_, drift_stream, 3 * steps_ + 1));
+  drift_xy_ +=
+      p.drift_xy_per_sqrt_m * sq *
+      Eigen::Vector2d(rng::normal(seed_, drift_stream, 3 * steps_), rng::normal(seed_, drift_stream, 3 * steps_ + 1));
   drift_yaw_ += p.drift_yaw_deg_per_sqrt_m * deg * sq * rng::normal(seed_, drift_stream, 3 * steps_ + 2);
   ++steps_;
 }

@@ -19,12 +19,12 @@
 namespace vantage::sim {
 
 struct BaseParams {
-  double sensor_height_m = 1.0;   // laser optical centre above the base origin (on the ground)
-  double wheelbase_m = 1.0;       // footprint used for pitch and roll
+  double sensor_height_m = 1.0;  // laser optical centre above the base origin (on the ground)
+  double wheelbase_m = 1.0;      // footprint used for pitch and roll
   double track_m = 0.7;
-  double max_slope_deg = 20.0;    // theta: steeper ground stops the base
-  double max_step_m = 0.25;       // highest ledge a wheel climbs in one step
-  double drive_step_m = 0.1;      // integration step of the path follower
+  double max_slope_deg = 20.0;  // theta: steeper ground stops the base
+  double max_step_m = 0.25;     // highest ledge a wheel climbs in one step
+  double drive_step_m = 0.1;    // integration step of the path follower
   // Pure pursuit: the base steers for the path point this far along the path
   // beyond the point of it closest to the base (at least drive_step_m); a
   // waypoint beside or behind the base is not chased.
@@ -37,7 +37,7 @@ struct BaseParams {
   double dgps_sigma_z_m = 0.1;
   double heading_sigma_deg = 2.0;
   double roll_pitch_sigma_deg = 0.5;
-  double drift_xy_per_sqrt_m = 0.02;     // odometry random walk: sigma = k sqrt(distance)
+  double drift_xy_per_sqrt_m = 0.02;  // odometry random walk: sigma = k sqrt(distance)
   double drift_yaw_deg_per_sqrt_m = 0.1;
 };
 
@@ -63,8 +63,7 @@ class SimBase final : public Base {
 
   // Base pose resting on the ground at (x, y, yaw), or nothing if a wheel has
   // no ground below z_from.
-  std::optional<Eigen::Isometry3d> rest_on_ground(double x, double y, double yaw_rad,
-                                                  double z_from) const;
+  std::optional<Eigen::Isometry3d> rest_on_ground(double x, double y, double yaw_rad, double z_from) const;
 
  private:
   // Why the next step of `step_m` along the chassis' own (pitched) x axis is
@@ -87,8 +86,8 @@ class SimBase final : public Base {
   Eigen::Isometry3d T_world_base_ = Eigen::Isometry3d::Identity();
   double yaw_ = 0.0;
   double odometer_m_ = 0.0;
-  std::uint64_t stop_ = 0;       // one DGPS fix per stop
-  std::uint64_t steps_ = 0;      // drive steps so far (odometry noise counter)
+  std::uint64_t stop_ = 0;   // one DGPS fix per stop
+  std::uint64_t steps_ = 0;  // drive steps so far (odometry noise counter)
   Eigen::Vector2d drift_xy_ = Eigen::Vector2d::Zero();
   double drift_yaw_ = 0.0;
   std::vector<TrackPose> track_;  // poses driven from, oldest first, the last backup_m of them

@@ -18,8 +18,7 @@ constexpr std::uint64_t range_noise_stream = 0x1A5Eull << 48;
 
 std::uint32_t steps(double span_deg, double step_deg, const char* what) {
   if (!(step_deg > 0.0) || !(span_deg > 0.0))
-    throw std::invalid_argument(std::string("laser: ") + what + " step must be > 0, got " +
-                                std::to_string(step_deg));
+    throw std::invalid_argument(std::string("laser: ") + what + " step must be > 0, got " + std::to_string(step_deg));
   const double n = span_deg / step_deg;
   if (std::abs(n - std::round(n)) > 1e-9 || n > 1e5)
     throw std::invalid_argument(std::string("laser: ") + what + " step " + std::to_string(step_deg) +
@@ -33,12 +32,11 @@ FanGeometry fan_geometry(const LaserParams& laser) {
   if (!(laser.fan_deg > 0.0 && laser.fan_deg <= 360.0))
     throw std::invalid_argument("laser: fan_deg must be in (0, 360], got " + std::to_string(laser.fan_deg));
   if (!(laser.min_range_m >= 0.0 && laser.max_range_m > laser.min_range_m))
-    throw std::invalid_argument("laser: need 0 <= min_range_m < max_range_m, got " +
-                                std::to_string(laser.min_range_m) + " and " + std::to_string(laser.max_range_m));
+    throw std::invalid_argument("laser: need 0 <= min_range_m < max_range_m, got " + std::to_string(laser.min_range_m) +
+                                " and " + std::to_string(laser.max_range_m));
   if (!(laser.range_sigma_m >= 0.0) || !(laser.range_quantum_m > 0.0))
     throw std::invalid_argument("laser: need range_sigma_m >= 0 and range_quantum_m > 0, got " +
-                                std::to_string(laser.range_sigma_m) + " and " +
-                                std::to_string(laser.range_quantum_m));
+                                std::to_string(laser.range_sigma_m) + " and " + std::to_string(laser.range_quantum_m));
   FanGeometry fan;
   fan.cols = steps(laser.fan_deg, laser.beam_step_deg, "beam") + 1;
   fan.first_beam_rad = -0.5 * laser.fan_deg * deg;
@@ -57,9 +55,8 @@ std::vector<double> sweep_angles(const TurretParams& turret) {
   return psi;
 }
 
-RawScan simulate_sweep(const World& world, const Eigen::Isometry3d& T_world_sensor,
-                       const LaserParams& laser, std::span<const double> turret_rad,
-                       std::uint64_t seed, std::uint64_t sequence) {
+RawScan simulate_sweep(const World& world, const Eigen::Isometry3d& T_world_sensor, const LaserParams& laser,
+                       std::span<const double> turret_rad, std::uint64_t seed, std::uint64_t sequence) {
   RawScan scan;
   scan.fan = fan_geometry(laser);
   scan.fan.rows = static_cast<std::uint32_t>(turret_rad.size());
@@ -133,9 +130,9 @@ RawScan simulate_sweep(const World& world, const Eigen::Isometry3d& T_world_sens
         // (seed, sequence, pair index) so no draw depends on the thread.
         double normal[16];
         for (int k = 0; k < 16; k += 2) {
-          const bool used = rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID ||
-                            (c0 + static_cast<std::uint32_t>(k) + 1 < cols &&
-                             rh.hit.geomID[k + 1] != RTC_INVALID_GEOMETRY_ID);
+          const bool used =
+              rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID ||
+              (c0 + static_cast<std::uint32_t>(k) + 1 < cols && rh.hit.geomID[k + 1] != RTC_INVALID_GEOMETRY_ID);
           if (!used || c0 + static_cast<std::uint32_t>(k) >= cols) continue;
           const std::uint64_t pair = r * pairs_per_row + (c0 + static_cast<std::uint32_t>(k)) / 2;
           const double radius = std::sqrt(-2.0 * std::log(rng::uniform(seed, stream, 2 * pair)));

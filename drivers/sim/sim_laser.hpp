@@ -18,12 +18,12 @@
 namespace vantage::sim {
 
 struct LaserParams {
-  double fan_deg = 270.0;           // LMS-111 field of view
-  double beam_step_deg = 0.5;       // res_t: beam step inside a profile, 0.5 or 0.25
+  double fan_deg = 270.0;      // LMS-111 field of view
+  double beam_step_deg = 0.5;  // res_t: beam step inside a profile, 0.5 or 0.25
   double min_range_m = 0.5;
-  double max_range_m = 20.0;        // no return beyond (range 0)
-  double range_sigma_m = 0.012;     // statistical range error, 1 sigma
-  double range_quantum_m = 0.001;   // the LMS reports whole millimetres
+  double max_range_m = 20.0;       // no return beyond (range 0)
+  double range_sigma_m = 0.012;    // statistical range error, 1 sigma
+  double range_quantum_m = 0.001;  // the LMS reports whole millimetres
 };
 
 struct TurretParams {
@@ -40,9 +40,8 @@ std::vector<double> sweep_angles(const TurretParams& turret);
 // keyed by (seed, sequence, beam pair of the profile): independent of thread count.
 // Ray batches of 16 go to Embree (rtcIntersect16, coherent), profiles in
 // parallel through kernels/core/parallel.hpp.
-RawScan simulate_sweep(const World& world, const Eigen::Isometry3d& T_world_sensor,
-                       const LaserParams& laser, std::span<const double> turret_rad,
-                       std::uint64_t seed, std::uint64_t sequence);
+RawScan simulate_sweep(const World& world, const Eigen::Isometry3d& T_world_sensor, const LaserParams& laser,
+                       std::span<const double> turret_rad, std::uint64_t seed, std::uint64_t sequence);
 
 // An ideal turret: reaches every commanded angle exactly.
 class SimTurret final : public Turret {
@@ -62,8 +61,7 @@ class SimTurret final : public Turret {
 // must outlive it and stay where it is.
 class SimLaser final : public Laser {
  public:
-  SimLaser(const World& world, LaserParams params, std::uint64_t seed)
-      : world_(&world), params_(params), seed_(seed) {}
+  SimLaser(const World& world, LaserParams params, std::uint64_t seed) : world_(&world), params_(params), seed_(seed) {}
   void set_pose(const Eigen::Isometry3d& T_world_sensor) { T_world_sensor_ = T_world_sensor; }
   const Eigen::Isometry3d& pose() const { return T_world_sensor_; }
   FanGeometry fan() const override { return fan_geometry(params_); }

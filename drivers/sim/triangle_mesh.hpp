@@ -12,9 +12,9 @@
 namespace vantage::sim {
 
 struct TriangleMesh {
-  std::vector<Eigen::Vector3f> vertices;              // world frame, metres
-  std::vector<std::array<std::uint32_t, 3>> faces;    // indices into vertices
-  std::vector<std::uint16_t> labels;                  // surface_label per face
+  std::vector<Eigen::Vector3f> vertices;            // world frame, metres
+  std::vector<std::array<std::uint32_t, 3>> faces;  // indices into vertices
+  std::vector<std::uint16_t> labels;                // surface_label per face
 
   std::size_t size() const { return faces.size(); }
 
@@ -27,8 +27,7 @@ struct TriangleMesh {
     labels.push_back(label);
   }
   // Quad a-b-c-d (in order around its edge) as two triangles.
-  void add_quad(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d,
-                std::uint16_t label) {
+  void add_quad(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d, std::uint16_t label) {
     add_triangle(a, b, c, label);
     add_triangle(a, c, d, label);
   }

@@ -28,8 +28,8 @@ void check(RTCDevice device, const std::string& what) {
 
 }  // namespace
 
-World::World(std::string name, TriangleMesh mesh, ExplorationArea area,
-             Eigen::Isometry3d T_world_start, std::vector<std::string> label_names)
+World::World(std::string name, TriangleMesh mesh, ExplorationArea area, Eigen::Isometry3d T_world_start,
+             std::vector<std::string> label_names)
     : name_(std::move(name)),
       mesh_(std::move(mesh)),
       area_(std::move(area)),
@@ -38,8 +38,8 @@ World::World(std::string name, TriangleMesh mesh, ExplorationArea area,
       rt_(std::make_unique<Embree>()) {
   if (mesh_.faces.empty()) throw std::invalid_argument("world " + name_ + ": the mesh has no triangles");
   if (mesh_.labels.size() != mesh_.faces.size())
-    throw std::invalid_argument("world " + name_ + ": " + std::to_string(mesh_.labels.size()) +
-                                " labels for " + std::to_string(mesh_.faces.size()) + " triangles");
+    throw std::invalid_argument("world " + name_ + ": " + std::to_string(mesh_.labels.size()) + " labels for " +
+                                std::to_string(mesh_.faces.size()) + " triangles");
   if (area_.polygon.size() < 3)
     throw std::invalid_argument("world " + name_ + ": the exploration area needs >= 3 corners");
   lo_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::max());
@@ -51,19 +51,17 @@ World::World(std::string name, TriangleMesh mesh, ExplorationArea area,
   for (std::size_t f = 0; f < mesh_.faces.size(); ++f)
     for (auto i : mesh_.faces[f])
       if (i >= mesh_.vertices.size())
-        throw std::invalid_argument("world " + name_ + ": triangle " + std::to_string(f) +
-                                    " uses vertex " + std::to_string(i) + " of " +
-                                    std::to_string(mesh_.vertices.size()));
+        throw std::invalid_argument("world " + name_ + ": triangle " + std::to_string(f) + " uses vertex " +
+                                    std::to_string(i) + " of " + std::to_string(mesh_.vertices.size()));
 
   rt_->device = rtcNewDevice("verbose=0");
   if (!rt_->device) throw std::runtime_error("world " + name_ + ": Embree device creation failed");
   RTCGeometry geom = rtcNewGeometry(rt_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
   // Embree allocates (and pads) both buffers, so its 16-byte loads stay in bounds.
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                       RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                       mesh_.vertices.size()));
-  auto* t = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(std::uint32_t), mesh_.faces.size()));
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                        3 * sizeof(float), mesh_.vertices.size()));
+  auto* t = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                3 * sizeof(std::uint32_t), mesh_.faces.size()));
   check(rt_->device, "allocate the mesh buffers of world " + name_);
   std::memcpy(v, mesh_.vertices.data(), mesh_.vertices.size() * 3 * sizeof(float));
   std::memcpy(t, mesh_.faces.data(), mesh_.faces.size() * 3 * sizeof(std::uint32_t));

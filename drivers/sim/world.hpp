@@ -12,8 +12,8 @@
 
 #include <Eigen/Geometry>
 
-#include "engine/model/exploration_area.hpp"
 #include "drivers/sim/triangle_mesh.hpp"
+#include "engine/model/exploration_area.hpp"
 
 namespace vantage::sim {
 
@@ -48,8 +48,7 @@ class World {
   Eigen::Vector3d max_corner() const { return hi_; }
 
   // First surface along the ray (direction need not be unit), up to max_m.
-  std::optional<SurfaceHit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                                 double max_m) const;
+  std::optional<SurfaceHit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_m) const;
   // First surface straight down from (x, y, z_from): what a wheel would rest on.
   std::optional<SurfaceHit> surface_below(double x, double y, double z_from) const;
   // Every surface crossing the vertical at (x, y), top to bottom.

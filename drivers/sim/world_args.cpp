@@ -71,8 +71,7 @@ void apply_overrides(World& world, std::string_view area, std::string_view start
   }
 }
 
-World open_world(std::string_view name_or_file, std::uint64_t seed, std::string_view area,
-                 std::string_view start) {
+World open_world(std::string_view name_or_file, std::uint64_t seed, std::string_view area, std::string_view start) {
   try {
     World w = make_world(name_or_file, seed);
     apply_overrides(w, area, start);

@@ -16,9 +16,8 @@ void check_sizes(const Scan& scan) {
   auto check = [&](const char* name, std::size_t size) {
     if (size != n) {
       throw std::invalid_argument("scan " + std::to_string(scan.id) + ": points." + name + " has " +
-                                  std::to_string(size) + " values, expected rows*cols = " +
-                                  std::to_string(p.rows) + "*" + std::to_string(p.cols) + " = " +
-                                  std::to_string(n));
+                                  std::to_string(size) + " values, expected rows*cols = " + std::to_string(p.rows) +
+                                  "*" + std::to_string(p.cols) + " = " + std::to_string(n));
     }
   };
   check("x", p.x.size());
@@ -56,7 +55,8 @@ analysis::GroundFrame ground_frame(const Scan& scan, const AnalysisParams& confi
     for (int k = 0; k < 3; ++k) f.robot_up[k] = static_cast<float>(robot_up[k] / robot_len);
   }
   if (config.estimate_ground_plane) {
-    if (const auto plane = analysis::estimate_ground_plane(scan.points.view(), scan.points.normals(), config.ground_plane)) {
+    if (const auto plane =
+            analysis::estimate_ground_plane(scan.points.view(), scan.points.normals(), config.ground_plane)) {
       for (int k = 0; k < 3; ++k) f.robot_up[k] = plane->up[k];
       f.sensor_height_m = plane->sensor_height_m;
     }
@@ -84,13 +84,14 @@ void analyse_scan(Scan& scan, const AnalysisParams& config, AnalysisWorkspace& w
   ws.slot_triangle.resize(analysis::quad_slot_count(p.rows, p.cols));
   for (auto* f : {&ws.face_x, &ws.face_y, &ws.face_z}) f->resize(triangles);
   analysis::triangulate(points, mesh_params, ws.row_first,
-              analysis::TriangleSpans{t.a, t.b, t.c, t.kept, ws.face_x, ws.face_y, ws.face_z}, ws.slot_triangle);
+                        analysis::TriangleSpans{t.a, t.b, t.c, t.kept, ws.face_x, ws.face_y, ws.face_z},
+                        ws.slot_triangle);
   const TrianglesView tri = t.view();
   const analysis::GridMeshView grid{p.rows, p.cols, ws.slot_triangle};
 
   // 2. Normals and point area (8).
   analysis::normals_and_area(points, tri, analysis::FacesView{ws.face_x, ws.face_y, ws.face_z}, grid,
-                   analysis::NormalSpans{p.nx, p.ny, p.nz}, p.area);
+                             analysis::NormalSpans{p.nx, p.ny, p.nz}, p.area);
   const NormalsView normals = p.normals();
 
   // 3. Ground (2)-(4) and 4. obstacles (5)-(7).
@@ -98,14 +99,14 @@ void analyse_scan(Scan& scan, const AnalysisParams& config, AnalysisWorkspace& w
   ws.local.resize(p.size());
   ws.reachable_cells.resize(analysis::reachable_ground_cells(config.ground.reachable));
   ws.point_ring.resize(config.ground.reachable.on ? p.size() : 0);
-  const analysis::ReachableGround reachable = analysis::reachable_ground(points, frame, config.ground.climb_angle_rad,
-                                                     config.ground.reachable, ws.reachable_cells, ws.point_ring);
+  const analysis::ReachableGround reachable = analysis::reachable_ground(
+      points, frame, config.ground.climb_angle_rad, config.ground.reachable, ws.reachable_cells, ws.point_ring);
   analysis::ground_probability(points, normals, p.area, tri, grid, frame, reachable, config.ground, ws.local, p.ground);
   const std::size_t side = analysis::local_ground_side(points, frame, config.obstacle);
   ws.ground_cells.resize(analysis::local_ground_cells(side));
   const analysis::FacesView faces{ws.face_x, ws.face_y, ws.face_z};
-  analysis::obstacle_probability(points, normals, p.area, tri, faces, grid, frame, config.obstacle, side, ws.ground_cells,
-                       ws.local, p.obstacle);
+  analysis::obstacle_probability(points, normals, p.area, tri, faces, grid, frame, config.obstacle, side,
+                                 ws.ground_cells, ws.local, p.obstacle);
 
   // 5. Quality (8)-(10).
   analysis::point_quality(points, normals, p.area, config.quality, p.quality);
@@ -116,7 +117,7 @@ void analyse_scan(Scan& scan, const AnalysisParams& config, AnalysisWorkspace& w
   InterestZoneBuffer& z = scan.interest_zones;
   z.resize(zones);
   analysis::interest_zones(points, tri, ws.zone_first,
-                 analysis::InterestZoneSpans{z.cx, z.cy, z.cz, z.nx, z.ny, z.nz, z.triangle});
+                           analysis::InterestZoneSpans{z.cx, z.cy, z.cz, z.nx, z.ny, z.nz, z.triangle});
 }
 
 void analyse_scan(Scan& scan, const AnalysisParams& config) {

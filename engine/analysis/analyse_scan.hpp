@@ -19,7 +19,7 @@ namespace vantage {
 // robot (sensor height, climbable slope, robot height, step, angular steps)
 // are derived from them (engine/config, derive).
 struct AnalysisParams {
-  analysis::TriangulateParams mesh;      // gamma_min / gamma_max; angular step see below
+  analysis::TriangulateParams mesh;  // gamma_min / gamma_max; angular step see below
   analysis::GroundParams ground;
   analysis::ObstacleParams obstacle;
   analysis::QualityParams quality;
@@ -43,14 +43,14 @@ struct AnalysisParams {
 
 // Buffers reused from scan to scan, so a session allocates once.
 struct AnalysisWorkspace {
-  AlignedVector<std::uint32_t> row_first;      // first triangle per quad row
-  AlignedVector<std::uint32_t> slot_triangle;  // grid slot -> triangle
-  AlignedVector<float> face_x, face_y, face_z; // per triangle, 2 area * normal
-  AlignedVector<std::uint32_t> zone_first;     // first zone per triangle block
-  AlignedVector<float> local;                  // F_pl, then B_l
-  AlignedVector<std::int32_t> ground_cells;    // local ground heights, mm
-  AlignedVector<std::int32_t> reachable_cells; // reachable ground per ring, mm
-  AlignedVector<std::int32_t> point_ring;      // each point's ring of the reachable ground
+  AlignedVector<std::uint32_t> row_first;       // first triangle per quad row
+  AlignedVector<std::uint32_t> slot_triangle;   // grid slot -> triangle
+  AlignedVector<float> face_x, face_y, face_z;  // per triangle, 2 area * normal
+  AlignedVector<std::uint32_t> zone_first;      // first zone per triangle block
+  AlignedVector<float> local;                   // F_pl, then B_l
+  AlignedVector<std::int32_t> ground_cells;     // local ground heights, mm
+  AlignedVector<std::int32_t> reachable_cells;  // reachable ground per ring, mm
+  AlignedVector<std::int32_t> point_ring;       // each point's ring of the reachable ground
 };
 
 // The shape test's angular step for this scan (see AnalysisParams).

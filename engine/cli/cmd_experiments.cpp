@@ -21,7 +21,7 @@ namespace {
 
 struct Experiment {
   const char* world;
-  const char* label;    // row name, as the paper's table
+  const char* label;  // row name, as the paper's table
   const char* planner;
   const char* weights;  // empty: planner default
   // The paper's result (Tables III, V, VII); scans < 0: not in the paper.
@@ -96,64 +96,66 @@ std::string tables(const std::vector<std::pair<const Experiment*, RunRecord>>& r
   return md.str();
 }
 
-const RegisterCommand experiments_command{"experiments", [](CLI::App& app) {
-  auto* cmd = app.add_subcommand("experiments", "run the paper's simulated experiments (4.2) and write their tables");
-  auto out = std::make_shared<std::filesystem::path>();
-  auto seed = std::make_shared<std::uint64_t>(1);
-  auto threads = std::make_shared<int>(2);
-  auto max_scans = std::make_shared<std::int64_t>(60);
-  auto only = std::make_shared<std::string>();
-  auto config_file = std::make_shared<std::string>();
-  cmd->add_option("--out", *out, "output folder: experiments.md and one folder per run")->required();
-  cmd->add_option("--seed", *seed, "seed of every run");
-  cmd->add_option("--threads", *threads, "worker threads");
-  cmd->add_option("--max-scans", *max_scans, "scan budget per run");
-  cmd->add_option("--world", *only, "run only this world's experiments");
-  cmd->add_option("--config", *config_file, "TOML configuration for every run");
-  return [=]() -> int {
-    std::vector<std::pair<ExploreOptions, RunConfig>> plans;
-    std::vector<const Experiment*> chosen;
-    try {
-      for (const Experiment& e : kExperiments) {
-        if (!only->empty() && *only != e.world) continue;
-        ExploreOptions o;
-        o.world = e.world;
-        o.planner = e.planner;
-        o.weights = e.weights;
-        o.config_file = *config_file;
-        o.seed = *seed;
-        o.max_scans = *max_scans;
-        o.progress = false;
-        o.write_model = false;
-        std::string dir = std::string(e.world) + "_" + e.label;
-        std::replace(dir.begin(), dir.end(), ' ', '_');
-        dir.erase(std::remove(dir.begin(), dir.end(), '.'), dir.end());
-        o.out = *out / dir;
-        plans.emplace_back(o, build_config(o));
-        chosen.push_back(&e);
-      }
-    } catch (const std::exception& e) {
-      std::cerr << "vantage experiments: " << e.what() << "\n";
-      return exit_bad_input;
-    }
-    if (chosen.empty()) {
-      std::cerr << "vantage experiments: no experiment for --world " << *only << "\n";
-      return exit_bad_input;
-    }
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::max(1, *threads));
-    std::vector<std::pair<const Experiment*, RunRecord>> runs;
-    for (std::size_t i = 0; i < plans.size(); ++i) {
-      const RunRecord run = run_simulated(plans[i].second, plans[i].first);
-      std::cout << chosen[i]->world << " " << chosen[i]->label << ": " << run.scans.size() << " scans, coverage "
-                << fixed(100.0 * run.coverage, 1) << " %, quality " << fixed(run.quality, 4) << ", distance "
-                << fixed(run.distance_m, 0) << " m, " << fixed(run.wall_s, 0) << " s" << std::endl;
-      runs.emplace_back(chosen[i], run);
-    }
-    io::write_file_atomic(*out / "experiments.md", tables(runs, *seed));
-    std::cout << "experiments: tables in " << (*out / "experiments.md").string() << "\n";
-    return exit_ok;
-  };
-}};
+const RegisterCommand experiments_command{
+    "experiments", [](CLI::App& app) {
+      auto* cmd =
+          app.add_subcommand("experiments", "run the paper's simulated experiments (4.2) and write their tables");
+      auto out = std::make_shared<std::filesystem::path>();
+      auto seed = std::make_shared<std::uint64_t>(1);
+      auto threads = std::make_shared<int>(2);
+      auto max_scans = std::make_shared<std::int64_t>(60);
+      auto only = std::make_shared<std::string>();
+      auto config_file = std::make_shared<std::string>();
+      cmd->add_option("--out", *out, "output folder: experiments.md and one folder per run")->required();
+      cmd->add_option("--seed", *seed, "seed of every run");
+      cmd->add_option("--threads", *threads, "worker threads");
+      cmd->add_option("--max-scans", *max_scans, "scan budget per run");
+      cmd->add_option("--world", *only, "run only this world's experiments");
+      cmd->add_option("--config", *config_file, "TOML configuration for every run");
+      return [=]() -> int {
+        std::vector<std::pair<ExploreOptions, RunConfig>> plans;
+        std::vector<const Experiment*> chosen;
+        try {
+          for (const Experiment& e : kExperiments) {
+            if (!only->empty() && *only != e.world) continue;
+            ExploreOptions o;
+            o.world = e.world;
+            o.planner = e.planner;
+            o.weights = e.weights;
+            o.config_file = *config_file;
+            o.seed = *seed;
+            o.max_scans = *max_scans;
+            o.progress = false;
+            o.write_model = false;
+            std::string dir = std::string(e.world) + "_" + e.label;
+            std::replace(dir.begin(), dir.end(), ' ', '_');
+            dir.erase(std::remove(dir.begin(), dir.end(), '.'), dir.end());
+            o.out = *out / dir;
+            plans.emplace_back(o, build_config(o));
+            chosen.push_back(&e);
+          }
+        } catch (const std::exception& e) {
+          std::cerr << "vantage experiments: " << e.what() << "\n";
+          return exit_bad_input;
+        }
+        if (chosen.empty()) {
+          std::cerr << "vantage experiments: no experiment for --world " << *only << "\n";
+          return exit_bad_input;
+        }
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::max(1, *threads));
+        std::vector<std::pair<const Experiment*, RunRecord>> runs;
+        for (std::size_t i = 0; i < plans.size(); ++i) {
+          const RunRecord run = run_simulated(plans[i].second, plans[i].first);
+          std::cout << chosen[i]->world << " " << chosen[i]->label << ": " << run.scans.size() << " scans, coverage "
+                    << fixed(100.0 * run.coverage, 1) << " %, quality " << fixed(run.quality, 4) << ", distance "
+                    << fixed(run.distance_m, 0) << " m, " << fixed(run.wall_s, 0) << " s" << std::endl;
+          runs.emplace_back(chosen[i], run);
+        }
+        io::write_file_atomic(*out / "experiments.md", tables(runs, *seed));
+        std::cout << "experiments: tables in " << (*out / "experiments.md").string() << "\n";
+        return exit_ok;
+      };
+    }};
 
 }  // namespace
 }  // namespace vantage::cli

@@ -21,11 +21,11 @@
 #include "engine/cli/explore_run.hpp"
 #include "engine/explore/explore.hpp"
 #include "engine/simulation/sim_rig.hpp"
+#include "io/core/files.hpp"
 #include "io/maps/map_figure.hpp"
 #include "io/maps/png.hpp"
 #include "io/maps/ros_map.hpp"
 #include "io/ply/ply.hpp"
-#include "io/core/files.hpp"
 #include "io/report/report.hpp"
 #include "io/session_log/session_log.hpp"
 #include "kernels/core/random.hpp"
@@ -98,8 +98,8 @@ io::PlyMesh merged_model(const Session& session) {
     }
   }
   mesh.comments.push_back("vantage merged model: world frame (x east, y north, z up), metres");
-  mesh.vertex = {{"x", x}, {"y", y}, {"z", z}, {"nx", nx}, {"ny", ny}, {"nz", nz},
-                 {"quality", quality}, {"scan", scan_id}};
+  mesh.vertex = {{"x", x},         {"y", y}, {"z", z}, {"nx", nx}, {"ny", ny}, {"nz", nz}, {"quality", quality},
+                 {"scan", scan_id}};
   return mesh;
 }
 
@@ -140,13 +140,13 @@ void write_maps(const fs::path& out, const Session& session, const RunRecord& ru
 std::string progress_line(const ScanRecord& r) {
   std::ostringstream o;
   const StageTimes& t = r.time;
-  o << "scan " << r.index << ": coverage " << fixed(100.0 * r.coverage, 1) << " %, quality "
-    << fixed(r.quality, 4) << ", distance " << fixed(r.distance_m, 1) << " m";
+  o << "scan " << r.index << ": coverage " << fixed(100.0 * r.coverage, 1) << " %, quality " << fixed(r.quality, 4)
+    << ", distance " << fixed(r.distance_m, 1) << " m";
   if (r.plan.found) o << ", next u " << fixed(r.plan.utility, 4);
   if (r.driven && !r.drive.reached) o << ", base " << r.drive.why_stopped << " (target refused)";
   o << " | scan " << fixed(t.scan_s, 2) << " s, mesh " << fixed(t.mesh_s, 3) << " s, register "
-    << fixed(t.register_s, 3) << " s, analyse " << fixed(t.analyse_s, 3) << " s, project "
-    << fixed(t.project_s, 3) << " s, plan " << fixed(t.plan_s, 3) << " s, drive " << fixed(t.drive_s, 2) << " s";
+    << fixed(t.register_s, 3) << " s, analyse " << fixed(t.analyse_s, 3) << " s, project " << fixed(t.project_s, 3)
+    << " s, plan " << fixed(t.plan_s, 3) << " s, drive " << fixed(t.drive_s, 2) << " s";
   return o.str();
 }
 
@@ -166,7 +166,9 @@ ResumeLog read_resume_log(const fs::path& log_path) {
   ResumeLog r;
   io::replay_session_log(
       log_path, [&](const std::string& toml) { r.config = parse_run_config(toml, log_path.string()); },
-      [&](const RawScan& raw, const PosePrior& prior) { r.stops.push_back(LoggedStop{raw, prior, {}}); },
+      [&](const RawScan& raw, const PosePrior& prior) {
+        r.stops.push_back(LoggedStop{raw, prior, {}});
+      },
       [&](const io::LoggedDrive& d) { r.stops.back().drive = d.drive; });
   return r;
 }
@@ -186,8 +188,8 @@ void catch_up(SimRig& rig, const std::vector<LoggedStop>& stops, const std::stri
     const DriveOutcome again = rig.base.follow(stops[k].drive->waypoints);
     const DriveOutcome& logged = stops[k].drive->outcome;
     if (again.distance_m != logged.distance_m || again.reached != logged.reached)
-      throw std::invalid_argument("--resume: " + log.string() + ": the simulator does not repeat the drive after scan " +
-                                  std::to_string(k));
+      throw std::invalid_argument("--resume: " + log.string() +
+                                  ": the simulator does not repeat the drive after scan " + std::to_string(k));
   }
 }
 
@@ -213,7 +215,9 @@ RunRecord run_in_sim(const RunConfig& config, const ExploreOptions& o, const std
   ExploreHooks hooks;
   hooks.clock = now_s;
   hooks.before_ingest = [&](const RawScan& raw, const PosePrior& prior) { log->append_scan(raw, prior); };
-  hooks.after_drive = [&](std::uint32_t scan, const DrivenPath& drive) { log->append_drive(io::LoggedDrive{scan, drive}); };
+  hooks.after_drive = [&](std::uint32_t scan, const DrivenPath& drive) {
+    log->append_drive(io::LoggedDrive{scan, drive});
+  };
   hooks.after_scan = [&](const ScanRecord& r, const SessionState&) {
     if (o.progress) std::cout << progress_line(r) << std::endl;
   };
@@ -246,66 +250,73 @@ RunRecord resume_simulated(const ExploreOptions& o) {
 
 namespace {
 
-const RegisterCommand explore_command{"explore", [](CLI::App& app) {
-  auto* cmd = app.add_subcommand("explore", "explore a world autonomously (next-best-view) and write the model, maps and reports");
-  auto o = std::make_shared<ExploreOptions>();
-  auto print_config = std::make_shared<bool>(false);
-  cmd->add_option("--world", o->world, "simple | structured | cluttered | a mesh file (.obj, .ply)");
-  cmd->add_option("--planner", o->planner, "nbv | greedy | frontier (default: planner.kind of the configuration)");
-  cmd->add_option("--weights", o->weights, "w_A,w_Q,w_O,w_C of (1), e.g. 0.65,0.25,0.10,0.09");
-  cmd->add_option("--config", o->config_file, "TOML configuration (see engine/config/defaults.toml, docs/configuration.md)");
-  cmd->add_option("--seed", o->seed, "seed of the world, the sensor noise and the planner");
-  cmd->add_option("--max-scans", o->max_scans, "scan budget (stop.max_scans)");
-  cmd->add_option("--out", o->out, "output folder");
-  cmd->add_option("--threads", o->threads, "worker threads (0: all cores)");
-  cmd->add_option("--resume", o->resume,
-                  "continue the crashed run in DIR from its session log (configuration from the log; give its --world)");
-  cmd->add_flag("--no-model", [o](std::int64_t) { o->write_model = false; }, "skip model.ply");
-  cmd->add_flag("--quiet", [o](std::int64_t) { o->progress = false; }, "no progress lines");
-  cmd->add_flag("--print-config", *print_config, "print the effective configuration as TOML and exit");
-  return [o, print_config]() -> int {
-    if (!o->resume.empty() && (!o->out.empty() || !o->planner.empty() || !o->weights.empty() ||
-                               !o->config_file.empty() || o->seed || o->max_scans || *print_config)) {
-      std::cerr << "vantage explore: --resume DIR takes the configuration from DIR's session log and writes into DIR; "
-                   "give only --world, --threads, --quiet, --no-model with it\n";
-      return exit_bad_input;
-    }
-    RunConfig config;
-    try {
-      config = build_config(*o);
-    } catch (const std::exception& e) {
-      std::cerr << "vantage explore: " << e.what() << "\n";
-      return exit_bad_input;
-    }
-    if (*print_config) {
-      std::cout << to_toml(config);
-      return exit_ok;
-    }
-    if (o->out.empty() && o->resume.empty()) {
-      std::cerr << "vantage explore: --out DIR is required\n";
-      return exit_bad_input;
-    }
-    std::optional<tbb::global_control> threads;
-    if (o->threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, o->threads);
-    try {
-      const RunRecord run = o->resume.empty() ? run_simulated(config, *o) : resume_simulated(*o);
-      std::cout << "explore: " << run.scans.size() << " scans, coverage " << fixed(100.0 * run.coverage, 1)
-                << " %, quality " << fixed(run.quality, 4) << ", distance " << fixed(run.distance_m, 1)
-                << " m, stopped by " << to_string(run.stop_reason) << "; outputs in "
-                << (o->resume.empty() ? o->out : o->resume).string() << "\n";
-    } catch (const ConfigError& e) {
-      std::cerr << "vantage explore: " << e.what() << "\n";
-      return exit_bad_input;
-    } catch (const std::invalid_argument& e) {
-      std::cerr << "vantage explore: " << e.what() << "\n";
-      return exit_bad_input;
-    } catch (const io::SessionLogError& e) {
-      std::cerr << "vantage explore: " << e.what() << "\n";
-      return exit_bad_input;
-    }
-    return exit_ok;
-  };
-}};
+const RegisterCommand explore_command{
+    "explore", [](CLI::App& app) {
+      auto* cmd = app.add_subcommand(
+          "explore", "explore a world autonomously (next-best-view) and write the model, maps and reports");
+      auto o = std::make_shared<ExploreOptions>();
+      auto print_config = std::make_shared<bool>(false);
+      cmd->add_option("--world", o->world, "simple | structured | cluttered | a mesh file (.obj, .ply)");
+      cmd->add_option("--planner", o->planner, "nbv | greedy | frontier (default: planner.kind of the configuration)");
+      cmd->add_option("--weights", o->weights, "w_A,w_Q,w_O,w_C of (1), e.g. 0.65,0.25,0.10,0.09");
+      cmd->add_option("--config", o->config_file,
+                      "TOML configuration (see engine/config/defaults.toml, docs/configuration.md)");
+      cmd->add_option("--seed", o->seed, "seed of the world, the sensor noise and the planner");
+      cmd->add_option("--max-scans", o->max_scans, "scan budget (stop.max_scans)");
+      cmd->add_option("--out", o->out, "output folder");
+      cmd->add_option("--threads", o->threads, "worker threads (0: all cores)");
+      cmd->add_option(
+          "--resume", o->resume,
+          "continue the crashed run in DIR from its session log (configuration from the log; give its --world)");
+      cmd->add_flag(
+          "--no-model", [o](std::int64_t) { o->write_model = false; }, "skip model.ply");
+      cmd->add_flag(
+          "--quiet", [o](std::int64_t) { o->progress = false; }, "no progress lines");
+      cmd->add_flag("--print-config", *print_config, "print the effective configuration as TOML and exit");
+      return [o, print_config]() -> int {
+        if (!o->resume.empty() && (!o->out.empty() || !o->planner.empty() || !o->weights.empty() ||
+                                   !o->config_file.empty() || o->seed || o->max_scans || *print_config)) {
+          std::cerr
+              << "vantage explore: --resume DIR takes the configuration from DIR's session log and writes into DIR; "
+                 "give only --world, --threads, --quiet, --no-model with it\n";
+          return exit_bad_input;
+        }
+        RunConfig config;
+        try {
+          config = build_config(*o);
+        } catch (const std::exception& e) {
+          std::cerr << "vantage explore: " << e.what() << "\n";
+          return exit_bad_input;
+        }
+        if (*print_config) {
+          std::cout << to_toml(config);
+          return exit_ok;
+        }
+        if (o->out.empty() && o->resume.empty()) {
+          std::cerr << "vantage explore: --out DIR is required\n";
+          return exit_bad_input;
+        }
+        std::optional<tbb::global_control> threads;
+        if (o->threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, o->threads);
+        try {
+          const RunRecord run = o->resume.empty() ? run_simulated(config, *o) : resume_simulated(*o);
+          std::cout << "explore: " << run.scans.size() << " scans, coverage " << fixed(100.0 * run.coverage, 1)
+                    << " %, quality " << fixed(run.quality, 4) << ", distance " << fixed(run.distance_m, 1)
+                    << " m, stopped by " << to_string(run.stop_reason) << "; outputs in "
+                    << (o->resume.empty() ? o->out : o->resume).string() << "\n";
+        } catch (const ConfigError& e) {
+          std::cerr << "vantage explore: " << e.what() << "\n";
+          return exit_bad_input;
+        } catch (const std::invalid_argument& e) {
+          std::cerr << "vantage explore: " << e.what() << "\n";
+          return exit_bad_input;
+        } catch (const io::SessionLogError& e) {
+          std::cerr << "vantage explore: " << e.what() << "\n";
+          return exit_bad_input;
+        }
+        return exit_ok;
+      };
+    }};
 
 }  // namespace
 }  // namespace vantage::cli

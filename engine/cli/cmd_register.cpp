@@ -68,48 +68,48 @@ struct RegisterOptions {
   double voxel_m = slam::IcpParams{}.source_voxel.voxel_m;
 };
 
-static const RegisterCommand register_register{"register", [](CLI::App& app) {
-  auto o = std::make_shared<RegisterOptions>();
-  auto* cmd = app.add_subcommand("register", "align SRC to TARGET by point-to-plane ICP and print T_target_source");
-  cmd->add_option("SRC", o->source, "source cloud (.pcd, .vtk, .csv, .3d)")->required();
-  cmd->add_option("TARGET", o->target, "target cloud (.pcd, .vtk, .csv, .3d)")->required();
-  cmd->add_option("--init", o->init, "initial T_target_source x,y,z,roll,pitch,yaw (m, degrees)");
-  cmd->add_option("--voxel", o->voxel_m, "voxel size of both clouds, m")->capture_default_str();
-  return [o]() -> int {
-    slam::IcpParams p;
-    Eigen::Isometry3d T0 = Eigen::Isometry3d::Identity();
-    PointCloud src, tgt;
-    try {
-      if (!(o->voxel_m > 0.0)) throw std::invalid_argument("--voxel: must be > 0");
-      p.source_voxel.voxel_m = p.target_voxel.voxel_m = o->voxel_m;
-      if (!o->init.empty()) T0 = parse_init(o->init);
-      src = read_cloud(o->source);
-      tgt = read_cloud(o->target);
-    } catch (const std::exception& e) {
-      std::cerr << "vantage register: " << e.what() << "\n";
-      return exit_bad_input;
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    const slam::IcpTarget target = slam::prepare_target(tgt.view(), p);
-    const slam::IcpResult r = slam::align(src.view(), target, T0, p);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const Eigen::Matrix4d M = r.T_target_source.matrix();
-    std::printf("T_target_source:\n");
-    for (int i = 0; i < 4; ++i)
-      std::printf("  %12.8f %12.8f %12.8f %12.8f\n", M(i, 0), M(i, 1), M(i, 2), M(i, 3));
-    const Eigen::Vector3d w = slam::so3_log(r.T_target_source.linear());
-    std::printf("translation: %.4f m, rotation: %.4f deg\n", r.T_target_source.translation().norm(),
-                w.norm() * 180.0 / std::numbers::pi);
-    std::printf("fitness: %.4f (%zu of %zu points within %.2f m), rmse: %.4f m\n", r.fitness,
-                r.correspondences, r.source_points, p.final_max_distance_m, r.rmse_m);
-    std::printf("iterations: %d, converged: %s, time: %.1f ms\n", r.iterations, r.converged ? "yes" : "no", ms);
-    if (!r.success) {
-      std::printf("registration failed: %s\n", r.message.c_str());
-      return exit_failure;
-    }
-    return exit_ok;
-  };
-}};
+static const RegisterCommand register_register{
+    "register", [](CLI::App& app) {
+      auto o = std::make_shared<RegisterOptions>();
+      auto* cmd = app.add_subcommand("register", "align SRC to TARGET by point-to-plane ICP and print T_target_source");
+      cmd->add_option("SRC", o->source, "source cloud (.pcd, .vtk, .csv, .3d)")->required();
+      cmd->add_option("TARGET", o->target, "target cloud (.pcd, .vtk, .csv, .3d)")->required();
+      cmd->add_option("--init", o->init, "initial T_target_source x,y,z,roll,pitch,yaw (m, degrees)");
+      cmd->add_option("--voxel", o->voxel_m, "voxel size of both clouds, m")->capture_default_str();
+      return [o]() -> int {
+        slam::IcpParams p;
+        Eigen::Isometry3d T0 = Eigen::Isometry3d::Identity();
+        PointCloud src, tgt;
+        try {
+          if (!(o->voxel_m > 0.0)) throw std::invalid_argument("--voxel: must be > 0");
+          p.source_voxel.voxel_m = p.target_voxel.voxel_m = o->voxel_m;
+          if (!o->init.empty()) T0 = parse_init(o->init);
+          src = read_cloud(o->source);
+          tgt = read_cloud(o->target);
+        } catch (const std::exception& e) {
+          std::cerr << "vantage register: " << e.what() << "\n";
+          return exit_bad_input;
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        const slam::IcpTarget target = slam::prepare_target(tgt.view(), p);
+        const slam::IcpResult r = slam::align(src.view(), target, T0, p);
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        const Eigen::Matrix4d M = r.T_target_source.matrix();
+        std::printf("T_target_source:\n");
+        for (int i = 0; i < 4; ++i) std::printf("  %12.8f %12.8f %12.8f %12.8f\n", M(i, 0), M(i, 1), M(i, 2), M(i, 3));
+        const Eigen::Vector3d w = slam::so3_log(r.T_target_source.linear());
+        std::printf("translation: %.4f m, rotation: %.4f deg\n", r.T_target_source.translation().norm(),
+                    w.norm() * 180.0 / std::numbers::pi);
+        std::printf("fitness: %.4f (%zu of %zu points within %.2f m), rmse: %.4f m\n", r.fitness, r.correspondences,
+                    r.source_points, p.final_max_distance_m, r.rmse_m);
+        std::printf("iterations: %d, converged: %s, time: %.1f ms\n", r.iterations, r.converged ? "yes" : "no", ms);
+        if (!r.success) {
+          std::printf("registration failed: %s\n", r.message.c_str());
+          return exit_failure;
+        }
+        return exit_ok;
+      };
+    }};
 
 }  // namespace
 }  // namespace vantage::cli

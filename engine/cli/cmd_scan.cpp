@@ -32,8 +32,8 @@ struct ScanOptions {
   bool ascii = false;
 };
 
-io::PlyMesh scan_points(const RawScan& raw, const Eigen::Isometry3d& T_world_sensor,
-                        const std::string& world, const ScanOptions& o, const sim::PlanarPose& pose) {
+io::PlyMesh scan_points(const RawScan& raw, const Eigen::Isometry3d& T_world_sensor, const std::string& world,
+                        const ScanOptions& o, const sim::PlanarPose& pose) {
   const Scan scan = scan_from_raw(raw, 0, PosePrior{});
   const PointBuffer& p = scan.points;
   std::vector<float> x, y, z, range;
@@ -52,7 +52,7 @@ io::PlyMesh scan_points(const RawScan& raw, const Eigen::Isometry3d& T_world_sen
       label.push_back(p.label.empty() ? 0 : p.label[i]);
     }
   io::PlyMesh ply;
-  ply.vertex = {{"x", std::move(x)},     {"y", std::move(y)},     {"z", std::move(z)},
+  ply.vertex = {{"x", std::move(x)},         {"y", std::move(y)},     {"z", std::move(z)},
                 {"range", std::move(range)}, {"row", std::move(row)}, {"col", std::move(col)},
                 {"label", std::move(label)}};
   std::ostringstream c1, c2, c3;
@@ -73,49 +73,51 @@ io::PlyMesh scan_points(const RawScan& raw, const Eigen::Isometry3d& T_world_sen
 
 }  // namespace
 
-static const RegisterCommand register_scan{"scan", [](CLI::App& app) {
-  auto o = std::make_shared<ScanOptions>();
-  auto* cmd = app.add_subcommand("scan", "Simulate one stop-and-scan view and write its points as PLY");
-  cmd->add_option("--world", o->world, "simple | structured | cluttered | FILE.obj | FILE.ply")->capture_default_str();
-  cmd->add_option("--pose", o->pose, "base pose X,Y,YAW on the ground (metres, degrees)")->required();
-  cmd->add_option("--seed", o->seed, "seed of the world and of the range noise")->capture_default_str();
-  cmd->add_option("--step", o->step, "angular step of beams and turret, degrees: 0.5 or 0.25")->capture_default_str();
-  cmd->add_flag("--full-turn", o->full_turn, "turn the turret 360 degrees instead of 180");
-  cmd->add_option("--area", o->area, "exploration area override (mesh worlds)");
-  cmd->add_option("--start", o->start, "start pose override X,Y[,YAW]");
-  cmd->add_option("--out", o->out, "output PLY file")->required();
-  cmd->add_flag("--ascii", o->ascii, "write ASCII PLY instead of binary little-endian");
-  return [o]() -> int {
-    std::optional<sim::World> world;
-    std::optional<sim::SimBase> base;
-    sim::PlanarPose pose;
-    sim::LaserParams laser;
-    sim::TurretParams turret;
-    try {
-      if (o->step != "0.5" && o->step != "0.25")
-        throw std::invalid_argument("--step '" + o->step + "': expected 0.5 or 0.25");
-      laser.beam_step_deg = turret.step_deg = std::stod(o->step);
-      turret.sweep_deg = o->full_turn ? 360.0 : 180.0;
-      pose = sim::parse_planar_pose(o->pose, "--pose", true);
-      world.emplace(sim::open_world(o->world, o->seed, o->area, o->start));
-      base.emplace(*world, sim::BaseParams{}, o->seed);
-      base->place(pose.x, pose.y, pose.yaw_rad);
-    } catch (const std::invalid_argument& e) {
-      std::cerr << "vantage scan: " << e.what() << "\n";
-      return exit_bad_input;
-    }
-    sim::SimLaser lms(*world, laser, o->seed);
-    sim::SimTurret spin(turret);
-    lms.set_pose(base->T_world_sensor());
-    const RawScan raw = lms.acquire_sweep(spin, 0);
-    const io::PlyMesh ply = scan_points(raw, base->T_world_sensor(), world->name(), *o, pose);
-    io::write_ply(o->out, ply, o->ascii ? io::PlyFormat::ascii : io::PlyFormat::binary_little_endian);
-    const Eigen::Vector3d s = base->T_world_sensor().translation();
-    std::cout << "scan of " << world->name() << ": " << ply.vertex_count() << " points of "
-              << raw.range_m.size() << " beams from sensor at (" << s.x() << ", " << s.y() << ", " << s.z()
-              << ") -> " << o->out << "\n";
-    return exit_ok;
-  };
-}};
+static const RegisterCommand register_scan{
+    "scan", [](CLI::App& app) {
+      auto o = std::make_shared<ScanOptions>();
+      auto* cmd = app.add_subcommand("scan", "Simulate one stop-and-scan view and write its points as PLY");
+      cmd->add_option("--world", o->world, "simple | structured | cluttered | FILE.obj | FILE.ply")
+          ->capture_default_str();
+      cmd->add_option("--pose", o->pose, "base pose X,Y,YAW on the ground (metres, degrees)")->required();
+      cmd->add_option("--seed", o->seed, "seed of the world and of the range noise")->capture_default_str();
+      cmd->add_option("--step", o->step, "angular step of beams and turret, degrees: 0.5 or 0.25")
+          ->capture_default_str();
+      cmd->add_flag("--full-turn", o->full_turn, "turn the turret 360 degrees instead of 180");
+      cmd->add_option("--area", o->area, "exploration area override (mesh worlds)");
+      cmd->add_option("--start", o->start, "start pose override X,Y[,YAW]");
+      cmd->add_option("--out", o->out, "output PLY file")->required();
+      cmd->add_flag("--ascii", o->ascii, "write ASCII PLY instead of binary little-endian");
+      return [o]() -> int {
+        std::optional<sim::World> world;
+        std::optional<sim::SimBase> base;
+        sim::PlanarPose pose;
+        sim::LaserParams laser;
+        sim::TurretParams turret;
+        try {
+          if (o->step != "0.5" && o->step != "0.25")
+            throw std::invalid_argument("--step '" + o->step + "': expected 0.5 or 0.25");
+          laser.beam_step_deg = turret.step_deg = std::stod(o->step);
+          turret.sweep_deg = o->full_turn ? 360.0 : 180.0;
+          pose = sim::parse_planar_pose(o->pose, "--pose", true);
+          world.emplace(sim::open_world(o->world, o->seed, o->area, o->start));
+          base.emplace(*world, sim::BaseParams{}, o->seed);
+          base->place(pose.x, pose.y, pose.yaw_rad);
+        } catch (const std::invalid_argument& e) {
+          std::cerr << "vantage scan: " << e.what() << "\n";
+          return exit_bad_input;
+        }
+        sim::SimLaser lms(*world, laser, o->seed);
+        sim::SimTurret spin(turret);
+        lms.set_pose(base->T_world_sensor());
+        const RawScan raw = lms.acquire_sweep(spin, 0);
+        const io::PlyMesh ply = scan_points(raw, base->T_world_sensor(), world->name(), *o, pose);
+        io::write_ply(o->out, ply, o->ascii ? io::PlyFormat::ascii : io::PlyFormat::binary_little_endian);
+        const Eigen::Vector3d s = base->T_world_sensor().translation();
+        std::cout << "scan of " << world->name() << ": " << ply.vertex_count() << " points of " << raw.range_m.size()
+                  << " beams from sensor at (" << s.x() << ", " << s.y() << ", " << s.z() << ") -> " << o->out << "\n";
+        return exit_ok;
+      };
+    }};
 
 }  // namespace vantage::cli

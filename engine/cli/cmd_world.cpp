@@ -47,11 +47,11 @@ io::PlyMesh world_mesh(const sim::World& w, const WorldOptions& o) {
   const Eigen::Isometry3d& S = w.T_world_start();
   std::ostringstream start;
   start.precision(9);
-  start << "start " << S.translation().x() << " " << S.translation().y() << " " << S.translation().z()
-        << " yaw_deg " << std::atan2(S.linear()(1, 0), S.linear()(0, 0)) * 180.0 / std::numbers::pi;
-  ply.comments = {"vantage world " + w.name() + " seed " + std::to_string(o.seed) +
-                      ": world frame (x east, y north, z up), metres",
-                  "area " + sim::format_area(w.area()), start.str()};
+  start << "start " << S.translation().x() << " " << S.translation().y() << " " << S.translation().z() << " yaw_deg "
+        << std::atan2(S.linear()(1, 0), S.linear()(0, 0)) * 180.0 / std::numbers::pi;
+  ply.comments = {
+      "vantage world " + w.name() + " seed " + std::to_string(o.seed) + ": world frame (x east, y north, z up), metres",
+      "area " + sim::format_area(w.area()), start.str()};
   const std::set<std::uint16_t> used(m.labels.begin(), m.labels.end());
   for (auto l : used)
     if (l < w.label_names().size() && !w.label_names()[l].empty())
@@ -61,29 +61,31 @@ io::PlyMesh world_mesh(const sim::World& w, const WorldOptions& o) {
 
 }  // namespace
 
-static const RegisterCommand register_world{"world", [](CLI::App& app) {
-  auto o = std::make_shared<WorldOptions>();
-  auto* cmd = app.add_subcommand("world", "Build a simulated world and write it as a labelled PLY mesh");
-  cmd->add_option("--world", o->world, "simple | structured | cluttered | FILE.obj | FILE.ply")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "seed of a built-in world")->capture_default_str();
-  cmd->add_option("--area", o->area, "exploration area: XMIN,YMIN,XMAX,YMAX or X,Y;X,Y;X,Y...");
-  cmd->add_option("--start", o->start, "start pose X,Y[,YAW] (metres, degrees)");
-  cmd->add_option("--out", o->out, "output PLY file")->required();
-  cmd->add_flag("--ascii", o->ascii, "write ASCII PLY instead of binary little-endian");
-  return [o]() -> int {
-    std::optional<sim::World> world;
-    try {
-      world.emplace(sim::open_world(o->world, o->seed, o->area, o->start));
-    } catch (const std::invalid_argument& e) {
-      std::cerr << "vantage world: " << e.what() << "\n";
-      return exit_bad_input;
-    }
-    io::write_ply(o->out, world_mesh(*world, *o),
-                  o->ascii ? io::PlyFormat::ascii : io::PlyFormat::binary_little_endian);
-    std::cout << "world " << world->name() << ": " << world->mesh().size() << " triangles, area "
-              << world->area().area_m2() << " m^2 -> " << o->out << "\n";
-    return exit_ok;
-  };
-}};
+static const RegisterCommand register_world{
+    "world", [](CLI::App& app) {
+      auto o = std::make_shared<WorldOptions>();
+      auto* cmd = app.add_subcommand("world", "Build a simulated world and write it as a labelled PLY mesh");
+      cmd->add_option("--world", o->world, "simple | structured | cluttered | FILE.obj | FILE.ply")
+          ->capture_default_str();
+      cmd->add_option("--seed", o->seed, "seed of a built-in world")->capture_default_str();
+      cmd->add_option("--area", o->area, "exploration area: XMIN,YMIN,XMAX,YMAX or X,Y;X,Y;X,Y...");
+      cmd->add_option("--start", o->start, "start pose X,Y[,YAW] (metres, degrees)");
+      cmd->add_option("--out", o->out, "output PLY file")->required();
+      cmd->add_flag("--ascii", o->ascii, "write ASCII PLY instead of binary little-endian");
+      return [o]() -> int {
+        std::optional<sim::World> world;
+        try {
+          world.emplace(sim::open_world(o->world, o->seed, o->area, o->start));
+        } catch (const std::invalid_argument& e) {
+          std::cerr << "vantage world: " << e.what() << "\n";
+          return exit_bad_input;
+        }
+        io::write_ply(o->out, world_mesh(*world, *o),
+                      o->ascii ? io::PlyFormat::ascii : io::PlyFormat::binary_little_endian);
+        std::cout << "world " << world->name() << ": " << world->mesh().size() << " triangles, area "
+                  << world->area().area_m2() << " m^2 -> " << o->out << "\n";
+        return exit_ok;
+      };
+    }};
 
 }  // namespace vantage::cli

@@ -14,14 +14,14 @@ namespace vantage::cli {
 
 struct ExploreOptions {
   std::string world = "simple";
-  std::string planner;   // empty: from the configuration
-  std::string weights;   // "wA,wQ,wO,wC"; empty: from the configuration
+  std::string planner;  // empty: from the configuration
+  std::string weights;  // "wA,wQ,wO,wC"; empty: from the configuration
   std::string config_file;
   std::optional<std::uint64_t> seed;
   std::optional<std::int64_t> max_scans;
   std::filesystem::path out;
   std::filesystem::path resume;  // continue the crashed run in this folder
-  int threads = 0;       // 0: all cores
+  int threads = 0;               // 0: all cores
   bool progress = true;
   bool write_model = true;
 };

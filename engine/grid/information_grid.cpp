@@ -10,13 +10,12 @@ namespace vantage {
 
 using planning::CellSums;
 
-GridGeometry grid_covering(double min_x, double min_y, double max_x, double max_y,
-                                     double cell_m) {
+GridGeometry grid_covering(double min_x, double min_y, double max_x, double max_y, double cell_m) {
   if (!(cell_m > 0.0) || !(max_x > min_x) || !(max_y > min_y) || !std::isfinite(max_x - min_x) ||
       !std::isfinite(max_y - min_y))
     throw std::invalid_argument("information grid: bad bounds x [" + std::to_string(min_x) + ", " +
-                                std::to_string(max_x) + "] y [" + std::to_string(min_y) + ", " +
-                                std::to_string(max_y) + "] or cell size " + std::to_string(cell_m));
+                                std::to_string(max_x) + "] y [" + std::to_string(min_y) + ", " + std::to_string(max_y) +
+                                "] or cell size " + std::to_string(cell_m));
   GridGeometry g;
   g.origin_x = min_x;
   g.origin_y = min_y;
@@ -24,8 +23,8 @@ GridGeometry grid_covering(double min_x, double min_y, double max_x, double max_
   g.cols = static_cast<std::uint32_t>(std::ceil((max_x - min_x) / cell_m));
   g.rows = static_cast<std::uint32_t>(std::ceil((max_y - min_y) / cell_m));
   if (static_cast<double>(g.cols) * g.rows > 64.0e6)
-    throw std::invalid_argument("information grid: " + std::to_string(g.cols) + " x " +
-                                std::to_string(g.rows) + " cells is more than 64 million");
+    throw std::invalid_argument("information grid: " + std::to_string(g.cols) + " x " + std::to_string(g.rows) +
+                                " cells is more than 64 million");
   return g;
 }
 
@@ -49,17 +48,14 @@ planning::ScanInput scan_input(const Scan& scan) {
   return in;
 }
 
-InformationGrid::InformationGrid(const GridGeometry& geometry,
-                                 const planning::ProjectionParams& params)
+InformationGrid::InformationGrid(const GridGeometry& geometry, const planning::ProjectionParams& params)
     : geometry_(geometry), params_(params) {
   if (geometry_.size() == 0 || !(geometry_.cell_m > 0.0))
     throw std::invalid_argument("information grid: no cells (" + std::to_string(geometry_.cols) + " x " +
-                                std::to_string(geometry_.rows) + ", cell " +
-                                std::to_string(geometry_.cell_m) + " m)");
+                                std::to_string(geometry_.rows) + ", cell " + std::to_string(geometry_.cell_m) + " m)");
   const std::size_t n = geometry_.size();
   for (auto* a : {&count_, &n_pf_, &n_po_, &n_normal_}) a->assign(n, 0);
-  for (auto* a : {&sum_f_, &sum_b_, &sum_ap_, &sum_z_, &nn_xx_, &nn_xy_, &nn_xz_, &nn_yy_, &nn_yz_,
-                  &nn_zz_, &nav_})
+  for (auto* a : {&sum_f_, &sum_b_, &sum_ap_, &sum_z_, &nn_xx_, &nn_xy_, &nn_xz_, &nn_yy_, &nn_yz_, &nn_zz_, &nav_})
     a->assign(n, 0.0f);
   h_min_.assign(n, CellSums{}.h_min);
   h_max_.assign(n, CellSums{}.h_max);
@@ -68,8 +64,8 @@ InformationGrid::InformationGrid(const GridGeometry& geometry,
 }
 
 planning::CellsRef InformationGrid::ref() {
-  return planning::CellsRef{count_, h_min_, h_max_, n_pf_, sum_f_, n_po_, sum_b_, sum_ap_, sum_z_,
-                            n_normal_, nn_xx_, nn_xy_, nn_xz_, nn_yy_, nn_yz_, nn_zz_};
+  return planning::CellsRef{count_, h_min_,    h_max_, n_pf_,  sum_f_, n_po_,  sum_b_, sum_ap_,
+                            sum_z_, n_normal_, nn_xx_, nn_xy_, nn_xz_, nn_yy_, nn_yz_, nn_zz_};
 }
 
 planning::CellsView InformationGrid::view() const {
@@ -122,11 +118,22 @@ const std::vector<std::uint32_t>& InformationGrid::project(const Scan& scan) {
     const std::uint32_t c = fresh.cell[k];
     CellSums s;
     if (count_[c] > 0) {
-      s.count = count_[c]; s.h_min = h_min_[c]; s.h_max = h_max_[c]; s.n_pf = n_pf_[c];
-      s.sum_f = sum_f_[c]; s.n_po = n_po_[c]; s.sum_b = sum_b_[c]; s.sum_ap = sum_ap_[c];
-      s.sum_z = sum_z_[c]; s.n_normal = n_normal_[c];
-      s.nn[0] = nn_xx_[c]; s.nn[1] = nn_xy_[c]; s.nn[2] = nn_xz_[c];
-      s.nn[3] = nn_yy_[c]; s.nn[4] = nn_yz_[c]; s.nn[5] = nn_zz_[c];
+      s.count = count_[c];
+      s.h_min = h_min_[c];
+      s.h_max = h_max_[c];
+      s.n_pf = n_pf_[c];
+      s.sum_f = sum_f_[c];
+      s.n_po = n_po_[c];
+      s.sum_b = sum_b_[c];
+      s.sum_ap = sum_ap_[c];
+      s.sum_z = sum_z_[c];
+      s.n_normal = n_normal_[c];
+      s.nn[0] = nn_xx_[c];
+      s.nn[1] = nn_xy_[c];
+      s.nn[2] = nn_xz_[c];
+      s.nn[3] = nn_yy_[c];
+      s.nn[4] = nn_yz_[c];
+      s.nn[5] = nn_zz_[c];
     }
     s.fold(fresh.sums[k]);
     r.store(c, s);
@@ -137,8 +144,7 @@ const std::vector<std::uint32_t>& InformationGrid::project(const Scan& scan) {
   return touched_;
 }
 
-const std::vector<std::uint32_t>& InformationGrid::reproject(const Scan& scan,
-                                                             const Eigen::Isometry3d& T_world_scan) {
+const std::vector<std::uint32_t>& InformationGrid::reproject(const Scan& scan, const Eigen::Isometry3d& T_world_scan) {
   planning::ScanCells fresh;
   planning::summarise_scan(scan_input(scan), T_world_scan, geometry_, params_, fresh);
   return replace(scan.id, &fresh);
@@ -157,8 +163,7 @@ const std::vector<std::uint32_t>& InformationGrid::replace(std::uint32_t id, pla
   if (fresh != nullptr) {
     std::vector<std::uint32_t> merged;
     merged.reserve(cells.size() + fresh->cell.size());
-    std::set_union(cells.begin(), cells.end(), fresh->cell.begin(), fresh->cell.end(),
-                   std::back_inserter(merged));
+    std::set_union(cells.begin(), cells.end(), fresh->cell.begin(), fresh->cell.end(), std::back_inserter(merged));
     cells.swap(merged);
     summaries_[id] = std::move(*fresh);
   } else if (it != summaries_.end()) {
@@ -176,9 +181,12 @@ void InformationGrid::recompute(const std::vector<std::uint32_t>& cells) {
   for (const auto& [id, s] : summaries_) {
     std::size_t i = 0, j = 0;
     while (i < cells.size() && j < s.cell.size()) {
-      if (cells[i] < s.cell[j]) ++i;
-      else if (s.cell[j] < cells[i]) ++j;
-      else acc[i++].fold(s.sums[j++]);
+      if (cells[i] < s.cell[j])
+        ++i;
+      else if (s.cell[j] < cells[i])
+        ++j;
+      else
+        acc[i++].fold(s.sums[j++]);
     }
   }
   const planning::CellsRef r = ref();

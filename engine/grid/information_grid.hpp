@@ -14,8 +14,8 @@
 
 #include <Eigen/Geometry>
 
-#include "engine/model/aligned.hpp"
 #include "engine/grid/occluder_scene.hpp"
+#include "engine/model/aligned.hpp"
 #include "engine/model/scan.hpp"
 #include "kernels/planning/projection.hpp"
 
@@ -23,22 +23,20 @@ namespace vantage {
 
 // The grid's extent and the sets of (13), (14).
 struct GridParams {
-  double cell_size_m = 0.5;  // Table I: 0.5 m x 0.5 m
-  double margin_m = 0.0;     // the grid spans the exploration area's bounding box plus this
+  double cell_size_m = 0.5;               // Table I: 0.5 m x 0.5 m
+  double margin_m = 0.0;                  // the grid spans the exploration area's bounding box plus this
   planning::ProjectionParams projection;  // epsilon_f, epsilon_o
 };
 
 // A grid covering [min_x, max_x) x [min_y, max_y) in world metres.
-GridGeometry grid_covering(double min_x, double min_y, double max_x, double max_y,
-                                     double cell_m = 0.5);
+GridGeometry grid_covering(double min_x, double min_y, double max_x, double max_y, double cell_m = 0.5);
 
 // The kernel input for a scan: its points, analysis and interest zones.
 planning::ScanInput scan_input(const Scan& scan);
 
 class InformationGrid {
  public:
-  explicit InformationGrid(const GridGeometry& geometry,
-                           const planning::ProjectionParams& params = {});
+  explicit InformationGrid(const GridGeometry& geometry, const planning::ProjectionParams& params = {});
 
   // Projects a registered scan at scan.T_world_scan (step 5) and updates C_nc
   // for the cells it touched (step 6). Returns those cells. Throws

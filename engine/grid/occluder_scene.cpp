@@ -13,8 +13,7 @@ namespace {
 void check(RTCDevice device, const char* what) {
   const RTCError e = rtcGetDeviceError(device);
   if (e != RTC_ERROR_NONE)
-    throw std::runtime_error(std::string("occluder scene: Embree error ") + std::to_string(e) +
-                             " in " + what);
+    throw std::runtime_error(std::string("occluder scene: Embree error ") + std::to_string(e) + " in " + what);
 }
 
 }  // namespace
@@ -89,8 +88,7 @@ void OccluderScene::update(const planning::CellsView& grid, std::span<const std:
     const long c = grid_.col_of(cell), r = grid_.row_of(cell);
     for (const auto& [dc, dr] : {std::pair{0L, 0L}, {1L, 0L}, {-1L, 0L}, {0L, 1L}, {0L, -1L}}) {
       const long nc = c + dc, nr = r + dr;
-      if (nc < 0 || nr < 0 || nc >= static_cast<long>(grid_.cols) || nr >= static_cast<long>(grid_.rows))
-        continue;
+      if (nc < 0 || nr < 0 || nc >= static_cast<long>(grid_.cols) || nr >= static_cast<long>(grid_.rows)) continue;
       dirty.push_back(static_cast<std::uint32_t>((nr / tile_cells_) * tiles_x_ + nc / tile_cells_));
     }
   }

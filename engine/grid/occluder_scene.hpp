@@ -36,7 +36,7 @@ class OccluderScene {
   std::uint32_t tile_cells_, tiles_x_, tiles_y_;
   RTCDevice device_ = nullptr;
   RTCScene top_ = nullptr;
-  std::vector<RTCGeometry> tile_geometry_;     // per tile; null when it has no explored cell
+  std::vector<RTCGeometry> tile_geometry_;  // per tile; null when it has no explored cell
   std::vector<std::uint32_t> tile_tris_;
   std::size_t triangles_ = 0;
   std::size_t tiles_built_ = 0;

@@ -229,8 +229,7 @@ std::vector<std::uint8_t> area_mask(const GridGeometry& geo, const ExplorationAr
   return mask;
 }
 
-std::vector<std::uint8_t> disk_mask(const GridGeometry& geo, std::span<const Eigen::Vector2d> points,
-                                    double radius_m) {
+std::vector<std::uint8_t> disk_mask(const GridGeometry& geo, std::span<const Eigen::Vector2d> points, double radius_m) {
   std::vector<std::uint8_t> mask(geo.size(), 0);
   for (const Eigen::Vector2d& p : points) {
     for_cells_within(geo, p.x(), p.y(), radius_m, [&](std::uint32_t cell) { mask[cell] = 1; });
@@ -243,8 +242,10 @@ Plan plan(InformationGrid& grid, const Eigen::Isometry3d& T_world_sensor, const 
   Plan out;
   out.kind = params.kind;
   Planning P(grid, T_world_sensor, params, limits);
-  if (params.kind == PlannerKind::frontier) propose_frontier(P, out);
-  else propose_candidates(P, seed, plan_index, out);
+  if (params.kind == PlannerKind::frontier)
+    propose_frontier(P, out);
+  else
+    propose_candidates(P, seed, plan_index, out);
   score(params, out);
   out.winner = choose_winner(params.kind, out);
   if (out.winner >= 0) route_to_winner(P, out);

@@ -32,12 +32,11 @@ struct PlanLimits {
 std::vector<std::uint8_t> area_mask(const GridGeometry& grid, const ExplorationArea& area);
 // 1 for the cells whose centre lies within radius_m of one of `points` (world
 // x/y): e.g. the targets the base refused, or where it stopped short of its path.
-std::vector<std::uint8_t> disk_mask(const GridGeometry& grid, std::span<const Eigen::Vector2d> points,
-                                    double radius_m);
+std::vector<std::uint8_t> disk_mask(const GridGeometry& grid, std::span<const Eigen::Vector2d> points, double radius_m);
 
 struct Plan {
-  bool found = false;      // a reachable target exists
-  int winner = -1;         // index into candidates
+  bool found = false;  // a reachable target exists
+  int winner = -1;     // index into candidates
   PlannerKind kind = PlannerKind::nbv;
   Eigen::Isometry3d T_world_target = Eigen::Isometry3d::Identity();  // sensor pose at the target
   std::vector<Eigen::Vector3d> path;  // ground waypoints, world frame, robot first, target last

@@ -30,8 +30,8 @@ inline const char* to_string(PlannerKind k) {
 
 struct PlannerParams {
   PlannerKind kind = PlannerKind::nbv;
-  planning::UtilityParams utility;        // (1): form, weights, term floor
-  planning::CandidateParams candidates;   // 3.3.2: count, disk; min_navigability derived
+  planning::UtilityParams utility;       // (1): form, weights, term floor
+  planning::CandidateParams candidates;  // 3.3.2: count, disk; min_navigability derived
   // When no reachable candidate of the draw gains this much A (a fraction of
   // the scanner's disk), draw as many more between candidates.radius_m and
   // path.window_m. 0: never.
@@ -39,7 +39,7 @@ struct PlannerParams {
   // Candidates, paths and frontiers only where C_nc > this (3.3.2); derived
   // into candidates, path and the frontier search.
   double min_navigability = 0.6;
-  planning::PathCostParams path;          // (23): turn gain, window, footprint; theta_max derived
+  planning::PathCostParams path;  // (23): turn gain, window, footprint; theta_max derived
   // (16)-(22): beam spacing, incidence; range, resolutions, A_max, omegas,
   // the fan's lowest elevation and the sensor height derived.
   planning::ViewParams view;

@@ -22,8 +22,7 @@ struct ExplorationArea {
     for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
       const Eigen::Vector2d& a = polygon[i];
       const Eigen::Vector2d& b = polygon[j];
-      if ((a.y() > y) != (b.y() > y) && x < (b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x())
-        inside = !inside;
+      if ((a.y() > y) != (b.y() > y) && x < (b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x()) inside = !inside;
     }
     return inside;
   }

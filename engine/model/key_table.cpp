@@ -60,18 +60,20 @@ bool in_range(double v, const Range& r) {
 
 void KeyTable::add(Key key) { keys_.push_back(std::move(key)); }
 
-void KeyTable::real(std::string_view section, std::string_view name, double& field, Range range,
-                    std::string_view doc) {
+void KeyTable::real(std::string_view section, std::string_view name, double& field, Range range, std::string_view doc) {
   number<double, double>(
       Kind::real, section, name, field, range, doc, [](double v) { return v; },
-      [](double v) { return std::pair{v, format_number(v)}; });
+      [](double v) {
+        return std::pair{v, format_number(v)};
+      });
 }
 
-void KeyTable::real(std::string_view section, std::string_view name, float& field, Range range,
-                    std::string_view doc) {
+void KeyTable::real(std::string_view section, std::string_view name, float& field, Range range, std::string_view doc) {
   number<float, double>(
       Kind::real, section, name, field, range, doc, [](double v) { return static_cast<float>(v); },
-      [](float v) { return std::pair{static_cast<double>(v), format_number(v)}; });
+      [](float v) {
+        return std::pair{static_cast<double>(v), format_number(v)};
+      });
 }
 
 void KeyTable::degrees(std::string_view section, std::string_view name, double& field_rad, Range range_deg,

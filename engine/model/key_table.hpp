@@ -56,7 +56,7 @@ class KeyTable {
   struct Key {
     std::string section, name, doc;
     Kind kind = Kind::real;
-    std::string allowed;         // "[0.0, 1.0]", "true | false", "nbv | greedy | frontier"
+    std::string allowed;          // "[0.0, 1.0]", "true | false", "nbv | greedy | frontier"
     const void* field = nullptr;  // the bound field's bytes, for tests of the binding
     std::size_t field_size = 0;
     std::function<std::string()> text;  // the field's value as a TOML literal
@@ -76,8 +76,9 @@ class KeyTable {
   void degrees(std::string_view section, std::string_view name, double& field_rad, Range range_deg,
                std::string_view doc);
   template <class I>
-    requires std::is_integral_v<I> && (!std::is_same_v<I, bool>)
-  void integer(std::string_view section, std::string_view name, I& field, Range range, std::string_view doc);
+  requires std::is_integral_v<I> &&
+      (!std::is_same_v<I, bool>)void integer(std::string_view section, std::string_view name, I& field, Range range,
+                                             std::string_view doc);
   void boolean(std::string_view section, std::string_view name, bool& field, std::string_view doc);
   template <class E>
   void choice(std::string_view section, std::string_view name, E& field, std::initializer_list<Choice<E>> choices,
@@ -99,8 +100,8 @@ class KeyTable {
   // keys) in `range` is stored as to_field(v); shown(field) gives the value
   // the range is checked on and its TOML text.
   template <class T, class V, class ToField, class Shown>
-  void number(Kind kind, std::string_view section, std::string_view name, T& field, Range range,
-              std::string_view doc, ToField to_field, Shown shown);
+  void number(Kind kind, std::string_view section, std::string_view name, T& field, Range range, std::string_view doc,
+              ToField to_field, Shown shown);
   std::vector<Key> keys_;
 };
 
@@ -130,8 +131,7 @@ void KeyTable::number(Kind kind, std::string_view section, std::string_view name
                                                 : static_cast<double>(std::get<std::int64_t>(value));
     else
       v = std::get<std::int64_t>(value);
-    if (!in_range(static_cast<double>(v), range))
-      return " = " + text_of(v) + " is out of range " + range_text(range);
+    if (!in_range(static_cast<double>(v), range)) return " = " + text_of(v) + " is out of range " + range_text(range);
     *f = to_field(v);
     return "";
   };
@@ -143,12 +143,14 @@ void KeyTable::number(Kind kind, std::string_view section, std::string_view name
 }
 
 template <class I>
-  requires std::is_integral_v<I> && (!std::is_same_v<I, bool>)
-void KeyTable::integer(std::string_view section, std::string_view name, I& field, Range range,
-                       std::string_view doc) {
+requires std::is_integral_v<I> &&
+    (!std::is_same_v<I, bool>)void KeyTable::integer(std::string_view section, std::string_view name, I& field,
+                                                     Range range, std::string_view doc) {
   number<I, std::int64_t>(
       Kind::integer, section, name, field, range, doc, [](std::int64_t v) { return static_cast<I>(v); },
-      [](I v) { return std::pair{static_cast<double>(v), std::to_string(v)}; });
+      [](I v) {
+        return std::pair{static_cast<double>(v), std::to_string(v)};
+      });
 }
 
 template <class E>

@@ -14,13 +14,13 @@
 namespace vantage {
 
 struct RawScan {
-  FanGeometry fan;                       // rows, cols, beam angles, range limits
-  std::vector<double> turret_rad;        // psi per profile, size rows
-  double profile_step_rad = 0.0;         // the turret's step between profiles; 0 = not reported
-  AlignedVector<float> range_m;          // rows*cols; 0 = no return (LMS reports 0)
-  AlignedVector<std::uint16_t> label;    // simulator ground truth, else empty
-  std::uint64_t stamp_ns = 0;            // time the scan finished, driver clock
-  std::uint64_t sequence = 0;            // scan number from the driver
+  FanGeometry fan;                     // rows, cols, beam angles, range limits
+  std::vector<double> turret_rad;      // psi per profile, size rows
+  double profile_step_rad = 0.0;       // the turret's step between profiles; 0 = not reported
+  AlignedVector<float> range_m;        // rows*cols; 0 = no return (LMS reports 0)
+  AlignedVector<std::uint16_t> label;  // simulator ground truth, else empty
+  std::uint64_t stamp_ns = 0;          // time the scan finished, driver clock
+  std::uint64_t sequence = 0;          // scan number from the driver
 };
 
 // Mean step between neighbouring turret angles, (last - first) / (rows - 1),

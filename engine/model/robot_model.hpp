@@ -8,12 +8,12 @@
 namespace vantage {
 
 struct SensorParams {
-  double res_p_deg = 0.5;      // Table I res_p: turret (pan) step between profiles
-  double res_t_deg = 0.5;      // Table I res_t: beam (tilt) step inside a profile
-  double fan_deg = 270.0;      // field of view of one profile (LMS-111)
-  double min_range_m = 0.5;    // closer returns are flagged invalid
-  double max_range_m = 20.0;   // no return beyond (LMS-111 at 10 % reflectivity)
-  double height_m = 1.0;       // optical centre above the ground under the robot
+  double res_p_deg = 0.5;     // Table I res_p: turret (pan) step between profiles
+  double res_t_deg = 0.5;     // Table I res_t: beam (tilt) step inside a profile
+  double fan_deg = 270.0;     // field of view of one profile (LMS-111)
+  double min_range_m = 0.5;   // closer returns are flagged invalid
+  double max_range_m = 20.0;  // no return beyond (LMS-111 at 10 % reflectivity)
+  double height_m = 1.0;      // optical centre above the ground under the robot
 };
 
 struct RobotParams {

@@ -26,13 +26,14 @@ Scan scan_from_raw(const RawScan& raw, std::uint32_t id, const PosePrior& prior)
   if (raw.range_m.size() != n || raw.turret_rad.size() != raw.fan.rows) {
     throw std::invalid_argument("raw scan " + std::to_string(raw.sequence) + ": range_m has " +
                                 std::to_string(raw.range_m.size()) + " values and turret_rad " +
-                                std::to_string(raw.turret_rad.size()) + ", expected " +
-                                std::to_string(n) + " and " + std::to_string(raw.fan.rows));
+                                std::to_string(raw.turret_rad.size()) + ", expected " + std::to_string(n) + " and " +
+                                std::to_string(raw.fan.rows));
   }
   Scan scan;
   scan.id = id;
   scan.fan = raw.fan;
-  scan.profile_step_rad = raw.profile_step_rad > 0.0 ? raw.profile_step_rad : std::fabs(mean_turret_step(raw.turret_rad));
+  scan.profile_step_rad =
+      raw.profile_step_rad > 0.0 ? raw.profile_step_rad : std::fabs(mean_turret_step(raw.turret_rad));
   scan.full_turn = closes_full_turn(raw.turret_rad);
   scan.prior = prior;
   scan.T_world_scan = prior.T_world_sensor;

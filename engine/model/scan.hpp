@@ -12,10 +12,10 @@ namespace vantage {
 
 struct Scan {
   std::uint32_t id = 0;
-  PointBuffer points;        // sensor frame
-  TriangleBuffer triangles;  // indices into points
+  PointBuffer points;                 // sensor frame
+  TriangleBuffer triangles;           // indices into points
   InterestZoneBuffer interest_zones;  // from discarded triangles, sensor frame
-  FanGeometry fan;           // angular layout the points came from
+  FanGeometry fan;                    // angular layout the points came from
   // Angle between neighbouring profiles, from the device or measured on the
   // data; 0 = unknown (the analysis then takes its configured step).
   double profile_step_rad = 0.0;
@@ -24,7 +24,7 @@ struct Scan {
   bool full_turn = false;
   // Sensor frame in the world frame (x east, y north, z up, metres).
   Eigen::Isometry3d T_world_scan = Eigen::Isometry3d::Identity();
-  PosePrior prior;           // what localization said before registration
+  PosePrior prior;  // what localization said before registration
 };
 
 // Builds the point buffer of a scan from a raw device scan (step 1). The

@@ -14,7 +14,7 @@ inline constexpr std::uint16_t building = 2;
 inline constexpr std::uint16_t vegetation = 3;  // tree crowns and foliage
 inline constexpr std::uint16_t trunk = 4;
 inline constexpr std::uint16_t rock = 5;
-inline constexpr std::uint16_t bridge = 6;      // deck and piers
+inline constexpr std::uint16_t bridge = 6;  // deck and piers
 inline constexpr std::uint16_t first_mesh_group = 16;
 }  // namespace surface_label
 

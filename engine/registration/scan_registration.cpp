@@ -15,8 +15,7 @@ CloudView cloud_of(const Scan& s) { return CloudView{s.points.x, s.points.y, s.p
 Matrix6d prior_information(const PosePrior& a, const PosePrior& b) {
   Vector6d var;
   var << a.sigma_xy_m * a.sigma_xy_m + b.sigma_xy_m * b.sigma_xy_m,
-      a.sigma_xy_m * a.sigma_xy_m + b.sigma_xy_m * b.sigma_xy_m,
-      a.sigma_z_m * a.sigma_z_m + b.sigma_z_m * b.sigma_z_m,
+      a.sigma_xy_m * a.sigma_xy_m + b.sigma_xy_m * b.sigma_xy_m, a.sigma_z_m * a.sigma_z_m + b.sigma_z_m * b.sigma_z_m,
       2 * a.sigma_roll_pitch_rad * a.sigma_roll_pitch_rad + 2 * b.sigma_roll_pitch_rad * b.sigma_roll_pitch_rad,
       2 * a.sigma_roll_pitch_rad * a.sigma_roll_pitch_rad + 2 * b.sigma_roll_pitch_rad * b.sigma_roll_pitch_rad,
       a.sigma_yaw_rad * a.sigma_yaw_rad + b.sigma_yaw_rad * b.sigma_yaw_rad;
@@ -47,8 +46,7 @@ NodePrior absolute_prior(std::uint32_t k, const PosePrior& p, double roll_pitch_
 
 }  // namespace
 
-Matrix6d edge_information_from_icp(const Eigen::Isometry3d& T_target_source,
-                                         const Matrix6d& icp_information) {
+Matrix6d edge_information_from_icp(const Eigen::Isometry3d& T_target_source, const Matrix6d& icp_information) {
   // r = A d with d = [dt, dw] the ICP increment: r_t = dt - [t]x dw, r_w = dw.
   // Information in r: A^-T H A^-1, A^-1 = [[I, [t]x], [0, I]].
   Matrix6d Ainv = Matrix6d::Identity();
@@ -115,7 +113,7 @@ RegistrationReport ScanRegistrar::add(std::vector<Scan>& scans) {
     next.fixed.push_back(0);
     for (const auto& e : rep.edges)
       next.edges.push_back(PoseEdge{e.from, e.to, e.icp.T_target_source,
-                                          edge_information_from_icp(e.icp.T_target_source, e.icp.information)});
+                                    edge_information_from_icp(e.icp.T_target_source, e.icp.information)});
     // No overlap found: without absolute priors the prior's relative motion
     // keeps the graph connected. With them it would count both fixes twice
     // (it is their difference), and its x/y sigma leaves out the heading
@@ -127,8 +125,7 @@ RegistrationReport ScanRegistrar::add(std::vector<Scan>& scans) {
   }
   // Relax on a loop closure and, with absolute priors, after every scan (or
   // only when the prior alone placed it); otherwise only check the new graph.
-  const bool relax =
-      rep.loop_closed || (params_.absolute_priors && (params_.relax_every_scan || !rep.registered));
+  const bool relax = rep.loop_closed || (params_.absolute_priors && (params_.relax_every_scan || !rep.registered));
   if (relax)
     rep.relaxation = slam::optimise(next, params_.graph);
   else
@@ -153,9 +150,8 @@ std::vector<std::uint32_t> ScanRegistrar::candidates(const Eigen::Isometry3d& T_
     const double d = (graph_.T_world_node[j].translation() - T_world_init.translation()).norm();
     if (d <= params_.neighbour_radius_m || j + 1 == k) near.emplace_back(d, j);
   }
-  std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) {
-    return a.first != b.first ? a.first < b.first : a.second > b.second;
-  });
+  std::sort(near.begin(), near.end(),
+            [](const auto& a, const auto& b) { return a.first != b.first ? a.first < b.first : a.second > b.second; });
   if (near.size() > params_.max_neighbours) near.resize(params_.max_neighbours);
   if (std::none_of(near.begin(), near.end(), [&](const auto& n) { return n.second + 1 == k; }))
     near.back() = {0.0, k - 1};

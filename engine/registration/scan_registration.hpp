@@ -39,10 +39,10 @@ struct RegistrationParams {
   std::size_t max_neighbours = 3;    // ICP against this many closest previous scans
   double neighbour_radius_m = 10.0;  // ... within this distance of the new scan's initial pose
   // An edge to a scan this many or more steps back closes a loop.
-  bool loop_closure = true;          // false: no edge is a loop closure
+  bool loop_closure = true;  // false: no edge is a loop closure
   std::uint32_t loop_min_gap = 3;
-  double min_fitness = 0.3;          // overlap needed to keep an edge
-  double loop_min_fitness = 0.5;     // stricter for loop closures
+  double min_fitness = 0.3;       // overlap needed to keep an edge
+  double loop_min_fitness = 0.5;  // stricter for loop closures
   // An edge that would move the new scan further from its prior-based start
   // than this many 1-sigma of the relative prior (x/y and yaw of both stops) is
   // a false match (repetitive streets, a facade seen twice) and is dropped.
@@ -77,7 +77,7 @@ struct RegistrationReport {
   std::size_t attempts = 0;             // ICP runs
   bool registered = false;              // at least one edge; else the prior placed the scan
   bool loop_closed = false;
-  slam::PoseGraphResult relaxation;     // when loop_closed
+  slam::PoseGraphResult relaxation;  // when loop_closed
 };
 
 // Owns the pose graph and the prepared ICP targets of registered scans.
@@ -105,7 +105,6 @@ class ScanRegistrar {
 
 // Converts an ICP information (left increment [dt, dw] of T_target_source)
 // into the pose-graph residual coordinates of an edge target -> source.
-Matrix6d edge_information_from_icp(const Eigen::Isometry3d& T_target_source,
-                                         const Matrix6d& icp_information);
+Matrix6d edge_information_from_icp(const Eigen::Isometry3d& T_target_source, const Matrix6d& icp_information);
 
 }  // namespace vantage

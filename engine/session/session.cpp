@@ -159,7 +159,7 @@ RegistrationRecord Session::register_latest(IngestReport& report) {
   const RegistrationReport& rep = report.slam;
   r.attempted = rep.attempts > 0;
   r.converged = r.attempted && rep.registered;  // the first scan is placed, not registered
-  if (!rep.edges.empty()) {  // the first kept edge placed the scan
+  if (!rep.edges.empty()) {                     // the first kept edge placed the scan
     const slam::IcpResult& placed = rep.edges.front().icp;
     r.fitness = placed.fitness;
     r.inlier_ratio = static_cast<double>(placed.correspondences) / std::max<std::size_t>(1, placed.source_points);
@@ -189,7 +189,8 @@ Plan Session::plan() {
     // refused lies that far beyond the robot.
     for (const std::uint32_t c :
          cells_ahead(grid_.geometry(), stopped_path_, here, params.base_backup_m, params.refused_step_m))
-      if (std::find(refused_steps_.begin(), refused_steps_.end(), c) == refused_steps_.end()) refused_steps_.push_back(c);
+      if (std::find(refused_steps_.begin(), refused_steps_.end(), c) == refused_steps_.end())
+        refused_steps_.push_back(c);
     stopped_path_.clear();
   }
   const std::uint32_t own = grid_.geometry().cell_at(here.x(), here.y());
@@ -198,7 +199,8 @@ Plan Session::plan() {
     if (blocked.empty()) blocked.assign(grid_.geometry().size(), 0);
     blocked[c] = 1;
   }
-  Plan p = vantage::plan(grid_, T_world_sensor, config_.planner, config_.seed, plans_, PlanLimits{explorable_, blocked});
+  Plan p =
+      vantage::plan(grid_, T_world_sensor, config_.planner, config_.seed, plans_, PlanLimits{explorable_, blocked});
   if (!p.found && !refused_steps_.empty()) {
     // The refused steps wall the robot in: forget them and try every way again.
     refused_steps_.clear();

@@ -29,10 +29,10 @@ namespace vantage {
 struct IngestReport {
   std::uint32_t scan_id = 0;
   std::uint32_t valid_points = 0;
-  RegistrationRecord registration;  // summary, as report.json records it
-  RegistrationReport slam;          // every kept ICP edge and the relaxation, if any
+  RegistrationRecord registration;         // summary, as report.json records it
+  RegistrationReport slam;                 // every kept ICP edge and the relaxation, if any
   std::vector<std::uint32_t> reprojected;  // earlier scans a loop closure moved, re-projected
-  StageTimes time;  // mesh, register, analyse, project (with re-projection), navmap
+  StageTimes time;                         // mesh, register, analyse, project (with re-projection), navmap
 };
 
 struct SessionState {
@@ -41,8 +41,8 @@ struct SessionState {
   double coverage = 0.0;  // DESIGN.md: explored cells of the area / cells of the area
   double quality = 0.0;   // mean over explored area cells of the cell's mean AP (4.2.1)
   Eigen::Isometry3d T_world_sensor = Eigen::Isometry3d::Identity();  // latest scan
-  std::vector<Eigen::Isometry3d> poses;  // T_world_scan of every scan, by id
-  planning::CellsView grid;              // valid until the next ingest()
+  std::vector<Eigen::Isometry3d> poses;                              // T_world_scan of every scan, by id
+  planning::CellsView grid;                                          // valid until the next ingest()
 };
 
 class Session {
@@ -93,10 +93,10 @@ class Session {
   std::vector<std::uint8_t> explorable_;  // cells of the area: A(t) and the frontier count no others
   ScanRegistrar registrar_;
   std::vector<Scan> scans_;
-  std::vector<Eigen::Vector2d> refused_;  // targets the base could not reach
+  std::vector<Eigen::Vector2d> refused_;       // targets the base could not reach
   std::vector<Eigen::Vector2d> stopped_path_;  // the last refused path, until the next plan places the stop
   std::vector<std::uint32_t> refused_steps_;   // cells the base could not enter from where it stood
-  std::string failure_;  // set when an ingest failed half-way
+  std::string failure_;                        // set when an ingest failed half-way
   std::size_t plans_ = 0;
 };
 

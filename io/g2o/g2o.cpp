@@ -75,7 +75,8 @@ G2oGraph read_g2o(const std::filesystem::path& path) {
       out.graph.T_world_node.push_back(read_pose(path, line_no, tag, tok, 2));
     } else if (tag == "EDGE_SE3:QUAT") {
       if (tok.size() != 31) fail(path, line_no, tag + ": " + std::to_string(tok.size() - 1) + " values, expected 30");
-      PendingEdge e{line_no, read_id(path, line_no, tag, "from", tok[1]), read_id(path, line_no, tag, "to", tok[2]), {}};
+      PendingEdge e{
+          line_no, read_id(path, line_no, tag, "from", tok[1]), read_id(path, line_no, tag, "to", tok[2]), {}};
       e.edge.T_from_to = read_pose(path, line_no, tag, tok, 3);
       std::size_t k = 10;
       for (int r = 0; r < 6; ++r)
@@ -84,14 +85,16 @@ G2oGraph read_g2o(const std::filesystem::path& path) {
           const std::string& s = tok[k];
           const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
           if (res.ec != std::errc() || res.ptr != s.data() + s.size() || !std::isfinite(v))
-            fail(path, line_no, tag + " information(" + std::to_string(r) + "," + std::to_string(c) + "): '" + s +
-                                    "' is not a finite number");
+            fail(path, line_no,
+                 tag + " information(" + std::to_string(r) + "," + std::to_string(c) + "): '" + s +
+                     "' is not a finite number");
           e.edge.information(r, c) = v;
           e.edge.information(c, r) = v;
         }
       edges.push_back(e);
     } else if (tag == "FIX") {
-      for (std::size_t k = 1; k < tok.size(); ++k) fixes.emplace_back(line_no, read_id(path, line_no, tag, "id", tok[k]));
+      for (std::size_t k = 1; k < tok.size(); ++k)
+        fixes.emplace_back(line_no, read_id(path, line_no, tag, "id", tok[k]));
     } else {
       fail(path, line_no, "unsupported tag '" + tag + "' (VERTEX_SE3:QUAT, EDGE_SE3:QUAT and FIX are read)");
     }
@@ -99,13 +102,16 @@ G2oGraph read_g2o(const std::filesystem::path& path) {
   if (out.ids.empty()) throw G2oError(path.string() + ": no VERTEX_SE3:QUAT");
   auto node = [&](std::size_t line, std::int64_t id, const char* field) {
     const auto it = index.find(id);
-    if (it == index.end()) fail(path, line, std::string("EDGE_SE3:QUAT field ") + field + ": vertex " + std::to_string(id) + " is not defined");
+    if (it == index.end())
+      fail(path, line,
+           std::string("EDGE_SE3:QUAT field ") + field + ": vertex " + std::to_string(id) + " is not defined");
     return it->second;
   };
   for (auto& e : edges) {
     e.edge.from = node(e.line, e.a, "from");
     e.edge.to = node(e.line, e.b, "to");
-    if (e.edge.from == e.edge.to) fail(path, e.line, "EDGE_SE3:QUAT joins vertex " + std::to_string(e.a) + " to itself");
+    if (e.edge.from == e.edge.to)
+      fail(path, e.line, "EDGE_SE3:QUAT joins vertex " + std::to_string(e.a) + " to itself");
     out.graph.edges.push_back(e.edge);
   }
   out.graph.fixed.assign(out.ids.size(), 0);
@@ -131,8 +137,8 @@ void write_g2o(const std::filesystem::path& path, const G2oGraph& g) {
     out.precision(17);
     auto pose = [&](const Eigen::Isometry3d& T) {
       const Eigen::Quaterniond q(T.linear());
-      out << T.translation().x() << ' ' << T.translation().y() << ' ' << T.translation().z() << ' ' << q.x()
-          << ' ' << q.y() << ' ' << q.z() << ' ' << q.w();
+      out << T.translation().x() << ' ' << T.translation().y() << ' ' << T.translation().z() << ' ' << q.x() << ' '
+          << q.y() << ' ' << q.z() << ' ' << q.w();
     };
     for (std::size_t i = 0; i < G.T_world_node.size(); ++i) {
       out << "VERTEX_SE3:QUAT " << g.ids[i] << ' ';

@@ -20,8 +20,8 @@ class G2oError : public std::runtime_error {
 };
 
 struct G2oGraph {
-  PoseGraph graph;            // fixed: FIX lines, else the first vertex
-  std::vector<std::int64_t> ids;    // node index -> vertex id in the file
+  PoseGraph graph;                // fixed: FIX lines, else the first vertex
+  std::vector<std::int64_t> ids;  // node index -> vertex id in the file
 };
 
 // Unknown tags are an error (not skipped), so a graph is never half read.

@@ -42,8 +42,7 @@ Rgb lab_to_srgb(const std::array<double, 3>& lab) {
   const double x = kXn * lab_f_inv(fy + lab[1] / 500.0);
   const double y = kYn * lab_f_inv(fy);
   const double z = kZn * lab_f_inv(fy - lab[2] / 200.0);
-  const double rgb[3] = {3.2404542 * x - 1.5371385 * y - 0.4985314 * z,
-                         -0.9692660 * x + 1.8760108 * y + 0.0415560 * z,
+  const double rgb[3] = {3.2404542 * x - 1.5371385 * y - 0.4985314 * z, -0.9692660 * x + 1.8760108 * y + 0.0415560 * z,
                          0.0556434 * x - 0.2040259 * y + 1.0572252 * z};
   Rgb out{};
   for (int k = 0; k < 3; ++k) {
@@ -63,8 +62,8 @@ Rgb cool_warm(double t) {
   return t < 0.5 ? lab_to_srgb(lerp(warm, mid, 2.0 * t)) : lab_to_srgb(lerp(mid, cool, 2.0 * t - 1.0));
 }
 
-RgbImage colourize_grid(std::span<const float> values, std::uint32_t cols, std::uint32_t rows, double lo,
-                        double hi, Rgb unknown) {
+RgbImage colourize_grid(std::span<const float> values, std::uint32_t cols, std::uint32_t rows, double lo, double hi,
+                        Rgb unknown) {
   if (values.size() != static_cast<std::size_t>(cols) * rows) {
     throw MapError("colourize_grid: " + std::to_string(values.size()) + " values for a " + std::to_string(cols) +
                    " x " + std::to_string(rows) + " grid");

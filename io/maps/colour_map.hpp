@@ -29,7 +29,7 @@ Rgb lab_to_srgb(const std::array<double, 3>& lab);
 
 // A world grid (row 0 south, as GridGeometry) as an image, north up:
 // value v maps to quality_colour((v - lo) / (hi - lo)); NaN cells get `unknown`.
-RgbImage colourize_grid(std::span<const float> values, std::uint32_t cols, std::uint32_t rows, double lo,
-                        double hi, Rgb unknown = {0, 0, 0});
+RgbImage colourize_grid(std::span<const float> values, std::uint32_t cols, std::uint32_t rows, double lo, double hi,
+                        Rgb unknown = {0, 0, 0});
 
 }  // namespace vantage::io

@@ -8,9 +8,9 @@ namespace vantage::io {
 namespace {
 
 // Rows of each digit, top to bottom, 3 bits each (bit 2 = left column).
-constexpr std::uint8_t kDigits[10][5] = {
-    {7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7}, {5, 5, 7, 1, 1},
-    {7, 4, 7, 1, 7}, {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1}, {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}};
+constexpr std::uint8_t kDigits[10][5] = {{7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7},
+                                         {5, 5, 7, 1, 1}, {7, 4, 7, 1, 7}, {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1},
+                                         {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}};
 
 void put(RgbImage& image, long x, long y, Rgb c) {
   if (x >= 0 && y >= 0 && x < static_cast<long>(image.width) && y < static_cast<long>(image.height)) {
@@ -48,7 +48,8 @@ void draw_line(RgbImage& image, double x0, double y0, double x1, double y1, Rgb 
   const long yb = std::min(static_cast<long>(image.height) - 1, static_cast<long>(std::ceil(std::max(y0, y1) + r)));
   for (long y = ya; y <= yb; ++y) {
     for (long x = xa; x <= xb; ++x) {
-      if (segment_dist2(static_cast<double>(x), static_cast<double>(y), x0, y0, x1, y1) <= r * r) put(image, x, y, colour);
+      if (segment_dist2(static_cast<double>(x), static_cast<double>(y), x0, y0, x1, y1) <= r * r)
+        put(image, x, y, colour);
     }
   }
 }

@@ -9,8 +9,8 @@
 namespace vantage::io {
 
 RgbImage map_figure(std::span<const float> values, const GridGeometry& grid,
-                    std::span<const std::array<double, 2>> path,
-                    std::span<const std::array<double, 2>> scans, const MapFigureStyle& style) {
+                    std::span<const std::array<double, 2>> path, std::span<const std::array<double, 2>> scans,
+                    const MapFigureStyle& style) {
   if (style.scale == 0) throw MapError("map_figure: scale 0");
   if (!(grid.cell_m > 0)) throw MapError("map_figure: cell_m must be > 0");
   RgbImage img = upscale(colourize_grid(values, grid.cols, grid.rows, style.lo, style.hi, style.unknown), style.scale);

@@ -3,8 +3,8 @@
 #include <cctype>
 #include <charconv>
 
-#include "io/core/read_file.hpp"
 #include "io/core/atomic_file.hpp"
+#include "io/core/read_file.hpp"
 
 namespace vantage::io {
 namespace {
@@ -12,9 +12,8 @@ namespace {
 void check_image(const GrayImage& image, std::string_view name) {
   if (image.width == 0 || image.height == 0 ||
       image.pixels.size() != static_cast<std::size_t>(image.width) * image.height) {
-    throw MapError(std::string(name) + ": image " + std::to_string(image.width) + " x " +
-                   std::to_string(image.height) + " with " + std::to_string(image.pixels.size()) +
-                   " pixels (needs a non-empty width x height)");
+    throw MapError(std::string(name) + ": image " + std::to_string(image.width) + " x " + std::to_string(image.height) +
+                   " with " + std::to_string(image.pixels.size()) + " pixels (needs a non-empty width x height)");
   }
 }
 
@@ -99,15 +98,15 @@ GrayImage parse_pgm(std::string_view bytes, std::string_view name) {
   const std::size_t n = static_cast<std::size_t>(image.width) * image.height;
   const std::size_t have = bytes.size() - h.pos();
   if (have < n) {
-    h.fail(bytes.size(), "truncated raster: " + std::to_string(image.width) + " x " +
-                             std::to_string(image.height) + " needs " + std::to_string(n) +
-                             " bytes, the file has " + std::to_string(have));
+    h.fail(bytes.size(), "truncated raster: " + std::to_string(image.width) + " x " + std::to_string(image.height) +
+                             " needs " + std::to_string(n) + " bytes, the file has " + std::to_string(have));
   }
   if (have > n) h.fail(h.pos() + n, std::to_string(have - n) + " bytes after the raster");
   image.pixels.assign(bytes.begin() + static_cast<std::ptrdiff_t>(h.pos()), bytes.end());
   for (std::size_t i = 0; i < n; ++i) {
     if (image.pixels[i] > maxval) {
-      h.fail(h.pos() + i, "pixel value " + std::to_string(image.pixels[i]) + " exceeds maxval " + std::to_string(maxval));
+      h.fail(h.pos() + i,
+             "pixel value " + std::to_string(image.pixels[i]) + " exceeds maxval " + std::to_string(maxval));
     }
   }
   return image;

@@ -5,8 +5,8 @@
 #include <array>
 #include <cstring>
 
-#include "io/core/read_file.hpp"
 #include "io/core/atomic_file.hpp"
+#include "io/core/read_file.hpp"
 
 namespace vantage::io {
 namespace {
@@ -15,9 +15,8 @@ namespace {
 std::string encode(const void* pixels, std::uint32_t width, std::uint32_t height, std::size_t expected,
                    std::size_t have, png_uint_32 format, std::string_view what) {
   if (width == 0 || height == 0 || have != expected) {
-    throw MapError(std::string(what) + ": image " + std::to_string(width) + " x " + std::to_string(height) +
-                   " with " + std::to_string(have) + " bytes of pixels (needs " + std::to_string(expected) +
-                   ", non-empty)");
+    throw MapError(std::string(what) + ": image " + std::to_string(width) + " x " + std::to_string(height) + " with " +
+                   std::to_string(have) + " bytes of pixels (needs " + std::to_string(expected) + ", non-empty)");
   }
   png_image image;
   std::memset(&image, 0, sizeof(image));
@@ -74,27 +73,25 @@ int PngInfo::channels() const {
 }
 
 std::string encode_png(const GrayImage& image) {
-  return encode(image.pixels.data(), image.width, image.height,
-                static_cast<std::size_t>(image.width) * image.height, image.pixels.size(), PNG_FORMAT_GRAY,
-                "PNG image");
+  return encode(image.pixels.data(), image.width, image.height, static_cast<std::size_t>(image.width) * image.height,
+                image.pixels.size(), PNG_FORMAT_GRAY, "PNG image");
 }
 
 std::string encode_png(const RgbImage& image) {
-  return encode(image.rgb.data(), image.width, image.height,
-                3 * static_cast<std::size_t>(image.width) * image.height, image.rgb.size(), PNG_FORMAT_RGB,
-                "PNG image");
+  return encode(image.rgb.data(), image.width, image.height, 3 * static_cast<std::size_t>(image.width) * image.height,
+                image.rgb.size(), PNG_FORMAT_RGB, "PNG image");
 }
 
 void write_png(const std::filesystem::path& path, const GrayImage& image) {
-  write_atomic(path, encode(image.pixels.data(), image.width, image.height,
-                            static_cast<std::size_t>(image.width) * image.height, image.pixels.size(),
-                            PNG_FORMAT_GRAY, path.string()));
+  write_atomic(
+      path, encode(image.pixels.data(), image.width, image.height, static_cast<std::size_t>(image.width) * image.height,
+                   image.pixels.size(), PNG_FORMAT_GRAY, path.string()));
 }
 
 void write_png(const std::filesystem::path& path, const RgbImage& image) {
   write_atomic(path, encode(image.rgb.data(), image.width, image.height,
-                            3 * static_cast<std::size_t>(image.width) * image.height, image.rgb.size(),
-                            PNG_FORMAT_RGB, path.string()));
+                            3 * static_cast<std::size_t>(image.width) * image.height, image.rgb.size(), PNG_FORMAT_RGB,
+                            path.string()));
 }
 
 PngInfo parse_png_info(std::string_view b, std::string_view name) {
@@ -132,8 +129,8 @@ RgbImage read_png(const std::filesystem::path& path) {
   }
   if (static_cast<std::uint64_t>(image.width) * image.height > (1ull << 28)) {
     png_image_free(&image);
-    throw MapError(path.string() + ": PNG of " + std::to_string(image.width) + " x " +
-                   std::to_string(image.height) + " pixels is too large to decode");
+    throw MapError(path.string() + ": PNG of " + std::to_string(image.width) + " x " + std::to_string(image.height) +
+                   " pixels is too large to decode");
   }
   image.format = PNG_FORMAT_RGB;
   RgbImage out;

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <set>
 
-#include "io/maps/pgm.hpp"
-#include "io/core/read_file.hpp"
 #include "io/core/atomic_file.hpp"
+#include "io/core/read_file.hpp"
+#include "io/maps/pgm.hpp"
 
 namespace vantage::io {
 namespace {
@@ -40,12 +40,14 @@ std::string number(double v) {
 
 void check(const OccupancyGrid& g, const RosMapOptions& o, const std::string& name) {
   auto fail = [&](const std::string& what) { throw MapError(name + ": " + what); };
-  if (g.geometry.cols == 0 || g.geometry.rows == 0) fail("empty grid (" + std::to_string(g.geometry.cols) + " x " + std::to_string(g.geometry.rows) + ")");
+  if (g.geometry.cols == 0 || g.geometry.rows == 0)
+    fail("empty grid (" + std::to_string(g.geometry.cols) + " x " + std::to_string(g.geometry.rows) + ")");
   if (g.occupancy.size() != static_cast<std::size_t>(g.geometry.cols) * g.geometry.rows) {
     fail("occupancy has " + std::to_string(g.occupancy.size()) + " cells, grid is " + std::to_string(g.geometry.cols) +
          " x " + std::to_string(g.geometry.rows));
   }
-  if (!(g.geometry.cell_m > 0.0) || !std::isfinite(g.geometry.cell_m)) fail("cell_m " + number(g.geometry.cell_m) + " must be > 0");
+  if (!(g.geometry.cell_m > 0.0) || !std::isfinite(g.geometry.cell_m))
+    fail("cell_m " + number(g.geometry.cell_m) + " must be > 0");
   if (!std::isfinite(g.geometry.origin_x) || !std::isfinite(g.geometry.origin_y)) fail("origin must be finite");
   // Strict inside (0, 1), and a free pixel (254), an occupied one (0) and an
   // unknown one must each read back as such.
@@ -57,8 +59,8 @@ void check(const OccupancyGrid& g, const RosMapOptions& o, const std::string& na
   for (std::size_t i = 0; i < g.occupancy.size(); ++i) {
     const float p = g.occupancy[i];
     if (!std::isnan(p) && !(p >= 0.0f && p <= 1.0f)) {
-      fail("cell (col " + std::to_string(i % g.geometry.cols) + ", row " + std::to_string(i / g.geometry.cols) + "): occupancy " +
-           number(p) + " outside [0, 1]");
+      fail("cell (col " + std::to_string(i % g.geometry.cols) + ", row " + std::to_string(i / g.geometry.cols) +
+           "): occupancy " + number(p) + " outside [0, 1]");
     }
   }
 }
@@ -181,13 +183,14 @@ RosMapInfo read_ros_map_yaml(const std::filesystem::path& path) {
           throw MapError(file + ": line " + std::to_string(line_no) + ": key 'origin': expected 3 numbers, found '" +
                          l.value + "'");
         }
-        info.origin[static_cast<std::size_t>(k)] =
-            parse_double(trim(inner.substr(start, comma == std::string::npos ? std::string::npos : comma - start)), file, l);
+        info.origin[static_cast<std::size_t>(k)] = parse_double(
+            trim(inner.substr(start, comma == std::string::npos ? std::string::npos : comma - start)), file, l);
         start = comma + 1;
       }
     } else if (l.key == "negate") {
       if (l.value != "0" && l.value != "1") {
-        throw MapError(file + ": line " + std::to_string(line_no) + ": key 'negate' must be 0 or 1, is '" + l.value + "'");
+        throw MapError(file + ": line " + std::to_string(line_no) + ": key 'negate' must be 0 or 1, is '" + l.value +
+                       "'");
       }
       info.negate = l.value == "1";
     } else if (l.key == "occupied_thresh") {

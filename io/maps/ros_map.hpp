@@ -39,9 +39,9 @@ struct RosMapOptions {
 
 // What the YAML says (read back for tests and for a controller).
 struct RosMapInfo {
-  std::string image;                       // as written: relative to the YAML's folder
-  double resolution = 0.0;                 // metres per pixel
-  std::array<double, 3> origin{};          // x, y, yaw of the lower-left pixel
+  std::string image;               // as written: relative to the YAML's folder
+  double resolution = 0.0;         // metres per pixel
+  std::array<double, 3> origin{};  // x, y, yaw of the lower-left pixel
   int negate = 0;
   double occupied_thresh = 0.0;
   double free_thresh = 0.0;
@@ -53,8 +53,7 @@ GrayImage occupancy_image(const OccupancyGrid& grid, const RosMapOptions& option
 
 // Writes `<base>.pgm` and `<base>.yaml` (e.g. base = out/navmap), each atomically;
 // the YAML names the image by file name only, so the pair can be moved together.
-void write_ros_map(const std::filesystem::path& base, const OccupancyGrid& grid,
-                   const RosMapOptions& options = {});
+void write_ros_map(const std::filesystem::path& base, const OccupancyGrid& grid, const RosMapOptions& options = {});
 
 // Parses the flat YAML map_server reads; errors name the file, line and key.
 RosMapInfo read_ros_map_yaml(const std::filesystem::path& path);

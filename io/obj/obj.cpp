@@ -11,11 +11,10 @@
 namespace vantage::io {
 namespace {
 
-constexpr std::string_view skipped[] = {"vt", "vn", "vp", "l", "p", "s", "usemtl", "mtllib", "cstype",
-                                        "deg", "bmat", "step", "curv", "curv2", "surf", "parm", "trim",
-                                        "hole", "scrv", "sp", "end", "con", "mg", "bevel", "c_interp",
-                                        "d_interp", "lod", "maplib", "usemap", "shadow_obj",
-                                        "trace_obj", "ctech", "stech"};
+constexpr std::string_view skipped[] = {
+    "vt",   "vn",    "vp",       "l",        "p",    "s",      "usemtl", "mtllib",     "cstype",    "deg",   "bmat",
+    "step", "curv",  "curv2",    "surf",     "parm", "trim",   "hole",   "scrv",       "sp",        "end",   "con",
+    "mg",   "bevel", "c_interp", "d_interp", "lod",  "maplib", "usemap", "shadow_obj", "trace_obj", "ctech", "stech"};
 
 struct Parser {
   const std::string& name;

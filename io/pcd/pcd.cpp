@@ -21,8 +21,7 @@ struct Field {
   std::size_t offset = 0;  // bytes from the start of a point (binary) or token index (ascii)
 };
 
-[[noreturn]] void fail(const std::filesystem::path& path, const std::string& where,
-                       const std::string& what) {
+[[noreturn]] void fail(const std::filesystem::path& path, const std::string& where, const std::string& what) {
   throw PcdError(path.string() + ": " + where + ": " + what);
 }
 
@@ -33,8 +32,7 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
-std::size_t to_size(const std::filesystem::path& path, const std::string& where,
-                    const std::string& token) {
+std::size_t to_size(const std::filesystem::path& path, const std::string& where, const std::string& token) {
   std::size_t v = 0;
   const auto* end = token.data() + token.size();
   const auto r = std::from_chars(token.data(), end, v);
@@ -42,8 +40,7 @@ std::size_t to_size(const std::filesystem::path& path, const std::string& where,
   return v;
 }
 
-double to_double(const std::filesystem::path& path, const std::string& where,
-                 const std::string& token) {
+double to_double(const std::filesystem::path& path, const std::string& where, const std::string& token) {
   double v = 0.0;
   const auto* end = token.data() + token.size();
   const auto r = std::from_chars(token.data(), end, v);
@@ -55,18 +52,58 @@ double to_double(const std::filesystem::path& path, const std::string& where,
 double read_scalar(const char* p, const Field& f) {
   switch (f.type) {
     case 'F':
-      if (f.size == 4) { float v; std::memcpy(&v, p, 4); return v; }
-      { double v; std::memcpy(&v, p, 8); return v; }
+      if (f.size == 4) {
+        float v;
+        std::memcpy(&v, p, 4);
+        return v;
+      }
+      {
+        double v;
+        std::memcpy(&v, p, 8);
+        return v;
+      }
     case 'I':
-      if (f.size == 1) { std::int8_t v; std::memcpy(&v, p, 1); return v; }
-      if (f.size == 2) { std::int16_t v; std::memcpy(&v, p, 2); return v; }
-      if (f.size == 4) { std::int32_t v; std::memcpy(&v, p, 4); return v; }
-      { std::int64_t v; std::memcpy(&v, p, 8); return static_cast<double>(v); }
+      if (f.size == 1) {
+        std::int8_t v;
+        std::memcpy(&v, p, 1);
+        return v;
+      }
+      if (f.size == 2) {
+        std::int16_t v;
+        std::memcpy(&v, p, 2);
+        return v;
+      }
+      if (f.size == 4) {
+        std::int32_t v;
+        std::memcpy(&v, p, 4);
+        return v;
+      }
+      {
+        std::int64_t v;
+        std::memcpy(&v, p, 8);
+        return static_cast<double>(v);
+      }
     default:
-      if (f.size == 1) { std::uint8_t v; std::memcpy(&v, p, 1); return v; }
-      if (f.size == 2) { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
-      if (f.size == 4) { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
-      { std::uint64_t v; std::memcpy(&v, p, 8); return static_cast<double>(v); }
+      if (f.size == 1) {
+        std::uint8_t v;
+        std::memcpy(&v, p, 1);
+        return v;
+      }
+      if (f.size == 2) {
+        std::uint16_t v;
+        std::memcpy(&v, p, 2);
+        return v;
+      }
+      if (f.size == 4) {
+        std::uint32_t v;
+        std::memcpy(&v, p, 4);
+        return v;
+      }
+      {
+        std::uint64_t v;
+        std::memcpy(&v, p, 8);
+        return static_cast<double>(v);
+      }
   }
 }
 
@@ -145,9 +182,13 @@ PcdCloud read_pcd(const std::filesystem::path& path) {
   }
   if (fields.empty()) fail(path, "header", "no FIELDS");
   if (counts.empty()) counts.assign(fields.size(), 1);
-  if (sizes.size() != fields.size()) fail(path, "header SIZE", std::to_string(sizes.size()) + " sizes for " + std::to_string(fields.size()) + " fields");
-  if (types.size() != fields.size()) fail(path, "header TYPE", std::to_string(types.size()) + " types for " + std::to_string(fields.size()) + " fields");
-  if (counts.size() != fields.size()) fail(path, "header COUNT", std::to_string(counts.size()) + " counts for " + std::to_string(fields.size()) + " fields");
+  if (sizes.size() != fields.size())
+    fail(path, "header SIZE", std::to_string(sizes.size()) + " sizes for " + std::to_string(fields.size()) + " fields");
+  if (types.size() != fields.size())
+    fail(path, "header TYPE", std::to_string(types.size()) + " types for " + std::to_string(fields.size()) + " fields");
+  if (counts.size() != fields.size())
+    fail(path, "header COUNT",
+         std::to_string(counts.size()) + " counts for " + std::to_string(fields.size()) + " fields");
   if (!have_width) fail(path, "header", "no WIDTH");
   if (!have_height) cloud.height = 1;
   const std::size_t grid = static_cast<std::size_t>(cloud.width) * cloud.height;
@@ -161,7 +202,8 @@ PcdCloud read_pcd(const std::filesystem::path& path) {
     f.size = sizes[i];
     f.type = types[i];
     f.count = counts[i];
-    if (f.type == 'F' && f.size != 4 && f.size != 8) fail(path, "header field " + f.name, "float of size " + std::to_string(f.size));
+    if (f.type == 'F' && f.size != 4 && f.size != 8)
+      fail(path, "header field " + f.name, "float of size " + std::to_string(f.size));
     f.offset = data == "binary" ? stride : tokens;
     stride += f.size * f.count;
     tokens += f.count;
@@ -185,8 +227,8 @@ PcdCloud read_pcd(const std::filesystem::path& path) {
     if (bytes.size() < pos || bytes.size() - pos < need) {
       const std::size_t have = bytes.size() > pos ? bytes.size() - pos : 0;
       fail(path, "byte " + std::to_string(pos + (have / stride) * stride),
-           "truncated at point " + std::to_string(have / stride) + " of " + std::to_string(points) +
-               " (" + std::to_string(need) + " bytes of point data expected, " + std::to_string(have) + " present)");
+           "truncated at point " + std::to_string(have / stride) + " of " + std::to_string(points) + " (" +
+               std::to_string(need) + " bytes of point data expected, " + std::to_string(have) + " present)");
     }
     for (std::size_t i = 0; i < points; ++i) {
       const char* p = bytes.data() + pos + i * stride;
@@ -196,7 +238,8 @@ PcdCloud read_pcd(const std::filesystem::path& path) {
     std::size_t read = 0;
     while (read < points) {
       if (pos >= bytes.size())
-        fail(path, "line " + std::to_string(line_no + 1), "file ends after " + std::to_string(read) + " of " + std::to_string(points) + " points");
+        fail(path, "line " + std::to_string(line_no + 1),
+             "file ends after " + std::to_string(read) + " of " + std::to_string(points) + " points");
       std::size_t eol = bytes.find('\n', pos);
       if (eol == std::string::npos) eol = bytes.size();
       const auto tok = split(bytes.substr(pos, eol - pos));
@@ -205,7 +248,9 @@ PcdCloud read_pcd(const std::filesystem::path& path) {
       if (tok.empty()) continue;
       const std::string where = "line " + std::to_string(line_no);
       if (tok.size() != tokens)
-        fail(path, where, "point " + std::to_string(read) + " has " + std::to_string(tok.size()) + " values, expected " + std::to_string(tokens));
+        fail(path, where,
+             "point " + std::to_string(read) + " has " + std::to_string(tok.size()) + " values, expected " +
+                 std::to_string(tokens));
       keep(to_double(path, where + " field x", tok[fx.offset]), to_double(path, where + " field y", tok[fy.offset]),
            to_double(path, where + " field z", tok[fz.offset]));
       ++read;
@@ -223,8 +268,9 @@ void write_pcd(const std::filesystem::path& path, const PointCloud& cloud, PcdDa
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw PcdError(tmp.string() + ": cannot write");
     out << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\n"
-           "TYPE F F F\nCOUNT 1 1 1\nWIDTH " << n << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n
-        << "\nDATA " << (data == PcdData::binary ? "binary" : "ascii") << "\n";
+           "TYPE F F F\nCOUNT 1 1 1\nWIDTH "
+        << n << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA "
+        << (data == PcdData::binary ? "binary" : "ascii") << "\n";
     if (data == PcdData::binary) {
       std::vector<float> buf(3 * n);
       for (std::size_t i = 0; i < n; ++i) {

@@ -24,7 +24,7 @@ class PcdError : public std::runtime_error {
 };
 
 struct PcdCloud {
-  PointCloud points;          // non-finite points (NaN of organized clouds) dropped
+  PointCloud points;                // non-finite points (NaN of organized clouds) dropped
   std::vector<std::string> fields;  // as in the header
   std::uint32_t width = 0, height = 0;
   Eigen::Isometry3d T_world_sensor = Eigen::Isometry3d::Identity();  // VIEWPOINT
@@ -35,7 +35,6 @@ PcdCloud read_pcd(const std::filesystem::path& path);
 enum class PcdData { ascii, binary };
 
 // x y z as float32; written to a temporary file beside `path`, then renamed.
-void write_pcd(const std::filesystem::path& path, const PointCloud& cloud,
-               PcdData data = PcdData::binary);
+void write_pcd(const std::filesystem::path& path, const PointCloud& cloud, PcdData data = PcdData::binary);
 
 }  // namespace vantage::io

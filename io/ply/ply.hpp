@@ -17,8 +17,7 @@ namespace vantage::io {
 // float -> float, double -> double, uint8 -> uchar, uint16 -> ushort,
 // int32 -> int, uint32 -> uint.
 using PlyColumn = std::variant<std::vector<float>, std::vector<double>, std::vector<std::uint8_t>,
-                               std::vector<std::uint16_t>, std::vector<std::int32_t>,
-                               std::vector<std::uint32_t>>;
+                               std::vector<std::uint16_t>, std::vector<std::int32_t>, std::vector<std::uint32_t>>;
 
 struct PlyProperty {
   std::string name;
@@ -26,9 +25,9 @@ struct PlyProperty {
 };
 
 struct PlyMesh {
-  std::vector<PlyProperty> vertex;               // x, y, z first by convention
+  std::vector<PlyProperty> vertex;  // x, y, z first by convention
   std::vector<std::array<std::uint32_t, 3>> faces;
-  std::vector<std::string> comments;             // written as `comment` header lines
+  std::vector<std::string> comments;  // written as `comment` header lines
 
   std::size_t vertex_count() const;
   const PlyProperty* find(std::string_view name) const;
@@ -77,8 +76,7 @@ PlyMesh parse_ply(std::string_view bytes, std::string_view name, const PlyOption
 
 // write_ply validates the mesh first (equal column lengths, unique names
 // without spaces, face indices in range, finite x/y/z); a PlyError leaves no file.
-void write_ply(const std::filesystem::path& path, const PlyMesh& mesh, PlyFormat format,
-               const PlyOptions& options);
+void write_ply(const std::filesystem::path& path, const PlyMesh& mesh, PlyFormat format, const PlyOptions& options);
 // The exact bytes write_ply would write.
 std::string encode_ply(const PlyMesh& mesh, PlyFormat format = PlyFormat::binary_little_endian,
                        const PlyOptions& options = {});
@@ -87,8 +85,7 @@ std::string encode_ply(const PlyMesh& mesh, PlyFormat format = PlyFormat::binary
 std::string_view ply_type_name(const PlyColumn& column);
 
 // Throws the PlyError for a missing or mistyped column (used by column<T>).
-[[noreturn]] void throw_column_error(const PlyMesh& mesh, std::string_view name,
-                                     std::string_view wanted);
+[[noreturn]] void throw_column_error(const PlyMesh& mesh, std::string_view name, std::string_view wanted);
 
 template <class T>
 const std::vector<T>& PlyMesh::column(std::string_view name) const {

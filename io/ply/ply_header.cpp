@@ -25,9 +25,10 @@ std::vector<std::string_view> split_words(std::string_view line) {
 
 Scalar scalar_or_fail(std::string_view word, std::string_view file, std::size_t line) {
   if (auto t = scalar_from_name(word)) return *t;
-  fail_at_line(file, line, "property: unknown type " + quoted(word) +
-                               " (expected char uchar short ushort int uint float double or "
-                               "int8 uint8 int16 uint16 int32 uint32 float32 float64)");
+  fail_at_line(file, line,
+               "property: unknown type " + quoted(word) +
+                   " (expected char uchar short ushort int uint float double or "
+                   "int8 uint8 int16 uint16 int32 uint32 float32 float64)");
 }
 
 }  // namespace
@@ -118,8 +119,7 @@ Header parse_header(std::string_view bytes, std::string_view file) {
         if (other.name == e.name) fail_at_line(file, line_no, "element '" + e.name + "' declared twice");
       }
       if (e.name == "vertex" && e.count > UINT32_MAX) {
-        fail_at_line(file, line_no, "element 'vertex': count " + std::string(w[2]) +
-                                        " exceeds 32-bit vertex indices");
+        fail_at_line(file, line_no, "element 'vertex': count " + std::string(w[2]) + " exceeds 32-bit vertex indices");
       }
       h.elements.push_back(std::move(e));
     } else if (key == "property") {
@@ -135,8 +135,8 @@ Header parse_header(std::string_view bytes, std::string_view file) {
         p.type = scalar_or_fail(w[3], file, line_no);
         p.name = std::string(w[4]);
         if (!is_integer(p.count_type)) {
-          fail_at_line(file, line_no, "property list '" + p.name + "': count type " + quoted(w[2]) +
-                                          " is not an integer type");
+          fail_at_line(file, line_no,
+                       "property list '" + p.name + "': count type " + quoted(w[2]) + " is not an integer type");
         }
       } else {
         if (w.size() != 3) fail_at_line(file, line_no, "property: expected 'property <type> <name>'");
@@ -159,8 +159,7 @@ Header parse_header(std::string_view bytes, std::string_view file) {
   if (!have_format) fail_at_line(file, line_no, "end_header: no format line in the header");
   for (const ElementDecl& e : h.elements) {
     if (e.count > 0 && e.properties.empty()) {
-      fail_at_line(file, e.line, "element '" + e.name + "': " + std::to_string(e.count) +
-                                     " rows but no properties");
+      fail_at_line(file, e.line, "element '" + e.name + "': " + std::to_string(e.count) + " rows but no properties");
     }
   }
   h.body_offset = pos;

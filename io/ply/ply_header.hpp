@@ -18,23 +18,23 @@ enum class Encoding { ascii, binary_little_endian, binary_big_endian };
 struct PropertyDecl {
   std::string name;
   bool is_list = false;
-  Scalar type = Scalar::f32;        // the value type (of the items, for a list)
-  Scalar count_type = Scalar::u8;   // lists only
+  Scalar type = Scalar::f32;       // the value type (of the items, for a list)
+  Scalar count_type = Scalar::u8;  // lists only
 };
 
 struct ElementDecl {
   std::string name;
   std::uint64_t count = 0;
   std::vector<PropertyDecl> properties;
-  std::size_t line = 0;             // header line that declared it
+  std::size_t line = 0;  // header line that declared it
 };
 
 struct Header {
   Encoding encoding = Encoding::ascii;
   std::vector<ElementDecl> elements;
   std::vector<std::string> comments;
-  std::size_t body_offset = 0;      // first byte after end_header's line break
-  std::size_t body_line = 0;        // line number of that byte (ASCII bodies)
+  std::size_t body_offset = 0;  // first byte after end_header's line break
+  std::size_t body_line = 0;    // line number of that byte (ASCII bodies)
 };
 
 // "<file>: line N: <what>" / "<file>: byte N: <what>".

@@ -33,11 +33,11 @@ void throw_column_error(const PlyMesh& mesh, std::string_view name, std::string_
   if (p == nullptr) {
     std::string have;
     for (const PlyProperty& q : mesh.vertex) have += (have.empty() ? "" : ", ") + q.name;
-    throw PlyError("PLY mesh: no vertex property '" + std::string(name) + "' (has: " +
-                   (have.empty() ? std::string("none") : have) + ")");
+    throw PlyError("PLY mesh: no vertex property '" + std::string(name) +
+                   "' (has: " + (have.empty() ? std::string("none") : have) + ")");
   }
-  throw PlyError("PLY mesh: vertex property '" + std::string(name) + "' is " +
-                 std::string(ply_type_name(p->values)) + ", not " + std::string(wanted));
+  throw PlyError("PLY mesh: vertex property '" + std::string(name) + "' is " + std::string(ply_type_name(p->values)) +
+                 ", not " + std::string(wanted));
 }
 
 }  // namespace vantage::io

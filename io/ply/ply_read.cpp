@@ -36,8 +36,9 @@ void check_semantics(const Header& h, std::string_view file) {
         fail_at_line(file, e.line, "element 'face': no 'property list <count> <index> vertex_indices'");
       }
       if (!ply_detail::is_integer(list->type)) {
-        fail_at_line(file, e.line, "element 'face': vertex_indices of type " +
-                                       std::string(scalar_name(list->type)) + " (must be an integer type)");
+        fail_at_line(file, e.line,
+                     "element 'face': vertex_indices of type " + std::string(scalar_name(list->type)) +
+                         " (must be an integer type)");
       }
     }
   }

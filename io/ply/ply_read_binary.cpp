@@ -50,8 +50,7 @@ void gather(const char* base, std::size_t stride, std::size_t n, bool swap, PlyC
   for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<Dst>(load<Src>(base + i * stride, swap));
 }
 
-void gather_column(Scalar t, const char* base, std::size_t stride, std::size_t n, bool swap,
-                   PlyColumn& column) {
+void gather_column(Scalar t, const char* base, std::size_t stride, std::size_t n, bool swap, PlyColumn& column) {
   switch (t) {
     case Scalar::i8: return gather<std::int8_t, std::int32_t>(base, stride, n, swap, column);
     case Scalar::u8: return gather<std::uint8_t, std::uint8_t>(base, stride, n, swap, column);
@@ -67,7 +66,11 @@ void gather_column(Scalar t, const char* base, std::size_t stride, std::size_t n
 class BinaryBody {
  public:
   BinaryBody(std::string_view bytes, const Header& h, std::string_view file, const PlyOptions& opt)
-      : bytes_(bytes), h_(h), file_(file), opt_(opt), pos_(h.body_offset),
+      : bytes_(bytes),
+        h_(h),
+        file_(file),
+        opt_(opt),
+        pos_(h.body_offset),
         swap_(h.encoding == Encoding::binary_big_endian),
         vertex_count_(vertex_count_of(h)) {}
 
@@ -80,8 +83,8 @@ class BinaryBody {
       }
     }
     if (pos_ != bytes_.size()) {
-      fail_at_byte(file_, pos_, std::to_string(bytes_.size() - pos_) +
-                                    " bytes of unexpected data after the last element");
+      fail_at_byte(file_, pos_,
+                   std::to_string(bytes_.size() - pos_) + " bytes of unexpected data after the last element");
     }
   }
 
@@ -95,8 +98,7 @@ class BinaryBody {
       fail_at_byte(file_, bytes_.size(),
                    "element 'vertex': truncated body: " + std::to_string(e.count) + " rows of " +
                        std::to_string(stride) + " bytes need " + std::to_string(e.count * stride) +
-                       " bytes from byte " + std::to_string(pos_) + ", the file has " +
-                       std::to_string(remaining()));
+                       " bytes from byte " + std::to_string(pos_) + ", the file has " + std::to_string(remaining()));
     }
     const auto n = static_cast<std::size_t>(e.count);
     std::size_t offset = 0;
@@ -110,8 +112,8 @@ class BinaryBody {
     pos_ += n * stride;
   }
 
-  void check_finite(const ElementDecl& e, const PropertyDecl& p, const PlyColumn& column,
-                    std::size_t stride, std::size_t offset) const {
+  void check_finite(const ElementDecl& e, const PropertyDecl& p, const PlyColumn& column, std::size_t stride,
+                    std::size_t offset) const {
     std::visit(
         [&](const auto& v) {
           using T = typename std::decay_t<decltype(v)>::value_type;
@@ -136,8 +138,9 @@ class BinaryBody {
 
   void need(std::size_t n, const ElementDecl& e, std::size_t row, const PropertyDecl& p) const {
     if (n > remaining()) {
-      fail_at_byte(file_, pos_, where(e, row, p) + ": truncated body: needs " + std::to_string(n) +
-                                    " bytes, the file ends at byte " + std::to_string(bytes_.size()));
+      fail_at_byte(file_, pos_,
+                   where(e, row, p) + ": truncated body: needs " + std::to_string(n) +
+                       " bytes, the file ends at byte " + std::to_string(bytes_.size()));
     }
   }
 
@@ -146,9 +149,9 @@ class BinaryBody {
     std::size_t min_row = 0;
     for (const PropertyDecl& p : e.properties) min_row += scalar_size(p.is_list ? p.count_type : p.type);
     if (e.count > 0 && e.count > remaining() / min_row) {
-      fail_at_byte(file_, pos_, "element '" + e.name + "': truncated body: " + std::to_string(e.count) +
-                                    " rows need at least " + std::to_string(min_row) +
-                                    " bytes each, the file has " + std::to_string(remaining()) + " left");
+      fail_at_byte(file_, pos_,
+                   "element '" + e.name + "': truncated body: " + std::to_string(e.count) + " rows need at least " +
+                       std::to_string(min_row) + " bytes each, the file has " + std::to_string(remaining()) + " left");
     }
     if (faces != nullptr) faces->reserve(faces->size() + static_cast<std::size_t>(e.count));
     // The common layout (uchar count, 32-bit indices, nothing else) has a fast
@@ -182,8 +185,9 @@ class BinaryBody {
         const std::int64_t count = take_int(p.count_type, e, r, p);
         const bool indices = faces != nullptr && is_index_list(p);
         if (count < 0 || (indices && count < 3)) {
-          fail_at_byte(file_, count_at, where(e, r, p) + ": list of " + std::to_string(count) +
-                                            (indices ? " corners (a face needs at least 3)" : " items"));
+          fail_at_byte(file_, count_at,
+                       where(e, r, p) + ": list of " + std::to_string(count) +
+                           (indices ? " corners (a face needs at least 3)" : " items"));
         }
         const std::size_t size = scalar_size(p.type);
         if (static_cast<std::uint64_t>(count) > remaining() / size) need(remaining() + 1, e, r, p);
@@ -196,8 +200,9 @@ class BinaryBody {
           const std::size_t at = pos_;
           const std::int64_t idx = take_int(p.type, e, r, p);
           if (idx < 0 || static_cast<std::uint64_t>(idx) >= vertex_count_) {
-            fail_at_byte(file_, at, where(e, r, p) + ": vertex index " + std::to_string(idx) +
-                                        " out of range (vertex count " + std::to_string(vertex_count_) + ")");
+            fail_at_byte(file_, at,
+                         where(e, r, p) + ": vertex index " + std::to_string(idx) + " out of range (vertex count " +
+                             std::to_string(vertex_count_) + ")");
           }
           corners.push_back(static_cast<std::uint32_t>(idx));
         }

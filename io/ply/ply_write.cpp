@@ -29,15 +29,13 @@ void validate(const PlyMesh& mesh, std::string_view name, const PlyOptions& opti
     }
     for (std::size_t j = 0; j < i; ++j) {
       if (mesh.vertex[j].name == p.name) {
-        throw PlyError(fail_prefix(name) + "element 'vertex': property '" + p.name +
-                       "' appears twice");
+        throw PlyError(fail_prefix(name) + "element 'vertex': property '" + p.name + "' appears twice");
       }
     }
     const std::size_t len = std::visit([](const auto& v) { return v.size(); }, p.values);
     if (len != n) {
-      throw PlyError(fail_prefix(name) + "element 'vertex': property '" + p.name + "' has " +
-                     std::to_string(len) + " values, property '" + mesh.vertex.front().name +
-                     "' has " + std::to_string(n));
+      throw PlyError(fail_prefix(name) + "element 'vertex': property '" + p.name + "' has " + std::to_string(len) +
+                     " values, property '" + mesh.vertex.front().name + "' has " + std::to_string(n));
     }
     const bool coordinate = p.name == "x" || p.name == "y" || p.name == "z";
     if (coordinate && !options.allow_nonfinite_xyz) {
@@ -47,9 +45,8 @@ void validate(const PlyMesh& mesh, std::string_view name, const PlyOptions& opti
             if constexpr (std::is_floating_point_v<T>) {
               for (std::size_t r = 0; r < v.size(); ++r) {
                 if (!std::isfinite(v[r])) {
-                  throw PlyError(fail_prefix(name) + "element 'vertex' row " + std::to_string(r) +
-                                 ": property '" + p.name + "' is " + std::to_string(v[r]) +
-                                 " (x/y/z must be finite)");
+                  throw PlyError(fail_prefix(name) + "element 'vertex' row " + std::to_string(r) + ": property '" +
+                                 p.name + "' is " + std::to_string(v[r]) + " (x/y/z must be finite)");
                 }
               }
             }
@@ -63,9 +60,8 @@ void validate(const PlyMesh& mesh, std::string_view name, const PlyOptions& opti
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     for (std::uint32_t idx : mesh.faces[f]) {
       if (idx >= n) {
-        throw PlyError(fail_prefix(name) + "element 'face' row " + std::to_string(f) +
-                       ": vertex index " + std::to_string(idx) + " out of range (vertex count " +
-                       std::to_string(n) + ")");
+        throw PlyError(fail_prefix(name) + "element 'face' row " + std::to_string(f) + ": vertex index " +
+                       std::to_string(idx) + " out of range (vertex count " + std::to_string(n) + ")");
       }
     }
   }
@@ -88,8 +84,7 @@ std::string header(const PlyMesh& mesh, PlyFormat format) {
     // Signed int indices are what every reader expects; past 2^31 vertices, uint.
     const bool fits_int = mesh.vertex_count() <= static_cast<std::size_t>(INT32_MAX);
     h += "element face " + std::to_string(mesh.faces.size()) + "\n";
-    h += fits_int ? "property list uchar int vertex_indices\n"
-                  : "property list uchar uint vertex_indices\n";
+    h += fits_int ? "property list uchar int vertex_indices\n" : "property list uchar uint vertex_indices\n";
   }
   h += "end_header\n";
   return h;
@@ -208,8 +203,7 @@ std::string encode_ply(const PlyMesh& mesh, PlyFormat format, const PlyOptions& 
   return std::move(out.bytes);
 }
 
-void write_ply(const std::filesystem::path& path, const PlyMesh& mesh, PlyFormat format,
-               const PlyOptions& options) {
+void write_ply(const std::filesystem::path& path, const PlyMesh& mesh, PlyFormat format, const PlyOptions& options) {
   validate(mesh, path.string(), options);
   AtomicFile<PlyError> file(path);
   emit(mesh, format, file);

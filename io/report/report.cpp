@@ -25,14 +25,13 @@ std::array<double, 3> rpy_deg(const Eigen::Matrix3d& R) {
 nlohmann::json pose_json(const Eigen::Isometry3d& T) {
   const auto rpy = rpy_deg(T.rotation());
   const Eigen::Vector3d t = T.translation();
-  return {{"x", t.x()}, {"y", t.y()}, {"z", t.z()},
-          {"roll_deg", rpy[0]}, {"pitch_deg", rpy[1]}, {"yaw_deg", rpy[2]}};
+  return {{"x", t.x()}, {"y", t.y()}, {"z", t.z()}, {"roll_deg", rpy[0]}, {"pitch_deg", rpy[1]}, {"yaw_deg", rpy[2]}};
 }
 
 nlohmann::json times_json(const StageTimes& s) {
-  return {{"scan_s", s.scan_s},       {"mesh_s", s.mesh_s},   {"register_s", s.register_s},
+  return {{"scan_s", s.scan_s},       {"mesh_s", s.mesh_s},       {"register_s", s.register_s},
           {"analyse_s", s.analyse_s}, {"project_s", s.project_s}, {"navmap_s", s.navmap_s},
-          {"plan_s", s.plan_s},       {"drive_s", s.drive_s},  {"total_s", s.total()}};
+          {"plan_s", s.plan_s},       {"drive_s", s.drive_s},     {"total_s", s.total()}};
 }
 
 StageTimes max_times(const RunRecord& run) {
@@ -72,8 +71,7 @@ nlohmann::json report_json(const RunRecord& run) {
   j["world"] = run.world;
   j["planner"] = run.planner;
   j["seed"] = run.seed;
-  j["weights"] = {{"w_A", run.weights[0]}, {"w_Q", run.weights[1]}, {"w_O", run.weights[2]},
-                  {"w_C", run.weights[3]}};
+  j["weights"] = {{"w_A", run.weights[0]}, {"w_Q", run.weights[1]}, {"w_O", run.weights[2]}, {"w_C", run.weights[3]}};
   j["summary"] = {{"scans", run.scans.size()},
                   {"distance_m", run.distance_m},
                   {"coverage", run.coverage},
@@ -82,17 +80,17 @@ nlohmann::json report_json(const RunRecord& run) {
   nlohmann::json scans = nlohmann::json::array();
   nlohmann::json per_scan = nlohmann::json::array();
   for (const auto& s : run.scans) {
-    nlohmann::json plan = {{"found", s.plan.found},
-                           {"candidates", s.plan.candidates},
-                           {"target", {{"x", s.plan.target_x}, {"y", s.plan.target_y},
-                                       {"yaw_deg", s.plan.target_yaw * kDeg}}},
-                           {"utility", s.plan.utility},
-                           {"A", s.plan.gain_A},
-                           {"Q", s.plan.quality_Q},
-                           {"O", s.plan.interest_O},
-                           {"C", s.plan.cost_C},
-                           {"path_length_m", s.plan.path_length_m},
-                           {"path", s.plan.path}};
+    nlohmann::json plan = {
+        {"found", s.plan.found},
+        {"candidates", s.plan.candidates},
+        {"target", {{"x", s.plan.target_x}, {"y", s.plan.target_y}, {"yaw_deg", s.plan.target_yaw * kDeg}}},
+        {"utility", s.plan.utility},
+        {"A", s.plan.gain_A},
+        {"Q", s.plan.quality_Q},
+        {"O", s.plan.interest_O},
+        {"C", s.plan.cost_C},
+        {"path_length_m", s.plan.path_length_m},
+        {"path", s.plan.path}};
     scans.push_back({{"index", s.index},
                      {"valid_points", s.valid_points},
                      {"pose", pose_json(s.T_world_scan)},
@@ -100,17 +98,19 @@ nlohmann::json report_json(const RunRecord& run) {
                      {"distance_m", s.distance_m},
                      {"coverage", s.coverage},
                      {"quality_score", s.quality},
-                     {"registration", {{"attempted", s.registration.attempted},
-                                       {"converged", s.registration.converged},
-                                       {"fitness", s.registration.fitness},
-                                       {"inlier_ratio", s.registration.inlier_ratio},
-                                       {"loop_closures", s.registration.loop_closures},
-                                       {"correction_m", s.registration.correction_m}}},
+                     {"registration",
+                      {{"attempted", s.registration.attempted},
+                       {"converged", s.registration.converged},
+                       {"fitness", s.registration.fitness},
+                       {"inlier_ratio", s.registration.inlier_ratio},
+                       {"loop_closures", s.registration.loop_closures},
+                       {"correction_m", s.registration.correction_m}}},
                      {"plan", plan},
-                     {"drive", {{"attempted", s.driven},
-                                {"reached", s.drive.reached},
-                                {"distance_m", s.drive.distance_m},
-                                {"stop_reason", s.drive.why_stopped}}}});
+                     {"drive",
+                      {{"attempted", s.driven},
+                       {"reached", s.drive.reached},
+                       {"distance_m", s.drive.distance_m},
+                       {"stop_reason", s.drive.why_stopped}}}});
     nlohmann::json t = times_json(s.time);
     t["scan"] = s.index;
     per_scan.push_back(t);
@@ -124,14 +124,14 @@ nlohmann::json report_json(const RunRecord& run) {
 std::string report_markdown(const RunRecord& run) {
   std::ostringstream md;
   md << "# vantage exploration report\n\n";
-  md << "World `" << run.world << "`, planner `" << run.planner << "`, seed " << run.seed
-     << ", weights w_A " << exact(run.weights[0]) << ", w_Q " << exact(run.weights[1]) << ", w_O "
-     << exact(run.weights[2]) << ", w_C " << exact(run.weights[3]) << ".\n\n";
+  md << "World `" << run.world << "`, planner `" << run.planner << "`, seed " << run.seed << ", weights w_A "
+     << exact(run.weights[0]) << ", w_Q " << exact(run.weights[1]) << ", w_O " << exact(run.weights[2]) << ", w_C "
+     << exact(run.weights[3]) << ".\n\n";
   md << "Stopped by: " << to_string(run.stop_reason) << ".\n\n";
   md << "## Result (layout of the paper's Table III)\n\n";
   md << "| | Travel Distance | Quality Score | Coverage | Scans |\n|---|---|---|---|---|\n";
-  md << "| " << run.planner << " | " << fixed(run.distance_m, 1) << " m | " << fixed(run.quality, 4)
-     << " | " << fixed(100.0 * run.coverage, 1) << " % | " << run.scans.size() << " |\n\n";
+  md << "| " << run.planner << " | " << fixed(run.distance_m, 1) << " m | " << fixed(run.quality, 4) << " | "
+     << fixed(100.0 * run.coverage, 1) << " % | " << run.scans.size() << " |\n\n";
   md << "## Scans\n\n";
   md << "| scan | x m | y m | yaw deg | distance m | coverage % | quality | ICP fitness | loops | next u |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|\n";
@@ -141,8 +141,8 @@ std::string report_markdown(const RunRecord& run) {
        << fixed(rpy_deg(s.T_world_scan.rotation())[2], 1) << " | " << fixed(s.distance_m, 1) << " | "
        << fixed(100.0 * s.coverage, 1) << " | " << fixed(s.quality, 4) << " | "
        << (s.registration.attempted ? fixed(s.registration.fitness, 3) : std::string("-")) << " | "
-       << s.registration.loop_closures << " | "
-       << (s.plan.found ? fixed(s.plan.utility, 4) : std::string("-")) << " |\n";
+       << s.registration.loop_closures << " | " << (s.plan.found ? fixed(s.plan.utility, 4) : std::string("-"))
+       << " |\n";
   }
   const StageTimes m = max_times(run);
   md << "\n## Maximum time per stage (layout of the paper's Table X)\n\n";
@@ -152,8 +152,7 @@ std::string report_markdown(const RunRecord& run) {
   md << "| 3D Analysis | " << fixed(1e3 * (m.analyse_s + m.project_s + m.navmap_s), 1) << " ms |\n";
   md << "| Target Evaluation | " << fixed(1e3 * m.plan_s, 1) << " ms |\n";
   md << "| Maximum Total Time | "
-     << fixed(1e3 * (m.mesh_s + m.register_s + m.analyse_s + m.project_s + m.navmap_s + m.plan_s), 1)
-     << " ms |\n\n";
+     << fixed(1e3 * (m.mesh_s + m.register_s + m.analyse_s + m.project_s + m.navmap_s + m.plan_s), 1) << " ms |\n\n";
   md << "Simulated scanning took at most " << fixed(1e3 * m.scan_s, 1) << " ms per scan; the whole run "
      << fixed(run.wall_s, 1) << " s wall clock.\n";
   return md.str();
@@ -178,10 +177,12 @@ std::string trajectory_csv(const RunRecord& run) {
     for (std::size_t i = 0; i < path.size(); ++i) {
       if (i > 0) along += std::hypot(path[i][0] - path[i - 1][0], path[i][1] - path[i - 1][1]);
       double heading = 0.0;
-      if (i + 1 < path.size()) heading = std::atan2(path[i + 1][1] - path[i][1], path[i + 1][0] - path[i][0]);
-      else if (i > 0) heading = std::atan2(path[i][1] - path[i - 1][1], path[i][0] - path[i - 1][0]);
-      csv << "path," << run.scans[k + 1].index << "," << exact(path[i][0]) << "," << exact(path[i][1])
-          << ",," << exact(heading * kDeg) << "," << exact(along) << "\n";
+      if (i + 1 < path.size())
+        heading = std::atan2(path[i + 1][1] - path[i][1], path[i + 1][0] - path[i][0]);
+      else if (i > 0)
+        heading = std::atan2(path[i][1] - path[i - 1][1], path[i][0] - path[i - 1][0]);
+      csv << "path," << run.scans[k + 1].index << "," << exact(path[i][0]) << "," << exact(path[i][1]) << ",,"
+          << exact(heading * kDeg) << "," << exact(along) << "\n";
     }
   }
   return csv.str();

@@ -20,7 +20,8 @@ std::string report_markdown(const RunRecord& run);
 
 // One row per scan pose and per path point, in driving order:
 // kind,scan,x,y,z,yaw_deg,distance_m  (kind = scan | path; a path row's scan is
-// the view it leads to; distance on scan rows is the total driven so far, on path rows the metres along that path from its first point).
+// the view it leads to; distance on scan rows is the total driven so far, on path rows the metres along that path from
+// its first point).
 std::string trajectory_csv(const RunRecord& run);
 
 // Writes report.json, report.md and trajectory.csv into `dir` (which must

@@ -194,7 +194,8 @@ std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) {
 }
 
 SessionLogSummary replay_session_log(const std::filesystem::path& path, const ScanVisitor& on_scan) {
-  return replay_session_log(path, [](const std::string&) {}, on_scan);
+  return replay_session_log(
+      path, [](const std::string&) {}, on_scan);
 }
 
 SessionLogSummary replay_session_log(const std::filesystem::path& path, const ConfigVisitor& on_config,
@@ -213,8 +214,7 @@ SessionLogSummary replay_session_log(const std::filesystem::path& path, const Co
   char header[kFileHeader];
   if (size < kFileHeader || !in.read(header, kFileHeader))
     throw SessionLogError(name + ": not a session log (shorter than its 16-byte header)");
-  if (std::memcmp(header, kMagic, 8) != 0)
-    throw SessionLogError(name + ": not a session log (bad magic at byte 0)");
+  if (std::memcmp(header, kMagic, 8) != 0) throw SessionLogError(name + ": not a session log (bad magic at byte 0)");
   std::uint32_t version;
   std::memcpy(&version, header + 8, 4);
   if (version != kVersion)
@@ -276,10 +276,10 @@ SessionLogSummary replay_session_log(const std::filesystem::path& path, const Co
       Decoder d{payload, 0, offset + kRecordHeader, where + " (drive)"};
       decode_drive(d, drive);
       if (summary.scans == 0 || driven || drive.after_scan != summary.scans - 1)
-        throw SessionLogError(where + " (drive), field scan at byte " + std::to_string(offset + kRecordHeader) +
-                              ": drive after scan " + std::to_string(drive.after_scan) + " does not follow " +
-                              (summary.scans == 0 ? std::string("any scan")
-                                                  : "scan " + std::to_string(summary.scans - 1) + " once"));
+        throw SessionLogError(
+            where + " (drive), field scan at byte " + std::to_string(offset + kRecordHeader) + ": drive after scan " +
+            std::to_string(drive.after_scan) + " does not follow " +
+            (summary.scans == 0 ? std::string("any scan") : "scan " + std::to_string(summary.scans - 1) + " once"));
       driven = true;
       on_drive(drive);
     } else {

@@ -9,12 +9,11 @@
 #include <Eigen/SVD>
 
 #include "io/core/read_file.hpp"
-#include "kernels/core/units.hpp"
 #include "io/uos/uos_frame.hpp"
+#include "kernels/core/units.hpp"
 
 namespace vantage::io {
 namespace {
-
 
 // Walks a text file line by line, splitting on blanks; keeps the line number.
 class Lines {
@@ -64,8 +63,7 @@ class Lines {
 
   void expect_words(std::size_t n, const char* what) const {
     if (words_.size() != n) {
-      fail("expected " + std::to_string(n) + " numbers (" + what + "), found " +
-           std::to_string(words_.size()));
+      fail("expected " + std::to_string(n) + " numbers (" + what + "), found " + std::to_string(words_.size()));
     }
   }
 
@@ -165,8 +163,7 @@ PointBuffer parse_uos_points(std::string_view text, const std::string& name, con
     }
     first = false;
     lines.expect_words(3, "x y z in cm");
-    const Eigen::Vector3d p = uos::point_to_ours(
-        {lines.number(0, "x"), lines.number(1, "y"), lines.number(2, "z")});
+    const Eigen::Vector3d p = uos::point_to_ours({lines.number(0, "x"), lines.number(1, "y"), lines.number(2, "z")});
     if (p.cwiseAbs().maxCoeff() > 1e5) lines.fail("coordinate beyond 100 km: not a laser scan point");
     for (int k = 0; k < 3; ++k) xyz.push_back(static_cast<float>(p[k]));
   }
@@ -181,9 +178,9 @@ PointBuffer parse_uos_points(std::string_view text, const std::string& name, con
     rows = static_cast<std::uint32_t>(n / options.cols);
   }
   if (static_cast<std::size_t>(rows) * options.cols != n) {
-    throw UosError(name + ": " + std::to_string(n) + " points, expected " + std::to_string(rows) +
-                   " profiles x " + std::to_string(options.cols) + " beams = " +
-                   std::to_string(static_cast<std::size_t>(rows) * options.cols));
+    throw UosError(name + ": " + std::to_string(n) + " points, expected " + std::to_string(rows) + " profiles x " +
+                   std::to_string(options.cols) +
+                   " beams = " + std::to_string(static_cast<std::size_t>(rows) * options.cols));
   }
 
   PointBuffer points;
@@ -243,8 +240,7 @@ std::vector<UosFrame> read_uos_frames(const std::filesystem::path& path) {
     const Eigen::Matrix3d r = t.topLeftCorner<3, 3>();
     const double err = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
     if (err > 1e-3 || r.determinant() < 0) {
-      lines.fail("not a rotation: |R^T R - I| = " + std::to_string(err) + ", det = " +
-                 std::to_string(r.determinant()));
+      lines.fail("not a rotation: |R^T R - I| = " + std::to_string(err) + ", det = " + std::to_string(r.determinant()));
     }
     UosFrame f;
     // Printed with ~6 digits: snap to the nearest exact rotation.

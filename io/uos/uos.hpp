@@ -30,21 +30,21 @@ class UosError : public std::runtime_error {
 };
 
 struct UosOptions {
-  std::uint32_t cols = 360;   // beams per profile (180 deg fan at 0.5 deg)
-  std::uint32_t rows = 0;     // profiles; 0 = points / cols (must divide exactly)
+  std::uint32_t cols = 360;  // beams per profile (180 deg fan at 0.5 deg)
+  std::uint32_t rows = 0;    // profiles; 0 = points / cols (must divide exactly)
   double beam_step_deg = 0.5;
   double first_beam_deg = -90.0;  // beam 0 looks right, the last one left
   // Returns closer than this are the robot's own body or mixed pixels.
   double min_range_m = 0.48;
   // Readings at or past this are the LMS "no echo" value (32.767 m).
   double max_range_m = 32.7;
-  bool require_pose = true;   // a missing .pose is an error
+  bool require_pose = true;  // a missing .pose is an error
 };
 
 // One line of a .frames file: a registration of the scan in the world.
 struct UosFrame {
   Eigen::Isometry3d T_world_scan = Eigen::Isometry3d::Identity();  // our frames, metres
-  int algorithm = 0;          // 3DTK's trailing flag (which algorithm produced it)
+  int algorithm = 0;                                               // 3DTK's trailing flag (which algorithm produced it)
 };
 
 struct UosScan {
@@ -58,9 +58,9 @@ struct UosScan {
   // on the data (median over the middle beams; 0 when fewer than two valid
   // neighbours), for the shape test alongside fan.beam_step_rad.
   Scan scan;
-  Eigen::Isometry3d T_world_scan_prior = Eigen::Isometry3d::Identity();   // from .pose
-  std::optional<Eigen::Isometry3d> T_world_scan_registered;               // last .frames line
-  std::vector<UosFrame> frames;                                           // whole .frames history
+  Eigen::Isometry3d T_world_scan_prior = Eigen::Isometry3d::Identity();  // from .pose
+  std::optional<Eigen::Isometry3d> T_world_scan_registered;              // last .frames line
+  std::vector<UosFrame> frames;                                          // whole .frames history
 };
 
 // Reads `path` (the .3d file) and the .pose / .frames beside it.

@@ -24,9 +24,7 @@ inline constexpr double kMetresPerUnit = 0.01;  // 3DTK files are in centimetres
 // A: our axes from 3DTK's (x_ours = z, y_ours = -x, z_ours = y).
 inline Eigen::Matrix3d axes_ours_from_3dtk() {
   Eigen::Matrix3d a;
-  a << 0, 0, 1,
-      -1, 0, 0,
-       0, 1, 0;
+  a << 0, 0, 1, -1, 0, 0, 0, 1, 0;
   return a;
 }
 
@@ -52,8 +50,7 @@ inline Eigen::Matrix3d rotation_from_3dtk_euler(const Eigen::Vector3d& theta_rad
 }
 
 // `.pose` contents (cm, degrees) -> T_world_scan in our frames.
-inline Eigen::Isometry3d pose_to_T_world_scan(const Eigen::Vector3d& position_cm,
-                                              const Eigen::Vector3d& angles_deg) {
+inline Eigen::Isometry3d pose_to_T_world_scan(const Eigen::Vector3d& position_cm, const Eigen::Vector3d& angles_deg) {
   const Eigen::Vector3d theta = angles_deg * (std::numbers::pi / 180.0);
   return transform_to_ours(rotation_from_3dtk_euler(theta), position_cm);
 }

@@ -68,9 +68,18 @@ PointCloud read_csv_cloud(const std::filesystem::path& path) {
       if (!parse(c[0], v)) {  // a header
         bool fx = false, fy = false, fz = false;
         for (std::size_t i = 0; i < c.size(); ++i) {
-          if (c[i] == "x") { ix = i; fx = true; }
-          if (c[i] == "y") { iy = i; fy = true; }
-          if (c[i] == "z") { iz = i; fz = true; }
+          if (c[i] == "x") {
+            ix = i;
+            fx = true;
+          }
+          if (c[i] == "y") {
+            iy = i;
+            fy = true;
+          }
+          if (c[i] == "z") {
+            iz = i;
+            fz = true;
+          }
         }
         if (!fx || !fy || !fz) fail(path, line_no, "header lacks one of the columns x, y, z");
         columns = c.size();
@@ -110,8 +119,7 @@ std::map<std::string, Eigen::Isometry3d> read_csv_transforms(const std::filesyst
     Eigen::Matrix4d M;
     for (int i = 0; i < 16; ++i) {
       const std::string& s = c[static_cast<std::size_t>(i) + 1];
-      if (!parse(s, M(i / 4, i % 4)))
-      {
+      if (!parse(s, M(i / 4, i % 4))) {
         const char name[] = {'T', static_cast<char>('0' + i / 4), static_cast<char>('0' + i % 4), '\0'};
         fail(path, line_no, std::string(name) + ": '" + s + "' is not a number");
       }

@@ -15,8 +15,7 @@
 namespace vantage::io {
 namespace {
 
-[[noreturn]] void fail(const std::filesystem::path& path, const std::string& where,
-                       const std::string& what) {
+[[noreturn]] void fail(const std::filesystem::path& path, const std::string& where, const std::string& what) {
   throw VtkError(path.string() + ": " + where + ": " + what);
 }
 
@@ -74,14 +73,15 @@ PointCloud read_vtk_points(const std::filesystem::path& path) {
     const auto r = std::from_chars(count_token.data(), count_token.data() + count_token.size(), n);
     if (r.ec != std::errc() || r.ptr != count_token.data() + count_token.size())
       fail(path, where + " POINTS", "'" + count_token + "' is not a count");
-    if (type != "float" && type != "double") fail(path, where + " POINTS", "type '" + type + "' is not float or double");
+    if (type != "float" && type != "double")
+      fail(path, where + " POINTS", "type '" + type + "' is not float or double");
     PointCloud cloud;
     cloud.reserve(n);
     if (binary) {
       const std::size_t size = type == "float" ? 4 : 8;
       if (bytes.size() - std::min(pos, bytes.size()) < 3 * n * size)
-        fail(path, "byte " + std::to_string(pos), "truncated: " + std::to_string(n) + " points need " +
-                                                      std::to_string(3 * n * size) + " bytes");
+        fail(path, "byte " + std::to_string(pos),
+             "truncated: " + std::to_string(n) + " points need " + std::to_string(3 * n * size) + " bytes");
       for (std::size_t i = 0; i < n; ++i) {
         const char* p = bytes.data() + pos + 3 * i * size;
         if (size == 4)

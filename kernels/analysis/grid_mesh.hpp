@@ -61,17 +61,13 @@ struct GridMeshView {
   }
 };
 
-inline bool is_kept(const TrianglesView& tri, std::uint32_t t) {
-  return t != no_triangle && tri.kept[t] != 0;
-}
+inline bool is_kept(const TrianglesView& tri, std::uint32_t t) { return t != no_triangle && tri.kept[t] != 0; }
 
 // Calls f(t) for each kept triangle that has point (r, c) as a corner (at most 6).
 template <class F>
-void for_each_kept_triangle(const GridMeshView& mesh, const TrianglesView& tri, std::int64_t r,
-                            std::int64_t c, F&& f) {
-  const std::uint32_t around[6] = {mesh.at(r, c, 0),         mesh.at(r, c - 1, 0),
-                                   mesh.at(r, c - 1, 1),     mesh.at(r - 1, c, 0),
-                                   mesh.at(r - 1, c, 1),     mesh.at(r - 1, c - 1, 1)};
+void for_each_kept_triangle(const GridMeshView& mesh, const TrianglesView& tri, std::int64_t r, std::int64_t c, F&& f) {
+  const std::uint32_t around[6] = {mesh.at(r, c, 0),     mesh.at(r, c - 1, 0), mesh.at(r, c - 1, 1),
+                                   mesh.at(r - 1, c, 0), mesh.at(r - 1, c, 1), mesh.at(r - 1, c - 1, 1)};
   for (std::uint32_t t : around)
     if (is_kept(tri, t)) f(t);
 }
@@ -79,27 +75,24 @@ void for_each_kept_triangle(const GridMeshView& mesh, const TrianglesView& tri, 
 // Calls f(index) once for each mesh neighbour of point (r, c): a point joined to it
 // by an edge of at least one kept triangle (the set gamma(p) of (3) and (6)).
 template <class F>
-void for_each_neighbour(const GridMeshView& mesh, const TrianglesView& tri, std::int64_t r,
-                        std::int64_t c, F&& f) {
+void for_each_neighbour(const GridMeshView& mesh, const TrianglesView& tri, std::int64_t r, std::int64_t c, F&& f) {
   struct Edge {
-    int dr, dc;                     // neighbour offset
+    int dr, dc;                      // neighbour offset
     int qr0, qc0, k0, qr1, qc1, k1;  // the two triangle slots that can hold the edge
   };
-  static constexpr Edge edges[6] = {
-      {0, 1, 0, 0, 0, -1, 0, 1},     {0, -1, 0, -1, 0, -1, -1, 1},
-      {1, 0, 0, 0, 0, 0, -1, 1},     {-1, 0, -1, 0, 0, -1, -1, 1},
-      {1, -1, 0, -1, 0, 0, -1, 1},   {-1, 1, -1, 0, 0, -1, 0, 1}};
+  static constexpr Edge edges[6] = {{0, 1, 0, 0, 0, -1, 0, 1},   {0, -1, 0, -1, 0, -1, -1, 1},
+                                    {1, 0, 0, 0, 0, 0, -1, 1},   {-1, 0, -1, 0, 0, -1, -1, 1},
+                                    {1, -1, 0, -1, 0, 0, -1, 1}, {-1, 1, -1, 0, 0, -1, 0, 1}};
   for (const Edge& e : edges) {
-    if (is_kept(tri, mesh.at(r + e.qr0, c + e.qc0, e.k0)) ||
-        is_kept(tri, mesh.at(r + e.qr1, c + e.qc1, e.k1))) {
+    if (is_kept(tri, mesh.at(r + e.qr0, c + e.qc0, e.k0)) || is_kept(tri, mesh.at(r + e.qr1, c + e.qc1, e.k1))) {
       f(mesh.row(r + e.dr) * mesh.cols + static_cast<std::size_t>(c + e.dc));
     }
   }
 }
 
 // Mean of values over the mesh neighbours of (r, c); 0 when it has none ((3), (6)).
-inline float neighbour_mean(const GridMeshView& mesh, const TrianglesView& tri,
-                            std::span<const float> values, std::int64_t r, std::int64_t c) {
+inline float neighbour_mean(const GridMeshView& mesh, const TrianglesView& tri, std::span<const float> values,
+                            std::int64_t r, std::int64_t c) {
   float sum = 0.0f;
   int n = 0;
   for_each_neighbour(mesh, tri, r, c, [&](std::size_t j) {

@@ -7,9 +7,9 @@
 
 namespace vantage::analysis {
 void ground_probability(const PointsView& points, const NormalsView& normals, std::span<const float> point_area,
-                        const TrianglesView& triangles, const GridMeshView& mesh,
-                        const GroundFrame& frame, const ReachableGround& reachable, const GroundParams& params,
-                        std::span<float> local, std::span<float> ground) {
+                        const TrianglesView& triangles, const GridMeshView& mesh, const GroundFrame& frame,
+                        const ReachableGround& reachable, const GroundParams& params, std::span<float> local,
+                        std::span<float> ground) {
   const std::uint32_t cols = points.cols;
   const float sin_theta = static_cast<float>(std::sin(params.climb_angle_rad));
   const float cos_theta = static_cast<float>(std::cos(params.climb_angle_rad));

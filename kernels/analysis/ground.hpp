@@ -23,8 +23,8 @@
 namespace vantage::analysis {
 
 struct GroundParams {
-  double w_local = 0.66;                                          // w_l (Table I)
-  double w_global = 0.33;                                         // w_g (Table I)
+  double w_local = 0.66;                      // w_l (Table I)
+  double w_global = 0.33;                     // w_g (Table I)
   double climb_angle_rad = deg_to_rad(20.0);  // theta (Table I)
   // Where the mesh is finer than this (sqrt P_Ar, within ~3.5 m of the sensor
   // at 0.5 deg) the 12 mm range noise tilts flat ground's normals 30-60
@@ -44,8 +44,8 @@ struct GroundParams {
 // from reachable_ground() (a view without references: the plane only); local:
 // scratch of points.size(), receives F_pl; ground receives F.
 void ground_probability(const PointsView& points, const NormalsView& normals, std::span<const float> point_area,
-                        const TrianglesView& triangles, const GridMeshView& mesh,
-                        const GroundFrame& frame, const ReachableGround& reachable, const GroundParams& params,
-                        std::span<float> local, std::span<float> ground);
+                        const TrianglesView& triangles, const GridMeshView& mesh, const GroundFrame& frame,
+                        const ReachableGround& reachable, const GroundParams& params, std::span<float> local,
+                        std::span<float> ground);
 
 }  // namespace vantage::analysis

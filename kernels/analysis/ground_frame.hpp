@@ -25,16 +25,12 @@ struct GroundFrame {
     return p.x[i] * robot_up[0] + p.y[i] * robot_up[1] + p.z[i] * robot_up[2] + sensor_height_m;
   }
   // d_p of (2): distance from the sensor along that plane.
-  float horizontal_distance(const PointsView& p, std::size_t i) const {
-    return distance_across(p, i, robot_up);
-  }
+  float horizontal_distance(const PointsView& p, std::size_t i) const { return distance_across(p, i, robot_up); }
   // Height along world up relative to the sensor, and distance across it.
   float vertical_offset(const PointsView& p, std::size_t i) const {
     return p.x[i] * up[0] + p.y[i] * up[1] + p.z[i] * up[2];
   }
-  float world_horizontal_distance(const PointsView& p, std::size_t i) const {
-    return distance_across(p, i, up);
-  }
+  float world_horizontal_distance(const PointsView& p, std::size_t i) const { return distance_across(p, i, up); }
   static float distance_across(const PointsView& p, std::size_t i, const float axis[3]) {
     const float v = p.x[i] * axis[0] + p.y[i] * axis[1] + p.z[i] * axis[2];
     const float d2 = p.x[i] * p.x[i] + p.y[i] * p.y[i] + p.z[i] * p.z[i] - v * v;

@@ -71,8 +71,8 @@ std::optional<GroundPlane> estimate_ground_plane(const PointsView& points, const
     if (!(d2 >= lo2 && d2 < hi2) || !std::isfinite(z)) continue;
     const double d = std::sqrt(d2);
     const auto ring = std::min(static_cast<int>((d - params.min_range_m) / ring_m), params.rings - 1);
-    const auto sector = std::min(static_cast<int>((std::atan2(y, x) + std::numbers::pi) / sector_rad),
-                                 params.sectors - 1);
+    const auto sector =
+        std::min(static_cast<int>((std::atan2(y, x) + std::numbers::pi) / sector_rad), params.sectors - 1);
     Sample& s = lowest[static_cast<std::size_t>(sector) * params.rings + static_cast<std::size_t>(ring)];
     if (z < s.z) s = Sample{x, y, z};
   }
@@ -121,14 +121,15 @@ std::optional<GroundPlane> estimate_ground_plane(const PointsView& points, const
   }
   const double c = params.tukey_m;
   int inliers = 0;
-  for (const Sample& s : minima)
-    inliers += std::fabs(s.z - (abc[0] * s.x + abc[1] * s.y + abc[2])) < c ? 1 : 0;
+  for (const Sample& s : minima) inliers += std::fabs(s.z - (abc[0] * s.x + abc[1] * s.y + abc[2])) < c ? 1 : 0;
   const double len = std::sqrt(abc[0] * abc[0] + abc[1] * abc[1] + 1.0);
   const double tilt = std::acos(1.0 / len);
   const double height = -abc[2] / len;  // the plane passes below the sensor
   if (inliers < params.min_inliers || !(tilt <= params.max_tilt_rad) || !(height > 0.0)) return std::nullopt;
-  return GroundPlane{{static_cast<float>(-abc[0] / len), static_cast<float>(-abc[1] / len), static_cast<float>(1.0 / len)},
-                     static_cast<float>(height), inliers};
+  return GroundPlane{
+      {static_cast<float>(-abc[0] / len), static_cast<float>(-abc[1] / len), static_cast<float>(1.0 / len)},
+      static_cast<float>(height),
+      inliers};
 }
 
 }  // namespace vantage::analysis

@@ -28,17 +28,17 @@
 namespace vantage::analysis {
 
 struct GroundPlaneParams {
-  double min_range_m = 0.5;   // closer returns are the robot itself
-  double max_range_m = 2.0;   // the near field: the ground under the footprint
-  int sectors = 36;           // 10 degree sectors
-  int rings = 3;              // 0.5 m rings
-  double tukey_m = 0.15;      // biweight scale: samples farther off get no weight
+  double min_range_m = 0.5;  // closer returns are the robot itself
+  double max_range_m = 2.0;  // the near field: the ground under the footprint
+  int sectors = 36;          // 10 degree sectors
+  int rings = 3;             // 0.5 m rings
+  double tukey_m = 0.15;     // biweight scale: samples farther off get no weight
   int iterations = 8;
-  int min_inliers = 24;       // samples within tukey_m of the final plane
-  double max_tilt_rad = deg_to_rad(15.0);  // else: not the ground
+  int min_inliers = 24;                      // samples within tukey_m of the final plane
+  double max_tilt_rad = deg_to_rad(15.0);    // else: not the ground
   double flat_angle_rad = deg_to_rad(25.0);  // fine-fit points
-  int max_fine_points = 20000;  // evenly subsampled beyond this
-  int sample_stride = 4;        // every 4th return is read (the cost stays ~1/4 of a full pass)
+  int max_fine_points = 20000;               // evenly subsampled beyond this
+  int sample_stride = 4;                     // every 4th return is read (the cost stays ~1/4 of a full pass)
 };
 
 struct GroundPlane {

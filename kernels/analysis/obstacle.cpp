@@ -26,8 +26,7 @@ struct CellIndex {
   std::int64_t cell(const PointsView& p, std::size_t i) const {
     const float u = along(p, i, e1), v = along(p, i, e2);
     const float fu = std::floor(u * inv_cell), fv = std::floor(v * inv_cell);
-    if (!(std::fabs(fu) <= static_cast<float>(half)) || !(std::fabs(fv) <= static_cast<float>(half)))
-      return -1;
+    if (!(std::fabs(fu) <= static_cast<float>(half)) || !(std::fabs(fv) <= static_cast<float>(half))) return -1;
     const std::int64_t side = 2 * half + 1;
     return (static_cast<std::int64_t>(fv) + half) * side + static_cast<std::int64_t>(fu) + half;
   }
@@ -49,8 +48,8 @@ std::int32_t block_lowest(std::span<const std::int32_t> lowest, std::int64_t sid
 // holds only the flat top of something whose foot hides the ground, a crown
 // over a trunk or a rock's top), the lowest of the 3 x 3 cells. empty_cell
 // when none of them holds one.
-std::int32_t local_ground_mm(std::span<const std::int32_t> lowest, std::int64_t side, std::int64_t u,
-                             std::int64_t v, std::int64_t gap_mm) {
+std::int32_t local_ground_mm(std::span<const std::int32_t> lowest, std::int64_t side, std::int64_t u, std::int64_t v,
+                             std::int64_t gap_mm) {
   const std::int32_t own = lowest[static_cast<std::size_t>(v * side + u)];
   const std::int32_t block = block_lowest(lowest, side, u, v, 1);
   if (own == empty_cell) return block;
@@ -82,16 +81,14 @@ SteepRamp steep_ramp(const ObstacleParams& params) {
 }
 
 // (5)'s local term under the chosen reading (obstacle.hpp).
-inline float local_term(ObstacleReading reading, float nxy, const PointsView& points,
-                        const NormalsView& normals, std::size_t i, float point_area, const SteepRamp& steep) {
+inline float local_term(ObstacleReading reading, float nxy, const PointsView& points, const NormalsView& normals,
+                        std::size_t i, float point_area, const SteepRamp& steep) {
   switch (reading) {
-    case ObstacleReading::upright_facing:
-      return clamp01(nxy * incidence_cosine(points, normals, i));
+    case ObstacleReading::upright_facing: return clamp01(nxy * incidence_cosine(points, normals, i));
     case ObstacleReading::too_steep:
       if (point_area >= steep.min_area) return steep(nxy);
       break;  // finer than the range noise: the slope is noise, stand on |N_xy|
-    case ObstacleReading::upright:
-      break;
+    case ObstacleReading::upright: break;
   }
   return clamp01(nxy);
 }
@@ -148,8 +145,8 @@ Ledge ledge_test(const ObstacleParams& params) {
 
 // Highest rise of point i (offset h along up) over the lowest flat points of the cells within reach.
 inline float ledge_height(const PointsView& points, const GroundFrame& frame, const CellIndex& ix,
-                          std::span<const std::int32_t> lowest_point, std::int64_t side, std::int64_t k,
-                          std::size_t i, float h, float tan_flat, std::int64_t reach) {
+                          std::span<const std::int32_t> lowest_point, std::int64_t side, std::int64_t k, std::size_t i,
+                          float h, float tan_flat, std::int64_t reach) {
   const std::int64_t u = k % side, v = k / side;
   const float a = ix.along(points, i, ix.e1), b = ix.along(points, i, ix.e2);
   float ledge = -std::numeric_limits<float>::infinity();
@@ -168,8 +165,7 @@ inline float ledge_height(const PointsView& points, const GroundFrame& frame, co
 
 }  // namespace
 
-std::size_t local_ground_side(const PointsView& points, const GroundFrame& frame,
-                              const ObstacleParams& params) {
+std::size_t local_ground_side(const PointsView& points, const GroundFrame& frame, const ObstacleParams& params) {
   const float extent = static_cast<float>(params.ground_extent_m);
   const float far = par::reduce(
       points.size(), 8192, 0.0f,
@@ -188,22 +184,23 @@ std::size_t local_ground_side(const PointsView& points, const GroundFrame& frame
   return 2 * half + 1;
 }
 
-void obstacle_probability(const PointsView& points, const NormalsView& normals,
-                          std::span<const float> point_area, const TrianglesView& triangles,
-                          const FacesView& faces, const GridMeshView& mesh, const GroundFrame& frame,
-                          const ObstacleParams& params, std::size_t side, std::span<std::int32_t> cells,
-                          std::span<float> local, std::span<float> obstacle) {
+void obstacle_probability(const PointsView& points, const NormalsView& normals, std::span<const float> point_area,
+                          const TrianglesView& triangles, const FacesView& faces, const GridMeshView& mesh,
+                          const GroundFrame& frame, const ObstacleParams& params, std::size_t side,
+                          std::span<std::int32_t> cells, std::span<float> local, std::span<float> obstacle) {
   const std::size_t n = points.size();
   if (cells.size() < local_ground_cells(side) || local.size() < n || obstacle.size() < n || point_area.size() < n) {
     throw std::invalid_argument("obstacle_probability: buffers too small (cells " + std::to_string(cells.size()) +
-                                " for side " + std::to_string(side) + " needs " + std::to_string(local_ground_cells(side)) + ", point_area " +
+                                " for side " + std::to_string(side) + " needs " +
+                                std::to_string(local_ground_cells(side)) + ", point_area " +
                                 std::to_string(point_area.size()) + " for " + std::to_string(n) + " points)");
   }
   const CellIndex ix = make_index(frame, params, side);
   const float cos_flat = static_cast<float>(std::cos(params.flat_angle_rad));
   const std::size_t area = side * side;
   const std::span<std::int32_t> lowest = cells.first(area), ground = cells.subspan(area, area),
-                                lowest_point = cells.subspan(2 * area, area), reach_lowest = cells.subspan(3 * area, area);
+                                lowest_point = cells.subspan(2 * area, area),
+                                reach_lowest = cells.subspan(3 * area, area);
   par::for_each(lowest.size(), 65536, [&](std::size_t k) { lowest[k] = lowest_point[k] = empty_cell; });
   // Local ground: lowest flat point per cell, in millimetres. A minimum does not
   // depend on the order of updates, so the grid is the same at any thread count.
@@ -231,11 +228,10 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
   }
   // Across the 3 x 3 cells two points lie at most 2 sqrt(2) cells apart: the
   // most climbable ground can rise between them.
-  const std::int64_t gap_mm =
-      params.skip_raised_cells
-          ? static_cast<std::int64_t>(std::llround(2.0 * std::sqrt(2.0) * params.ground_cell_m *
-                                                   std::tan(params.flat_angle_rad) * 1000.0))
-          : std::numeric_limits<std::int64_t>::max();
+  const std::int64_t gap_mm = params.skip_raised_cells
+                                  ? static_cast<std::int64_t>(std::llround(2.0 * std::sqrt(2.0) * params.ground_cell_m *
+                                                                           std::tan(params.flat_angle_rad) * 1000.0))
+                                  : std::numeric_limits<std::int64_t>::max();
   const auto cells_side = static_cast<std::int64_t>(side);
   par::for_each(side, 16, [&](std::size_t v) {
     for (std::int64_t u = 0; u < cells_side; ++u) {
@@ -273,8 +269,8 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
         continue;
       }
       const float nv = frame.vertical(normals, i);
-      const float nxy2 = normals.nx[i] * normals.nx[i] + normals.ny[i] * normals.ny[i] +
-                         normals.nz[i] * normals.nz[i] - nv * nv;
+      const float nxy2 =
+          normals.nx[i] * normals.nx[i] + normals.ny[i] * normals.ny[i] + normals.nz[i] * normals.nz[i] - nv * nv;
       const float nxy = nxy2 > 0.0f ? std::sqrt(nxy2) : 0.0f;
       float bl = local_term(params.reading, nxy, points, normals, i, point_area[i], steep);
       if (chord_on && point_area[i] < steep.min_area) {
@@ -290,7 +286,8 @@ void obstacle_probability(const PointsView& points, const NormalsView& normals,
       if (ledge.on && bl < 1.0f && k >= 0 && reach_lowest[static_cast<std::size_t>(k)] != empty_cell &&
           up - static_cast<float>(reach_lowest[static_cast<std::size_t>(k)]) * 0.001f > ledge.step) {
         // Out of the base's reach from the flat ground around it.
-        const float rise = ledge_height(points, frame, ix, lowest_point, cells_side, k, i, up, ledge.tan_flat, ledge.reach);
+        const float rise =
+            ledge_height(points, frame, ix, lowest_point, cells_side, k, i, up, ledge.tan_flat, ledge.reach);
         bl = std::fmax(bl, clamp01((rise - ledge.step) * ledge.gain));
       }
       local[i] = bl;

@@ -49,13 +49,13 @@ enum class ObstacleReading {
 };
 
 struct ObstacleParams {
-  double w_local = 0.55;                                          // w_bl (Table I)
-  double w_global = 0.45;                                         // w_bg (Table I)
-  double robot_height_m = 1.2;                                    // top of the band
-  double below_ground_m = 0.25;                                   // band starts this far below
+  double w_local = 0.55;                     // w_bl (Table I)
+  double w_global = 0.45;                    // w_bg (Table I)
+  double robot_height_m = 1.2;               // top of the band
+  double below_ground_m = 0.25;              // band starts this far below
   double flat_angle_rad = deg_to_rad(20.0);  // "flat": theta (Table I)
-  double ground_cell_m = 0.5;                                     // local-ground cell size
-  double ground_extent_m = 100.0;                                 // cells beyond: no local ground
+  double ground_cell_m = 0.5;                // local-ground cell size
+  double ground_extent_m = 100.0;            // cells beyond: no local ground
   // The local term B_l of (5); docs/analysis.md has the numbers of each.
   ObstacleReading reading = ObstacleReading::too_steep;
   // too_steep: B_l is 0 at flat_angle_rad (theta) and reaches 1 at this slope.
@@ -102,8 +102,7 @@ struct ObstacleParams {
 
 // Side (in cells) of the square local-ground grid centred on the sensor that
 // obstacle_probability() needs as scratch (local_ground_cells(side) int32).
-std::size_t local_ground_side(const PointsView& points, const GroundFrame& frame,
-                              const ObstacleParams& params);
+std::size_t local_ground_side(const PointsView& points, const GroundFrame& frame, const ObstacleParams& params);
 // Four grids: the lowest flat point per cell (mm, then its point index), the
 // local ground per cell, and the lowest within a ledge's reach.
 inline std::size_t local_ground_cells(std::size_t side) { return 4 * side * side; }
@@ -112,10 +111,9 @@ inline std::size_t local_ground_cells(std::size_t side) { return 4 * side * side
 // faces: the per-triangle cross products triangulate() wrote (for creases);
 // cells: local_ground_cells(side) scratch; local: points.size() scratch;
 // obstacle receives B.
-void obstacle_probability(const PointsView& points, const NormalsView& normals,
-                          std::span<const float> point_area, const TrianglesView& triangles,
-                          const FacesView& faces, const GridMeshView& mesh, const GroundFrame& frame,
-                          const ObstacleParams& params, std::size_t side, std::span<std::int32_t> cells,
-                          std::span<float> local, std::span<float> obstacle);
+void obstacle_probability(const PointsView& points, const NormalsView& normals, std::span<const float> point_area,
+                          const TrianglesView& triangles, const FacesView& faces, const GridMeshView& mesh,
+                          const GroundFrame& frame, const ObstacleParams& params, std::size_t side,
+                          std::span<std::int32_t> cells, std::span<float> local, std::span<float> obstacle);
 
 }  // namespace vantage::analysis

@@ -19,9 +19,9 @@ inline double max_point_area(double d_obj_m, double res_p_rad, double res_t_rad)
 }
 
 struct QualityParams {
-  double w_area = 0.93;                // omega_a (Table I)
-  double w_incidence = 0.07;           // omega_n (Table I)
-  double max_point_area_m2 = 0.0025;   // A_max (Table I)
+  double w_area = 0.93;               // omega_a (Table I)
+  double w_incidence = 0.07;          // omega_n (Table I)
+  double max_point_area_m2 = 0.0025;  // A_max (Table I)
 };
 
 // (8) for one point.
@@ -29,8 +29,7 @@ inline double area_score(double point_area_m2, double max_point_area_m2) {
   return point_area_m2 > max_point_area_m2 ? max_point_area_m2 / point_area_m2 : 1.0;
 }
 
-void point_quality(const PointsView& points, const NormalsView& normals,
-                   std::span<const float> area, const QualityParams& params,
-                   std::span<float> quality);
+void point_quality(const PointsView& points, const NormalsView& normals, std::span<const float> area,
+                   const QualityParams& params, std::span<float> quality);
 
 }  // namespace vantage::analysis

@@ -23,11 +23,10 @@ ReachableGround reachable_ground(const PointsView& points, const GroundFrame& fr
   const std::size_t count = reachable_ground_cells(params);
   if (count == 0) return view;
   if (cells.size() < count || point_ring.size() < points.size()) {
-    throw std::invalid_argument("reachable_ground: " + std::to_string(cells.size()) + " cells for " +
-                                std::to_string(params.sectors) + " sectors of " +
-                                std::to_string(count / static_cast<std::size_t>(params.sectors)) + " rings, " +
-                                std::to_string(point_ring.size()) + " point rings for " +
-                                std::to_string(points.size()) + " points");
+    throw std::invalid_argument(
+        "reachable_ground: " + std::to_string(cells.size()) + " cells for " + std::to_string(params.sectors) +
+        " sectors of " + std::to_string(count / static_cast<std::size_t>(params.sectors)) + " rings, " +
+        std::to_string(point_ring.size()) + " point rings for " + std::to_string(points.size()) + " points");
   }
   for (int k = 0; k < 3; ++k) view.up[k] = frame.up[k];
   horizontal_basis(frame, view.e1, view.e2);
@@ -76,8 +75,8 @@ ReachableGround reachable_ground(const PointsView& points, const GroundFrame& fr
     std::vector<double> reached_d(rings), reached_h(rings);  // this sector's reached rings, outward
     for (std::size_t s = begin; s < end; ++s) {
       std::int32_t* ring = lowest.data() + s * rings;
-      std::size_t reached = 0, below_span = 0;  // reached rings; of them, those span or more nearer
-      double last_d = 0.0, last_h = wheels_up;   // the last ground reached
+      std::size_t reached = 0, below_span = 0;      // reached rings; of them, those span or more nearer
+      double last_d = 0.0, last_h = wheels_up;      // the last ground reached
       bool ended = false, previous_reached = true;  // the wheels count as reached
       for (std::size_t r = 0; r < rings; ++r) {
         const double d = (static_cast<double>(r) + 0.5) * ring_m;

@@ -30,13 +30,13 @@
 namespace vantage::analysis {
 
 struct ReachableGroundParams {
-  bool on = true;                 // off: (2) measures h from the plane under the robot only
-  int sectors = 360;              // azimuth sectors (about 1 degree each)
-  double ring_m = 0.25;           // ring width across world up
-  double max_distance_m = 40.0;   // no reference beyond
-  double span_m = 1.0;            // the slope is read over at least this distance
-  double gap_m = 2.0;             // this far past the last ground reached, the walk ends
-  double tolerance_m = 0.05;      // range noise (12 mm, 4 sigma) on top of tan(theta) x distance
+  bool on = true;                // off: (2) measures h from the plane under the robot only
+  int sectors = 360;             // azimuth sectors (about 1 degree each)
+  double ring_m = 0.25;          // ring width across world up
+  double max_distance_m = 40.0;  // no reference beyond
+  double span_m = 1.0;           // the slope is read over at least this distance
+  double gap_m = 2.0;            // this far past the last ground reached, the walk ends
+  double tolerance_m = 0.05;     // range noise (12 mm, 4 sigma) on top of tan(theta) x distance
   // (2) takes h from this ground only where the point's surface is no steeper
   // than theta (the walk reads slopes along the sector, not across it). Where
   // the mesh is finer than this, the slope is read over chords at least this

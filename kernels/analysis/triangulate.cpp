@@ -12,8 +12,7 @@ constexpr std::size_t row_grain = 4;
 
 // A corner can take part in a triangle: a valid return with finite coordinates.
 inline bool usable(const PointsView& p, std::size_t i) {
-  return is_valid(p.flags[i]) && std::isfinite(p.x[i]) && std::isfinite(p.y[i]) &&
-         std::isfinite(p.z[i]);
+  return is_valid(p.flags[i]) && std::isfinite(p.x[i]) && std::isfinite(p.y[i]) && std::isfinite(p.z[i]);
 }
 
 // Which of the two slots of quad (r, c) have all three corners usable; r1 is
@@ -90,9 +89,8 @@ std::size_t count_triangles(const PointsView& points, std::span<std::uint32_t> r
   return total;
 }
 
-void triangulate(const PointsView& points, const TriangulateParams& params,
-                 std::span<const std::uint32_t> row_first, const TriangleSpans& out,
-                 std::span<std::uint32_t> slot_triangle) {
+void triangulate(const PointsView& points, const TriangulateParams& params, std::span<const std::uint32_t> row_first,
+                 const TriangleSpans& out, std::span<std::uint32_t> slot_triangle) {
   const std::uint32_t rows = points.rows, cols = points.cols;
   if (rows == 0 || cols < 2) return;
   const std::uint32_t quads = quad_rows(rows, params.full_turn);
@@ -112,8 +110,7 @@ void triangulate(const PointsView& points, const TriangulateParams& params,
       const std::uint32_t corners[2][3] = {
           {static_cast<std::uint32_t>(points.index(rr, c)), static_cast<std::uint32_t>(points.index(rr, c + 1)),
            static_cast<std::uint32_t>(points.index(r1, c))},
-          {static_cast<std::uint32_t>(points.index(rr, c + 1)),
-           static_cast<std::uint32_t>(points.index(r1, c + 1)),
+          {static_cast<std::uint32_t>(points.index(rr, c + 1)), static_cast<std::uint32_t>(points.index(r1, c + 1)),
            static_cast<std::uint32_t>(points.index(r1, c))}};
       for (int k = 0; k < 2; ++k) {
         const std::size_t s = slot_index(static_cast<std::int64_t>(r), c, cols, k);
@@ -149,7 +146,8 @@ void triangulate(const PointsView& points, const TriangulateParams& params,
   // A closed turn: quad row -1 of the first profile is quad row rows-1.
   if (quads == rows) {
     for (std::uint32_t c = 0; c + 1 < cols; ++c)
-      for (int k = 0; k < 2; ++k) slot_triangle[slot_index(-1, c, cols, k)] = slot_triangle[slot_index(rows - 1, c, cols, k)];
+      for (int k = 0; k < 2; ++k)
+        slot_triangle[slot_index(-1, c, cols, k)] = slot_triangle[slot_index(rows - 1, c, cols, k)];
   }
 }
 

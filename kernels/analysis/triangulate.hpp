@@ -52,8 +52,8 @@ double shape_ratio(const float p0[3], const float p1[3], const float p2[3], doub
 
 // The shape test without square roots: gamma^2 = (a b c)^2 / (|2 area|^2 (r_mean dtheta)^2).
 // u = p1 - p0, v = p2 - p0, w = p2 - p1; cross = u x v; r_mean from the ranges.
-inline bool keep_triangle(const double u[3], const double v[3], const double w[3], const double cross[3],
-                          double r_mean, const TriangulateParams& params) {
+inline bool keep_triangle(const double u[3], const double v[3], const double w[3], const double cross[3], double r_mean,
+                          const TriangulateParams& params) {
   const double a2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
   const double b2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
   const double c2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
@@ -63,8 +63,7 @@ inline bool keep_triangle(const double u[3], const double v[3], const double w[3
   const double spacing = r_mean * params.angular_step_rad;
   const double lhs = a2 * b2 * c2;
   const double scale = area2 * spacing * spacing;
-  return lhs >= params.gamma_min * params.gamma_min * scale &&
-         lhs <= params.gamma_max * params.gamma_max * scale;
+  return lhs >= params.gamma_min * params.gamma_min * scale && lhs <= params.gamma_max * params.gamma_max * scale;
 }
 
 // Pass 1: row_first[r] = index of the first triangle of quad row r, for
@@ -75,8 +74,7 @@ std::size_t count_triangles(const PointsView& points, std::span<std::uint32_t> r
 
 // Pass 2: fills the triangles and the grid's slot map (quad_slot_count entries;
 // params.full_turn as given to count_triangles).
-void triangulate(const PointsView& points, const TriangulateParams& params,
-                 std::span<const std::uint32_t> row_first, const TriangleSpans& out,
-                 std::span<std::uint32_t> slot_triangle);
+void triangulate(const PointsView& points, const TriangulateParams& params, std::span<const std::uint32_t> row_first,
+                 const TriangleSpans& out, std::span<std::uint32_t> slot_triangle);
 
 }  // namespace vantage::analysis

@@ -11,10 +11,10 @@
 namespace vantage {
 
 struct FanGeometry {
-  std::uint32_t rows = 0;          // turret steps (profiles)
-  std::uint32_t cols = 0;          // beams per profile
-  double first_beam_rad = 0.0;     // beta of beam 0
-  double beam_step_rad = 0.0;      // beta step
+  std::uint32_t rows = 0;       // turret steps (profiles)
+  std::uint32_t cols = 0;       // beams per profile
+  double first_beam_rad = 0.0;  // beta of beam 0
+  double beam_step_rad = 0.0;   // beta step
   double min_range_m = 0.5;
   double max_range_m = 20.0;
 };

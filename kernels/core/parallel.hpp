@@ -14,9 +14,7 @@
 
 namespace vantage::par {
 
-inline std::size_t block_count(std::size_t n, std::size_t grain) {
-  return grain == 0 ? 0 : (n + grain - 1) / grain;
-}
+inline std::size_t block_count(std::size_t n, std::size_t grain) { return grain == 0 ? 0 : (n + grain - 1) / grain; }
 
 // Calls body(begin, end) on disjoint blocks covering [0, n), in parallel.
 template <class Body>

@@ -14,9 +14,8 @@ void beam_direction(double turret_rad, double beam_rad, double out[3]) {
   out[2] = std::cos(beam_rad);
 }
 
-void points_from_ranges(const FanGeometry& fan, std::span<const float> ranges,
-                        std::span<const double> turret_rad, std::span<float> x,
-                        std::span<float> y, std::span<float> z, std::span<float> range_out,
+void points_from_ranges(const FanGeometry& fan, std::span<const float> ranges, std::span<const double> turret_rad,
+                        std::span<float> x, std::span<float> y, std::span<float> z, std::span<float> range_out,
                         std::span<std::uint8_t> flags) {
   par::for_each(fan.rows, 4, [&](std::size_t r) {
     const double cp = std::cos(turret_rad[r]);

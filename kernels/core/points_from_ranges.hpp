@@ -12,9 +12,8 @@ namespace vantage {
 
 // ranges.size() == rows*cols (0 or non-finite = no return); turret_rad.size() == rows.
 // Writes x, y, z (0 where not valid) and flags; range_out gets the kept range or 0.
-void points_from_ranges(const FanGeometry& fan, std::span<const float> ranges,
-                        std::span<const double> turret_rad, std::span<float> x,
-                        std::span<float> y, std::span<float> z, std::span<float> range_out,
+void points_from_ranges(const FanGeometry& fan, std::span<const float> ranges, std::span<const double> turret_rad,
+                        std::span<float> x, std::span<float> y, std::span<float> z, std::span<float> range_out,
                         std::span<std::uint8_t> flags);
 
 }  // namespace vantage

@@ -18,21 +18,22 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 struct PoseEdge {
   std::uint32_t from = 0, to = 0;
   Eigen::Isometry3d T_from_to = Eigen::Isometry3d::Identity();  // measured
-  Matrix6d information = Matrix6d::Identity();  // order [x y z rx ry rz], see slam::edge_residual
+  Matrix6d information = Matrix6d::Identity();                  // order [x y z rx ry rz], see slam::edge_residual
 };
 
 // Absolute (unary) prior on one node, e.g. from DGPS position and heading.
 struct NodePrior {
   std::uint32_t node = 0;
   Eigen::Isometry3d T_world_node = Eigen::Isometry3d::Identity();  // measured
-  Matrix6d information = Matrix6d::Identity();  // order [x y z (world), rx ry rz (node frame)], see slam::prior_residual
+  Matrix6d information =
+      Matrix6d::Identity();  // order [x y z (world), rx ry rz (node frame)], see slam::prior_residual
 };
 
 struct PoseGraph {
   std::vector<Eigen::Isometry3d> T_world_node;
   std::vector<std::uint8_t> fixed;  // 1 = held constant (the gauge); empty = node 0 fixed
   std::vector<PoseEdge> edges;
-  std::vector<NodePrior> priors;    // with priors the gauge may be left free (fixed all 0)
+  std::vector<NodePrior> priors;  // with priors the gauge may be left free (fixed all 0)
 };
 
 }  // namespace vantage

@@ -22,12 +22,10 @@ struct PointsView {
   std::uint32_t rows = 0;
   std::uint32_t cols = 0;
   std::span<const float> x, y, z;
-  std::span<const float> range;        // metres from the sensor origin; 0 when not valid
+  std::span<const float> range;  // metres from the sensor origin; 0 when not valid
   std::span<const std::uint8_t> flags;
   std::size_t size() const { return static_cast<std::size_t>(rows) * cols; }
-  std::size_t index(std::uint32_t r, std::uint32_t c) const {
-    return static_cast<std::size_t>(r) * cols + c;
-  }
+  std::size_t index(std::uint32_t r, std::uint32_t c) const { return static_cast<std::size_t>(r) * cols + c; }
 };
 
 // Per-point normals (unit, oriented towards the sensor), zero where undefined.

@@ -7,8 +7,8 @@
 
 namespace vantage::planning {
 
-void sample_candidates(const CellsView& g, double robot_x, double robot_y, std::uint64_t seed,
-                       std::uint64_t stream, const CandidateParams& p, std::vector<Candidate>& out) {
+void sample_candidates(const CellsView& g, double robot_x, double robot_y, std::uint64_t seed, std::uint64_t stream,
+                       const CandidateParams& p, std::vector<Candidate>& out) {
   out.clear();
   out.reserve(p.count);
   const double r_lo2 = p.min_radius_m * p.min_radius_m, r_hi2 = p.radius_m * p.radius_m;

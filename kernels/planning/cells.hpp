@@ -18,12 +18,12 @@ struct CellSums {
   std::uint32_t count = 0;  // valid points in the cell
   float h_min = std::numeric_limits<float>::infinity();
   float h_max = -std::numeric_limits<float>::infinity();
-  std::uint32_t n_pf = 0;   // |phi|
-  float sum_f = 0.0f;       // F_c (13): sum of F over phi
-  std::uint32_t n_po = 0;   // |alpha|
-  float sum_b = 0.0f;       // B_c (14): sum of B over alpha
-  float sum_ap = 0.0f;      // sum of AP over all points, for (22) and the quality score
-  float sum_z = 0.0f;       // sum of z, the cell's mean height for r_e in (19), (21)
+  std::uint32_t n_pf = 0;      // |phi|
+  float sum_f = 0.0f;          // F_c (13): sum of F over phi
+  std::uint32_t n_po = 0;      // |alpha|
+  float sum_b = 0.0f;          // B_c (14): sum of B over alpha
+  float sum_ap = 0.0f;         // sum of AP over all points, for (22) and the quality score
+  float sum_z = 0.0f;          // sum of z, the cell's mean height for r_e in (19), (21)
   std::uint32_t n_normal = 0;  // points with a normal
   // Second moment of the normals, sum N N^T (xx xy xz yy yz zz): lets (21) be
   // evaluated for any viewpoint without keeping the points (see planner.md).
@@ -94,7 +94,7 @@ struct CellsView {
   std::span<const float> sum_b, sum_ap, sum_z;
   std::span<const std::uint32_t> n_normal;
   std::span<const float> nn_xx, nn_xy, nn_xz, nn_yy, nn_yz, nn_zz;
-  std::span<const float> nav;  // C_nc (15); 0 for unknown cells
+  std::span<const float> nav;                 // C_nc (15); 0 for unknown cells
   std::span<const std::uint32_t> zone_begin;  // size() + 1 entries
   std::span<const WorldZone> zones;
 

@@ -5,8 +5,8 @@
 
 namespace vantage::planning {
 
-void frontier_cells(const CellsView& g, std::uint32_t col0, std::uint32_t row0, std::uint32_t col1,
-                    std::uint32_t row1, const FrontierParams& p, std::vector<std::uint32_t>& out) {
+void frontier_cells(const CellsView& g, std::uint32_t col0, std::uint32_t row0, std::uint32_t col1, std::uint32_t row1,
+                    const FrontierParams& p, std::vector<std::uint32_t>& out) {
   out.clear();
   if (!p.explorable.empty() && p.explorable.size() != g.size())
     throw std::invalid_argument("frontier_cells: explorable has " + std::to_string(p.explorable.size()) +
@@ -53,8 +53,7 @@ void frontier_cells(const CellsView& g, std::uint32_t col0, std::uint32_t row0, 
     const std::uint32_t cell = cell_of(w);
     if (g.count[cell] == 0 || !(g.nav[cell] > p.min_navigability)) continue;
     const std::uint32_t c = static_cast<std::uint32_t>(w % wc), r = static_cast<std::uint32_t>(w / wc);
-    const std::size_t nb[4] = {c > 0 ? w - 1 : w, c + 1 < wc ? w + 1 : w, r > 0 ? w - wc : w,
-                               r + 1 < wr ? w + wc : w};
+    const std::size_t nb[4] = {c > 0 ? w - 1 : w, c + 1 < wc ? w + 1 : w, r > 0 ? w - wc : w, r + 1 < wr ? w + wc : w};
     for (const std::size_t v : nb)
       if (v != w && region[v] != 0 && large[region[v]]) {
         out.push_back(cell);

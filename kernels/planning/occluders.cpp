@@ -13,8 +13,8 @@ void quad(ColumnMesh& m, const float a[3], const float b[3], const float c[3], c
 
 }  // namespace
 
-void column_mesh(const CellsView& g, std::uint32_t col0, std::uint32_t row0, std::uint32_t col1,
-                 std::uint32_t row1, ColumnMesh& out) {
+void column_mesh(const CellsView& g, std::uint32_t col0, std::uint32_t row0, std::uint32_t col1, std::uint32_t row1,
+                 ColumnMesh& out) {
   out.xyz.clear();
   out.indices.clear();
   const GridGeometry& geo = g.geometry;
@@ -27,8 +27,7 @@ void column_mesh(const CellsView& g, std::uint32_t col0, std::uint32_t row0, std
       const float x1 = static_cast<float>(geo.origin_x + (c + 1) * geo.cell_m);
       const float y1 = static_cast<float>(geo.origin_y + (r + 1) * geo.cell_m);
       const float z0 = g.h_min[cell], z1 = g.h_max[cell];
-      const float t00[3] = {x0, y0, z1}, t10[3] = {x1, y0, z1}, t11[3] = {x1, y1, z1},
-                  t01[3] = {x0, y1, z1};
+      const float t00[3] = {x0, y0, z1}, t10[3] = {x1, y0, z1}, t11[3] = {x1, y1, z1}, t01[3] = {x0, y1, z1};
       quad(out, t00, t10, t11, t01);
       if (z1 <= z0) continue;  // a single height: the top face is all there is
       // The bottom face: the column is solid, so a ray rising into it from

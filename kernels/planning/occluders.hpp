@@ -21,7 +21,7 @@ struct ColumnMesh {
 // column (faces inside the union of the columns cannot change an occlusion
 // answer). The surface closes the union, so a ray is stopped exactly when it
 // enters a column.
-void column_mesh(const CellsView& grid, std::uint32_t col0, std::uint32_t row0, std::uint32_t col1,
-                 std::uint32_t row1, ColumnMesh& out);
+void column_mesh(const CellsView& grid, std::uint32_t col0, std::uint32_t row0, std::uint32_t col1, std::uint32_t row1,
+                 ColumnMesh& out);
 
 }  // namespace vantage::planning

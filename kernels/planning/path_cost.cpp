@@ -23,9 +23,7 @@ double heading_turn(int from, int to) {
 
 }  // namespace
 
-double turn_factor(double turn_rad, const PathCostParams& p) {
-  return 1.0 + p.turn_gain * (1.0 - std::cos(turn_rad));
-}
+double turn_factor(double turn_rad, const PathCostParams& p) { return 1.0 + p.turn_gain * (1.0 - std::cos(turn_rad)); }
 
 double step_cost(double d_ec, double turn_rad, double dh, float nav_next, const PathCostParams& p) {
   if (!(nav_next > p.min_navigability)) return inf;
@@ -122,8 +120,7 @@ void trajectory_costs(const CellsView& g, const RobotOnGrid& robot, const PathCo
   std::size_t goals_left = 0;
   for (const std::uint32_t cell : goals) {
     const std::uint32_t c = geo.col_of(cell), r = geo.row_of(cell);
-    if (cell >= geo.size() || c < out.col0 || r < out.row0 || c >= out.col0 + out.cols ||
-        r >= out.row0 + out.rows)
+    if (cell >= geo.size() || c < out.col0 || r < out.row0 || c >= out.col0 + out.cols || r >= out.row0 + out.rows)
       continue;
     const std::size_t w = static_cast<std::size_t>(r - out.row0) * out.cols + (c - out.col0);
     if (!goal[w]) ++goals_left;
@@ -165,8 +162,7 @@ void trajectory_costs(const CellsView& g, const RobotOnGrid& robot, const PathCo
       if (diagonal && !(passable(wc + dcol[k], wr) && passable(wc, wr + drow[k]))) continue;
       const std::size_t nw = static_cast<std::size_t>(nr) * out.cols + nc;
       const double d_ec = geo.cell_m * (diagonal ? std::numbers::sqrt2 : 1.0);
-      const double step = step_cost(d_ec, heading_turn(h, k), static_cast<double>(hmin[nw]) - hmin[w],
-                                    nav[nw], p);
+      const double step = step_cost(d_ec, heading_turn(h, k), static_cast<double>(hmin[nw]) - hmin[w], nav[nw], p);
       if (!(step < inf)) continue;
       const std::uint32_t ns = static_cast<std::uint32_t>(nw * 8 + k);
       if (d + step < out.cost[ns]) {

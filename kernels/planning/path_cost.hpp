@@ -13,14 +13,14 @@
 #include <span>
 #include <vector>
 
-#include "kernels/planning/cells.hpp"
 #include "kernels/core/units.hpp"
+#include "kernels/planning/cells.hpp"
 
 namespace vantage::planning {
 
 struct PathCostParams {
   double theta_max_rad = deg_to_rad(20.0);  // Table I / 3.1: climbable slope
-  float min_navigability = 0.6f;  // 3.3.2: cells with C_nc <= 0.6 are not driven on
+  float min_navigability = 0.6f;            // 3.3.2: cells with C_nc <= 0.6 are not driven on
   // f_ga(turn) = 1 + turn_gain * (1 - cos(turn)) (Fig. 7, left): 1 straight on,
   // 1.15 at 45 deg, 1.5 at 90 deg, 2 for turning back.
   double turn_gain = 0.5;
@@ -52,10 +52,10 @@ double step_cost(double d_ec, double turn_rad, double dh, float nav_next, const 
 struct CostField {
   GridGeometry grid;
   std::uint32_t col0 = 0, row0 = 0, cols = 0, rows = 0;  // the window
-  std::vector<double> cost;              // per state; +inf when not reached
-  std::vector<std::uint32_t> parent;     // per state; no_cell at the start
+  std::vector<double> cost;                              // per state; +inf when not reached
+  std::vector<std::uint32_t> parent;                     // per state; no_cell at the start
   std::uint32_t start_state = no_cell;
-  std::uint64_t settled = 0;             // states popped
+  std::uint64_t settled = 0;  // states popped
 
   // Cheapest cost to reach grid cell `cell` in any heading (+inf: unreachable).
   double cell_cost(std::uint32_t cell) const;

@@ -12,17 +12,16 @@ namespace {
 
 void check_size(const char* field, std::size_t got, std::size_t want, bool may_be_empty) {
   if (got == want || (may_be_empty && got == 0)) return;
-  throw std::invalid_argument("scan projection: field '" + std::string(field) + "' has " +
-                              std::to_string(got) + " values, expected " + std::to_string(want) +
-                              (may_be_empty ? " (or none)" : ""));
+  throw std::invalid_argument("scan projection: field '" + std::string(field) + "' has " + std::to_string(got) +
+                              " values, expected " + std::to_string(want) + (may_be_empty ? " (or none)" : ""));
 }
 
 float clamp01(float v) { return v < 0.0f ? 0.0f : (v > 1.0f ? 1.0f : v); }
 
 }  // namespace
 
-void summarise_scan(const ScanInput& s, const Eigen::Isometry3d& T_world_scan,
-                    const GridGeometry& grid, const ProjectionParams& params, ScanCells& out) {
+void summarise_scan(const ScanInput& s, const Eigen::Isometry3d& T_world_scan, const GridGeometry& grid,
+                    const ProjectionParams& params, ScanCells& out) {
   const std::size_t n = s.points.size();
   check_size("x", s.points.x.size(), n, false);
   check_size("y", s.points.y.size(), n, false);
@@ -35,13 +34,12 @@ void summarise_scan(const ScanInput& s, const Eigen::Isometry3d& T_world_scan,
   check_size("ny", s.normals.ny.size(), s.normals.nx.size(), false);
   check_size("nz", s.normals.nz.size(), s.normals.nx.size(), false);
   const std::size_t nzones = s.zone_cx.size();
-  for (auto [name, span] : {std::pair{"zone_cy", s.zone_cy}, std::pair{"zone_cz", s.zone_cz},
-                            std::pair{"zone_nx", s.zone_nx}, std::pair{"zone_ny", s.zone_ny},
-                            std::pair{"zone_nz", s.zone_nz}})
+  for (auto [name, span] :
+       {std::pair{"zone_cy", s.zone_cy}, std::pair{"zone_cz", s.zone_cz}, std::pair{"zone_nx", s.zone_nx},
+        std::pair{"zone_ny", s.zone_ny}, std::pair{"zone_nz", s.zone_nz}})
     check_size(name, span.size(), nzones, false);
   if (!(grid.cell_m > 0.0) || grid.size() == 0)
-    throw std::invalid_argument("scan projection: grid has no cells (cell_m " +
-                                std::to_string(grid.cell_m) + ")");
+    throw std::invalid_argument("scan projection: grid has no cells (cell_m " + std::to_string(grid.cell_m) + ")");
 
   const Eigen::Matrix3d R = T_world_scan.rotation();
   const Eigen::Vector3d t = T_world_scan.translation();
@@ -64,10 +62,8 @@ void summarise_scan(const ScanInput& s, const Eigen::Isometry3d& T_world_scan,
   for (std::size_t i = 0; i < n; ++i)
     if ((keyed[i] >> 32) == no_cell - 1)
       throw std::invalid_argument("scan projection: point " + std::to_string(i) +
-                                  " is flagged valid but is not finite (x " +
-                                  std::to_string(s.points.x[i]) + ", y " +
-                                  std::to_string(s.points.y[i]) + ", z " +
-                                  std::to_string(s.points.z[i]) + ")");
+                                  " is flagged valid but is not finite (x " + std::to_string(s.points.x[i]) + ", y " +
+                                  std::to_string(s.points.y[i]) + ", z " + std::to_string(s.points.z[i]) + ")");
   std::sort(keyed.begin(), keyed.end());  // by cell, then by point index: deterministic
 
   out = ScanCells{};
@@ -93,8 +89,8 @@ void summarise_scan(const ScanInput& s, const Eigen::Isometry3d& T_world_scan,
       sz += p.z();
       if (analysed) {
         const float f = s.ground[k], b = s.obstacle[k];
-        if (f >= params.epsilon_f) ++c.n_pf, sf += f;   // (13)
-        if (b >= params.epsilon_o) ++c.n_po, sb += b;   // (14)
+        if (f >= params.epsilon_f) ++c.n_pf, sf += f;  // (13)
+        if (b >= params.epsilon_o) ++c.n_po, sb += b;  // (14)
         sap += s.quality[k];
       }
       if (has_normals) {
@@ -103,8 +99,12 @@ void summarise_scan(const ScanInput& s, const Eigen::Isometry3d& T_world_scan,
         if (len2 > 1e-12 && std::isfinite(len2)) {
           const Eigen::Vector3d u = m / std::sqrt(len2);
           ++c.n_normal;
-          nn[0] += u.x() * u.x(); nn[1] += u.x() * u.y(); nn[2] += u.x() * u.z();
-          nn[3] += u.y() * u.y(); nn[4] += u.y() * u.z(); nn[5] += u.z() * u.z();
+          nn[0] += u.x() * u.x();
+          nn[1] += u.x() * u.y();
+          nn[2] += u.x() * u.z();
+          nn[3] += u.y() * u.y();
+          nn[4] += u.y() * u.z();
+          nn[5] += u.z() * u.z();
         }
       }
     }
@@ -127,8 +127,7 @@ void summarise_scan(const ScanInput& s, const Eigen::Isometry3d& T_world_scan,
     const Eigen::Vector3d c = R * Eigen::Vector3d(s.zone_cx[z], s.zone_cy[z], s.zone_cz[z]) + t;
     Eigen::Vector3d m = R * Eigen::Vector3d(s.zone_nx[z], s.zone_ny[z], s.zone_nz[z]);
     if (!c.allFinite() || !m.allFinite())
-      throw std::invalid_argument("scan projection: interest zone " + std::to_string(z) +
-                                  " is not finite");
+      throw std::invalid_argument("scan projection: interest zone " + std::to_string(z) + " is not finite");
     const double len = m.norm();
     if (len > 1e-12) m /= len;
     zw[z] = WorldZone{static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z()),
@@ -149,24 +148,21 @@ void summarise_scan(const ScanInput& s, const Eigen::Isometry3d& T_world_scan,
   }
 }
 
-float navigability(std::uint32_t count, std::uint32_t n_pf, float sum_f, std::uint32_t n_po,
-                   float sum_b) {
+float navigability(std::uint32_t count, std::uint32_t n_pf, float sum_f, std::uint32_t n_po, float sum_b) {
   if (count == 0) return 0.0f;  // unknown
   const std::uint32_t classified = n_pf + n_po;
   if (classified == 0) return 0.5f;
   const float r_fo = static_cast<float>(n_pf) / static_cast<float>(classified);  // (12)
-  const float mean_f = n_pf > 0 ? sum_f / static_cast<float>(n_pf) : 0.0f;      // (13) / n_pf
-  const float mean_b = n_po > 0 ? sum_b / static_cast<float>(n_po) : 0.0f;      // (14) / n_po
-  return clamp01(0.5f + r_fo * mean_f * 0.5f - (1.0f - r_fo) * mean_b * 0.5f);  // (15)
+  const float mean_f = n_pf > 0 ? sum_f / static_cast<float>(n_pf) : 0.0f;       // (13) / n_pf
+  const float mean_b = n_po > 0 ? sum_b / static_cast<float>(n_po) : 0.0f;       // (14) / n_po
+  return clamp01(0.5f + r_fo * mean_f * 0.5f - (1.0f - r_fo) * mean_b * 0.5f);   // (15)
 }
 
 void navigation_map(const CellsView& g, std::span<const std::uint32_t> cells, std::span<float> nav) {
   if (nav.size() != g.size())
-    throw std::invalid_argument("navigation_map: nav has " + std::to_string(nav.size()) +
-                                " cells, grid has " + std::to_string(g.size()));
-  auto one = [&](std::uint32_t c) {
-    nav[c] = navigability(g.count[c], g.n_pf[c], g.sum_f[c], g.n_po[c], g.sum_b[c]);
-  };
+    throw std::invalid_argument("navigation_map: nav has " + std::to_string(nav.size()) + " cells, grid has " +
+                                std::to_string(g.size()));
+  auto one = [&](std::uint32_t c) { nav[c] = navigability(g.count[c], g.n_pf[c], g.sum_f[c], g.n_po[c], g.sum_b[c]); };
   if (cells.empty())
     par::for_each(g.size(), 8192, [&](std::size_t c) { one(static_cast<std::uint32_t>(c)); });
   else

@@ -44,18 +44,16 @@ struct ScanCells {
 // Transforms valid points by T_world_scan and sums them per cell.
 // Throws std::invalid_argument naming the field and the size (or the point
 // index and value) when the input is inconsistent or not finite.
-void summarise_scan(const ScanInput& scan, const Eigen::Isometry3d& T_world_scan,
-                    const GridGeometry& grid, const ProjectionParams& params, ScanCells& out);
+void summarise_scan(const ScanInput& scan, const Eigen::Isometry3d& T_world_scan, const GridGeometry& grid,
+                    const ProjectionParams& params, ScanCells& out);
 
 // (12)-(15) as DESIGN.md reads them: r_fo = n_pf / (n_pf + n_po) (12),
 // C_nc = 0.5 + r_fo * mean_phi(F) / 2 - (1 - r_fo) * mean_alpha(B) / 2, in
 // [0, 1]. An unknown cell (no points) is 0: not traversable, not a candidate;
 // a cell with points but none in phi or alpha is 0.5.
-float navigability(std::uint32_t count, std::uint32_t n_pf, float sum_f, std::uint32_t n_po,
-                   float sum_b);
+float navigability(std::uint32_t count, std::uint32_t n_pf, float sum_f, std::uint32_t n_po, float sum_b);
 
 // Recomputes C_nc for the listed cells (all cells when `cells` is empty).
-void navigation_map(const CellsView& grid, std::span<const std::uint32_t> cells,
-                    std::span<float> nav);
+void navigation_map(const CellsView& grid, std::span<const std::uint32_t> cells, std::span<float> nav);
 
 }  // namespace vantage::planning

@@ -18,11 +18,9 @@ void normalise_terms(std::span<const double> raw, std::span<const std::uint8_t> 
 }
 
 double utility(double A, double Q, double O, double C, const UtilityParams& p) {
-  if (p.form == UtilityForm::additive)
-    return (p.w_A * A + p.w_Q * Q + p.w_O * O) / (1.0 + p.w_C * C);
+  if (p.form == UtilityForm::additive) return (p.w_A * A + p.w_Q * Q + p.w_O * O) / (1.0 + p.w_C * C);
   // Weighted geometric reading of (1); C floored at 1 m so a short hop is not rewarded.
-  return std::pow(A, p.w_A) * std::pow(Q, p.w_Q) * std::pow(O, p.w_O) /
-         std::pow(std::max(C, 1.0), p.w_C);
+  return std::pow(A, p.w_A) * std::pow(Q, p.w_Q) * std::pow(O, p.w_O) / std::pow(std::max(C, 1.0), p.w_C);
 }
 
 int argmax(std::span<const double> value, std::span<const std::uint8_t> use) {

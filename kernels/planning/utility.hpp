@@ -28,8 +28,7 @@ struct UtilityParams {
 // Normalisation across candidates: x_hat = eps + (1 - eps) * x / max(x) over
 // the entries with use[i] != 0 (the reachable candidates); every entry is eps
 // when that maximum is 0. Entries with use[i] == 0 are set to eps too.
-void normalise_terms(std::span<const double> raw, std::span<const std::uint8_t> use, double eps,
-                     std::span<double> out);
+void normalise_terms(std::span<const double> raw, std::span<const std::uint8_t> use, double eps, std::span<double> out);
 
 // (1) for one candidate, terms already normalised, C in metres.
 double utility(double A, double Q, double O, double C, const UtilityParams& p);

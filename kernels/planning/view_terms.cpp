@@ -16,8 +16,8 @@ namespace {
 enum : std::uint8_t { kind_unexplored = 0, kind_explored = 1 };
 
 struct RayJob {
-  float tx, ty, tz;       // target point
-  float start_m, end_m;   // the ray runs from start_m past the sensor to end_m short of the target (x/y)
+  float tx, ty, tz;      // target point
+  float start_m, end_m;  // the ray runs from start_m past the sensor to end_m short of the target (x/y)
   std::uint8_t occluded;
 };
 
@@ -42,12 +42,11 @@ double expected_area_quality(double r_e, const ViewParams& p) {
   return pa >= p.a_max_m2 ? p.a_max_m2 / pa : 1.0;  // (20)
 }
 
-double expected_incidence_quality(const float nn[6], std::uint32_t n_normal, double dx, double dy,
-                                  double dz) {
+double expected_incidence_quality(const float nn[6], std::uint32_t n_normal, double dx, double dy, double dz) {
   if (n_normal == 0) return 0.0;
   // (21): (1/np) sum (R.N)^2 = R^T (sum N N^T) R / np, then the square root.
-  const double q = dx * dx * nn[0] + 2 * dx * dy * nn[1] + 2 * dx * dz * nn[2] + dy * dy * nn[3] +
-                   2 * dy * dz * nn[4] + dz * dz * nn[5];
+  const double q = dx * dx * nn[0] + 2 * dx * dy * nn[1] + 2 * dx * dz * nn[2] + dy * dy * nn[3] + 2 * dy * dz * nn[4] +
+                   dz * dz * nn[5];
   return std::sqrt(std::clamp(q / n_normal, 0.0, 1.0));
 }
 
@@ -67,15 +66,14 @@ double gain_at(double dx, double dy, double dz, double mean_ap, const float nn[6
   // (19), sin_pt = sin res_p sin res_t; without normals the ground is taken as level.
   const double cos_i = has_normals ? el : (r2 > 0 ? std::abs(dz) / std::sqrt(r2) : 1.0);
   const double pa = on_surface(r2 * sin_pt, cos_i, p);
-  const double eq = pa >= p.a_max_m2 ? p.a_max_m2 / pa : 1.0;            // (20)
+  const double eq = pa >= p.a_max_m2 ? p.a_max_m2 / pa : 1.0;  // (20)
   const double ea = p.omega_a * eq, en = p.omega_n * el;
   return std::sqrt((ea * ea + en * en) / (p.omega_a * p.omega_a + p.omega_n * p.omega_n)) - mean_ap;  // (22)
 }
 
 }  // namespace
 
-double cell_quality_gain(const CellsView& g, std::uint32_t cell, const SensorAt& s,
-                         const ViewParams& p) {
+double cell_quality_gain(const CellsView& g, std::uint32_t cell, const SensorAt& s, const ViewParams& p) {
   const double dx = g.geometry.centre_x(cell) - s.x, dy = g.geometry.centre_y(cell) - s.y;
   const double dz = g.mean_z(cell) - s.z;
   const std::uint32_t n = g.n_normal[cell];
@@ -85,9 +83,8 @@ double cell_quality_gain(const CellsView& g, std::uint32_t cell, const SensorAt&
   return gain_at(dx, dy, dz, g.mean_quality(cell), nn, n > 0, p, std::sin(p.res_p_rad) * std::sin(p.res_t_rad));
 }
 
-void fill_unknown_ground(const CellsView& g, double robot_x, double robot_y, double robot_ground_z,
-                         std::uint32_t col0, std::uint32_t row0, std::uint32_t col1,
-                         std::uint32_t row1, std::span<float> ground) {
+void fill_unknown_ground(const CellsView& g, double robot_x, double robot_y, double robot_ground_z, std::uint32_t col0,
+                         std::uint32_t row0, std::uint32_t col1, std::uint32_t row1, std::span<float> ground) {
   const GridGeometry& geo = g.geometry;
   if (ground.size() != geo.size())
     throw std::invalid_argument("fill_unknown_ground: ground has " + std::to_string(ground.size()) +
@@ -169,7 +166,8 @@ struct CellWindow {
   int c0 = 0, r0 = 0, c1 = 0, r1 = 0;
   std::vector<CellInfo> info;
   const CellInfo& at(int c, int r) const {
-    return info[static_cast<std::size_t>(r - r0) * static_cast<std::size_t>(c1 - c0) + static_cast<std::size_t>(c - c0)];
+    return info[static_cast<std::size_t>(r - r0) * static_cast<std::size_t>(c1 - c0) +
+                static_cast<std::size_t>(c - c0)];
   }
 };
 
@@ -246,7 +244,7 @@ struct Walk {
     R2 = p.range_m * p.range_m;
     sin_pt = std::sin(p.res_p_rad) * std::sin(p.res_t_rad);
     wa2 = p.omega_a * p.omega_a, wn2 = p.omega_n * p.omega_n, w_norm = wa2 + wn2;
-    tan_fan_min = std::tan(p.fan_min_elevation_rad);          // fan_min in (-90, 0] degrees
+    tan_fan_min = std::tan(p.fan_min_elevation_rad);             // fan_min in (-90, 0] degrees
     fan_down = p.fan_min_elevation_rad > -std::numbers::pi / 2;  // straight down is blind
     // beam_spacing: the share of a cell at horizontal distance d the beams
     // reach, min(1, mean width / (r^2 res_t / h)), r^2 = d^2 + h^2.
@@ -304,8 +302,12 @@ struct Walk {
           if (counts_A) v.occluded += 3;
           continue;
         }
-        Item it{cell, static_cast<std::uint32_t>(jobs.size()), 0, kind_unexplored,
-                static_cast<std::uint8_t>(ci.explorable ? 1 : 0), p.beam_spacing ? beam_share(d2) : 1.0};
+        Item it{cell,
+                static_cast<std::uint32_t>(jobs.size()),
+                0,
+                kind_unexplored,
+                static_cast<std::uint8_t>(ci.explorable ? 1 : 0),
+                p.beam_spacing ? beam_share(d2) : 1.0};
         const double zs[3] = {z_lo, 0.5 * (z_lo + z_hi), z_hi};
         for (int k = 0; k < 3; ++k) {
           const double z = zs[k];
@@ -313,8 +315,8 @@ struct Walk {
             if (counts_A) ++v.occluded;  // outside the fan: never seen
             continue;
           }
-          jobs.push_back({static_cast<float>(cx), static_cast<float>(cy), static_cast<float>(z), cell_start,
-                          cell_end, 0});
+          jobs.push_back(
+              {static_cast<float>(cx), static_cast<float>(cy), static_cast<float>(z), cell_start, cell_end, 0});
           ++it.n;
         }
         if (it.n > 0) items.push_back(it);
@@ -341,8 +343,10 @@ struct Walk {
     for (const Item& it : items) {
       std::uint32_t seen = 0;
       for (std::uint32_t k = it.first; k < it.first + it.n; ++k) {
-        if (!jobs[k].occluded) ++seen;
-        else if (it.kind == kind_unexplored && it.in_area) ++v.occluded;  // n_il (17)
+        if (!jobs[k].occluded)
+          ++seen;
+        else if (it.kind == kind_unexplored && it.in_area)
+          ++v.occluded;  // n_il (17)
       }
       // An unexplored cell outside A's mask (outside the area, or walled
       // in) is here for its zones (O) only.
@@ -411,9 +415,8 @@ void view_terms(const CellsView& g, RTCScene occluders, std::span<const float> u
     throw std::invalid_argument("view_terms: explorable has " + std::to_string(p.explorable.size()) +
                                 " cells, grid has " + std::to_string(geo.size()));
   if (unknown_ground.size() != geo.size())
-    throw std::invalid_argument("view_terms: unknown_ground has " +
-                                std::to_string(unknown_ground.size()) + " cells, grid has " +
-                                std::to_string(geo.size()));
+    throw std::invalid_argument("view_terms: unknown_ground has " + std::to_string(unknown_ground.size()) +
+                                " cells, grid has " + std::to_string(geo.size()));
   const std::vector<Offset> offsets = bearing_order(p.range_m, geo.cell_m);
   const CellWindow window = pack_window(g, unknown_ground, sensors, p);
   const Walk walk(g, window, offsets, p);

@@ -17,12 +17,12 @@
 namespace vantage::planning {
 
 struct ViewParams {
-  double range_m = 20.0;                                 // r_e of (16): LMS-111 range
-  double res_p_rad = deg_to_rad(0.5);                    // Table I, (19)
-  double res_t_rad = deg_to_rad(0.5);                    // Table I, (19)
-  double a_max_m2 = 0.0025;                              // Table I, (20)
-  double omega_a = 0.93;                                 // Table I, (22)
-  double omega_n = 0.07;                                 // Table I, (22)
+  double range_m = 20.0;               // r_e of (16): LMS-111 range
+  double res_p_rad = deg_to_rad(0.5);  // Table I, (19)
+  double res_t_rad = deg_to_rad(0.5);  // Table I, (19)
+  double a_max_m2 = 0.0025;            // Table I, (20)
+  double omega_a = 0.93;               // Table I, (22)
+  double omega_n = 0.07;               // Table I, (22)
   // The 270 deg fan is blind below 45 deg down (it looks into the mount).
   double fan_min_elevation_rad = deg_to_rad(-45.0);
   // A ray stops this many cells (in x/y) short of its target, so the target
@@ -57,9 +57,9 @@ struct SensorAt {
 };
 
 struct ViewTerms {
-  double A = 0;  // (18), DESIGN.md: (A_c C_se - n_il A_c / 3) / (pi r_e^2), floored at 0
-  double Q = 0;  // (22) over explored visible cells, positive gains only
-  double O = 0;  // (11) over visible cells
+  double A = 0;                  // (18), DESIGN.md: (A_c C_se - n_il A_c / 3) / (pi r_e^2), floored at 0
+  double Q = 0;                  // (22) over explored visible cells, positive gains only
+  double O = 0;                  // (11) over visible cells
   std::uint32_t unexplored = 0;  // C_se of (16)
   std::uint32_t occluded = 0;    // n_il of (17)
   std::uint32_t visible = 0;     // explored cells found visible (the set delta of (11))
@@ -76,19 +76,17 @@ double expected_area_quality(double r_e, const ViewParams& p);
 // (21) EL_c for a cell with normal second moment nn (xx xy xz yy yz zz) over
 // n_normal points, seen along unit direction (dx, dy, dz): the root mean
 // square of |R.N| (DESIGN.md: absolute cosine), which needs no points.
-double expected_incidence_quality(const float nn[6], std::uint32_t n_normal, double dx, double dy,
-                                  double dz);
+double expected_incidence_quality(const float nn[6], std::uint32_t n_normal, double dx, double dy, double dz);
 // The per-cell summand of (22) before flooring: expected AP minus current mean AP.
-double cell_quality_gain(const CellsView& grid, std::uint32_t cell, const SensorAt& s,
-                         const ViewParams& p);
+double cell_quality_gain(const CellsView& grid, std::uint32_t cell, const SensorAt& s, const ViewParams& p);
 
 // Ground height for unknown cells (3.3.3): the h_min of the closest explored
 // cell on the line towards the robot, or the robot's ground when none. Fills
 // `ground` (one entry per grid cell) for the cells in [col0,col1) x [row0,row1);
 // explored cells get their h_min; others are left untouched.
-void fill_unknown_ground(const CellsView& grid, double robot_x, double robot_y,
-                         double robot_ground_z, std::uint32_t col0, std::uint32_t row0,
-                         std::uint32_t col1, std::uint32_t row1, std::span<float> ground);
+void fill_unknown_ground(const CellsView& grid, double robot_x, double robot_y, double robot_ground_z,
+                         std::uint32_t col0, std::uint32_t row0, std::uint32_t col1, std::uint32_t row1,
+                         std::span<float> ground);
 
 // Terms for every sensor position, in parallel over candidates (each one's
 // sums run in a fixed cell order: deterministic). `occluders` may be null

@@ -34,9 +34,8 @@ Linear join(const Linear& a, const Linear& c) {
 
 // Point-to-plane residual r = n . (T p - q); for a left increment [dt, dw],
 // d(T p) = dt + dw x (T p), so J = [n^T, ((T p) x n)^T].
-Linear linearise(const std::vector<Eigen::Vector3d>& source, const IcpTarget& target,
-                 const Eigen::Isometry3d& T, double gate, double kernel, double final_gate,
-                 std::size_t grain) {
+Linear linearise(const std::vector<Eigen::Vector3d>& source, const IcpTarget& target, const Eigen::Isometry3d& T,
+                 double gate, double kernel, double final_gate, std::size_t grain) {
   const double gate2 = gate * gate;
   const double final2 = final_gate * final_gate;
   const double k2 = kernel * kernel;
@@ -85,8 +84,8 @@ IcpTarget prepare_target(const CloudView& target, const IcpParams& p) {
   return prepare_target(voxel_downsample(target, p.target_voxel), p);
 }
 
-IcpResult align(const CloudView& source, const IcpTarget& target,
-                const Eigen::Isometry3d& T_target_source_init, const IcpParams& p) {
+IcpResult align(const CloudView& source, const IcpTarget& target, const Eigen::Isometry3d& T_target_source_init,
+                const IcpParams& p) {
   return align(voxel_downsample(source, p.source_voxel), target, T_target_source_init, p);
 }
 
@@ -96,8 +95,8 @@ IcpResult align(const std::vector<Eigen::Vector3d>& source, const IcpTarget& tar
   res.T_target_source = T_target_source_init;
   res.source_points = source.size();
   if (source.empty() || target.points.empty() || !target.tree) {
-    res.message = source.empty() ? "source has no points after downsampling"
-                                 : "target has no points after downsampling";
+    res.message =
+        source.empty() ? "source has no points after downsampling" : "target has no points after downsampling";
     return res;
   }
   Eigen::Isometry3d T = T_target_source_init;
@@ -105,12 +104,10 @@ IcpResult align(const std::vector<Eigen::Vector3d>& source, const IcpTarget& tar
   Linear last;
   bool last_stage = gate <= p.final_max_distance_m;
   for (int it = 0; it < p.max_iterations; ++it) {
-    last = linearise(source, target, T, gate, p.kernel_ratio * gate, p.final_max_distance_m,
-                     p.grain);
+    last = linearise(source, target, T, gate, p.kernel_ratio * gate, p.final_max_distance_m, p.grain);
     res.iterations = it + 1;
     if (last.matches < std::max<std::size_t>(p.min_correspondences, 6)) {
-      res.message = "only " + std::to_string(last.matches) + " correspondences within " +
-                    std::to_string(gate) + " m";
+      res.message = "only " + std::to_string(last.matches) + " correspondences within " + std::to_string(gate) + " m";
       break;
     }
     // Gauss-Newton step: H d = -b, solved by Cholesky (LDLT for safety).
@@ -120,8 +117,8 @@ IcpResult align(const std::vector<Eigen::Vector3d>& source, const IcpTarget& tar
       break;
     }
     T = left_increment(d, T);
-    const bool settled = d.head<3>().norm() < p.translation_tolerance_m &&
-                         d.tail<3>().norm() < p.rotation_tolerance_rad;
+    const bool settled =
+        d.head<3>().norm() < p.translation_tolerance_m && d.tail<3>().norm() < p.rotation_tolerance_rad;
     if (settled) {
       if (last_stage) {
         res.converged = true;
@@ -133,8 +130,8 @@ IcpResult align(const std::vector<Eigen::Vector3d>& source, const IcpTarget& tar
   }
   res.T_target_source = T;
   // Final statistics at the final gate and pose.
-  last = linearise(source, target, T, p.final_max_distance_m,
-                   p.kernel_ratio * p.final_max_distance_m, p.final_max_distance_m, p.grain);
+  last = linearise(source, target, T, p.final_max_distance_m, p.kernel_ratio * p.final_max_distance_m,
+                   p.final_max_distance_m, p.grain);
   res.correspondences = last.inliers;
   res.fitness = static_cast<double>(last.inliers) / static_cast<double>(source.size());
   res.rmse_m = last.inliers > 0 ? std::sqrt(last.inlier_r2 / static_cast<double>(last.inliers)) : 0.0;
@@ -146,8 +143,7 @@ IcpResult align(const std::vector<Eigen::Vector3d>& source, const IcpTarget& tar
     } else if (res.correspondences < p.min_correspondences) {
       res.message = "only " + std::to_string(res.correspondences) + " inlier correspondences";
     } else if (res.fitness < p.min_fitness) {
-      res.message = "fitness " + std::to_string(res.fitness) + " below " +
-                    std::to_string(p.min_fitness);
+      res.message = "fitness " + std::to_string(res.fitness) + " below " + std::to_string(p.min_fitness);
     }
   }
   res.success = res.converged && res.message.empty();

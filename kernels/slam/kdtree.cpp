@@ -7,8 +7,7 @@ KdTree::KdTree(const std::vector<Eigen::Vector3d>& points) : adaptor_{points.dat
   if (adaptor_.n > 0) index_->buildIndex();
 }
 
-bool KdTree::nearest(const Eigen::Vector3d& q, double max_distance2, std::size_t& index,
-                     double& distance2) const {
+bool KdTree::nearest(const Eigen::Vector3d& q, double max_distance2, std::size_t& index, double& distance2) const {
   if (adaptor_.n == 0) return false;
   std::size_t i = 0;
   double d2 = 0.0;
@@ -21,8 +20,7 @@ bool KdTree::nearest(const Eigen::Vector3d& q, double max_distance2, std::size_t
   return true;
 }
 
-std::size_t KdTree::knn(const Eigen::Vector3d& q, std::size_t k, std::size_t* indices,
-                        double* distances2) const {
+std::size_t KdTree::knn(const Eigen::Vector3d& q, std::size_t k, std::size_t* indices, double* distances2) const {
   if (adaptor_.n == 0 || k == 0) return 0;
   nanoflann::KNNResultSet<double, std::size_t> result(k);
   result.init(indices, distances2);

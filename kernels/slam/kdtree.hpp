@@ -20,12 +20,10 @@ class KdTree {
 
   // Index of the nearest point and its squared distance; false if none
   // within max_distance2 (or the tree is empty).
-  bool nearest(const Eigen::Vector3d& q, double max_distance2, std::size_t& index,
-               double& distance2) const;
+  bool nearest(const Eigen::Vector3d& q, double max_distance2, std::size_t& index, double& distance2) const;
 
   // Up to k nearest (closest first); returns how many were found.
-  std::size_t knn(const Eigen::Vector3d& q, std::size_t k, std::size_t* indices,
-                  double* distances2) const;
+  std::size_t knn(const Eigen::Vector3d& q, std::size_t k, std::size_t* indices, double* distances2) const;
 
   std::size_t size() const { return adaptor_.n; }
 
@@ -34,16 +32,16 @@ class KdTree {
     const Eigen::Vector3d* points = nullptr;
     std::size_t n = 0;
     std::size_t kdtree_get_point_count() const { return n; }
-    double kdtree_get_pt(std::size_t i, std::size_t d) const {
-      return points[i][static_cast<Eigen::Index>(d)];
-    }
+    double kdtree_get_pt(std::size_t i, std::size_t d) const { return points[i][static_cast<Eigen::Index>(d)]; }
     template <class Box>
-    bool kdtree_get_bbox(Box&) const { return false; }
+    bool kdtree_get_bbox(Box&) const {
+      return false;
+    }
   };
 
  private:
-  using Index = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Adaptor>,
-                                                    Adaptor, 3, std::size_t>;
+  using Index =
+      nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Adaptor>, Adaptor, 3, std::size_t>;
   Adaptor adaptor_;
   std::unique_ptr<Index> index_;
 };

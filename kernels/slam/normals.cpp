@@ -8,8 +8,7 @@
 
 namespace vantage::slam {
 
-Normals estimate_normals(const std::vector<Eigen::Vector3d>& points, const KdTree& tree,
-                         const NormalParams& p) {
+Normals estimate_normals(const std::vector<Eigen::Vector3d>& points, const KdTree& tree, const NormalParams& p) {
   Normals out;
   out.normal.assign(points.size(), Eigen::Vector3d::Zero());
   out.valid.assign(points.size(), 0);

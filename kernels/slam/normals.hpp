@@ -14,10 +14,10 @@
 namespace vantage::slam {
 
 struct NormalParams {
-  int neighbours = 12;          // k of the k-NN neighbourhood
-  double max_radius_m = 2.0;    // neighbours farther than this are ignored
-  double min_planarity = 0.3;   // (l1 - l0) / l2 below this: no normal
-  std::size_t grain = 512;      // points per parallel block
+  int neighbours = 12;         // k of the k-NN neighbourhood
+  double max_radius_m = 2.0;   // neighbours farther than this are ignored
+  double min_planarity = 0.3;  // (l1 - l0) / l2 below this: no normal
+  std::size_t grain = 512;     // points per parallel block
 };
 
 struct Normals {
@@ -25,7 +25,6 @@ struct Normals {
   std::vector<std::uint8_t> valid;      // 1 where a plane fits
 };
 
-Normals estimate_normals(const std::vector<Eigen::Vector3d>& points, const KdTree& tree,
-                         const NormalParams& p);
+Normals estimate_normals(const std::vector<Eigen::Vector3d>& points, const KdTree& tree, const NormalParams& p);
 
 }  // namespace vantage::slam

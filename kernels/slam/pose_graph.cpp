@@ -5,16 +5,16 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include <amd.h>
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCore>
-#include <amd.h>
 
 #include "kernels/core/parallel.hpp"
 
 namespace vantage::slam {
 
-EdgeLinearisation edge_residual(const Eigen::Isometry3d& T_world_from,
-                                const Eigen::Isometry3d& T_world_to, const PoseEdge& e) {
+EdgeLinearisation edge_residual(const Eigen::Isometry3d& T_world_from, const Eigen::Isometry3d& T_world_to,
+                                const PoseEdge& e) {
   const Eigen::Matrix3d Ra = T_world_from.linear();
   const Eigen::Matrix3d Rb = T_world_to.linear();
   const Eigen::Matrix3d Rm = e.T_from_to.linear();
@@ -57,14 +57,13 @@ Eigen::Isometry3d apply_increment(const Eigen::Isometry3d& T, const Vector6d& d)
 void validate(const PoseGraph& g) {
   const std::size_t n = g.T_world_node.size();
   if (!g.fixed.empty() && g.fixed.size() != n)
-    throw std::invalid_argument("pose graph: fixed has " + std::to_string(g.fixed.size()) +
-                                " flags for " + std::to_string(n) + " nodes");
+    throw std::invalid_argument("pose graph: fixed has " + std::to_string(g.fixed.size()) + " flags for " +
+                                std::to_string(n) + " nodes");
   for (std::size_t i = 0; i < g.edges.size(); ++i) {
     const auto& e = g.edges[i];
     if (e.from >= n || e.to >= n || e.from == e.to)
-      throw std::invalid_argument("pose graph: edge " + std::to_string(i) + " joins nodes " +
-                                  std::to_string(e.from) + " and " + std::to_string(e.to) +
-                                  " of " + std::to_string(n));
+      throw std::invalid_argument("pose graph: edge " + std::to_string(i) + " joins nodes " + std::to_string(e.from) +
+                                  " and " + std::to_string(e.to) + " of " + std::to_string(n));
     if (!e.information.allFinite())
       throw std::invalid_argument("pose graph: edge " + std::to_string(i) + " has a non-finite information");
   }
@@ -180,7 +179,8 @@ Layout make_layout(const PoseGraph& g, std::vector<int> var, bool upper) {
   for (const auto& e : g.edges) {
     const int a = L.var[e.from], b = L.var[e.to];
     if (a < 0 || b < 0 || a == b) continue;
-    const auto [col, row] = upper ? std::pair{std::max(a, b), std::min(a, b)} : std::pair{std::min(a, b), std::max(a, b)};
+    const auto [col, row] =
+        upper ? std::pair{std::max(a, b), std::min(a, b)} : std::pair{std::min(a, b), std::max(a, b)};
     rows[static_cast<std::size_t>(col)].push_back(row);
   }
   for (auto& r : rows) {
@@ -353,8 +353,7 @@ PoseGraphResult optimise(PoseGraph& g, const PoseGraphParams& p) {
         break;
       }
       for (Eigen::Index c = 0; c < dim / 6; ++c)
-        for (int jj = 0; jj < 6; ++jj)
-          h[diag_index(c, jj)] = h_diag(6 * c + jj) + lambda * diag(6 * c + jj);
+        for (int jj = 0; jj < 6; ++jj) h[diag_index(c, jj)] = h_diag(6 * c + jj) + lambda * diag(6 * c + jj);
       solver.factorize(L.H);
       ++res.iterations;
       if (solver.info() != Eigen::Success) {

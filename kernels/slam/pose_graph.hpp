@@ -29,8 +29,8 @@ struct EdgeLinearisation {
   Vector6d r;
   Matrix6d J_from, J_to;
 };
-EdgeLinearisation edge_residual(const Eigen::Isometry3d& T_world_from,
-                                const Eigen::Isometry3d& T_world_to, const PoseEdge& e);
+EdgeLinearisation edge_residual(const Eigen::Isometry3d& T_world_from, const Eigen::Isometry3d& T_world_to,
+                                const PoseEdge& e);
 
 // Residual of an absolute prior (chi2 term = r^T information r):
 //   r_t = p - p_meas            (world frame)
@@ -74,10 +74,10 @@ struct PoseGraphParams {
 struct PoseGraphResult {
   double chi2_initial = 0.0;
   double chi2_final = 0.0;
-  int iterations = 0;          // accepted and rejected LM steps
+  int iterations = 0;  // accepted and rejected LM steps
   int accepted = 0;
   bool converged = false;
-  std::string termination;     // which tolerance stopped it, or the failure
+  std::string termination;           // which tolerance stopped it, or the failure
   std::vector<double> chi2_history;  // after each accepted step (first entry: the start)
 };
 

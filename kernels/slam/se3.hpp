@@ -27,8 +27,7 @@ inline Eigen::Matrix3d so3_exp(const Eigen::Vector3d& w) {
   const Eigen::Matrix3d W = skew(w);
   if (theta2 < 1e-12) return Eigen::Matrix3d::Identity() + W + 0.5 * W * W;
   const double theta = std::sqrt(theta2);
-  return Eigen::Matrix3d::Identity() + (std::sin(theta) / theta) * W +
-         ((1.0 - std::cos(theta)) / theta2) * W * W;
+  return Eigen::Matrix3d::Identity() + (std::sin(theta) / theta) * W + ((1.0 - std::cos(theta)) / theta2) * W * W;
 }
 
 // Log: rotation matrix -> rotation vector, through the quaternion (stable near 0 and pi).
@@ -60,11 +59,9 @@ inline Eigen::Isometry3d left_increment(const Vector6d& d, const Eigen::Isometry
 }
 
 // x, y, z (m), roll, pitch, yaw (rad): R = Rz(yaw) Ry(pitch) Rx(roll).
-inline Eigen::Isometry3d pose_from_xyzrpy(double x, double y, double z, double roll, double pitch,
-                                          double yaw) {
+inline Eigen::Isometry3d pose_from_xyzrpy(double x, double y, double z, double roll, double pitch, double yaw) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+  T.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
                 Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
                    .toRotationMatrix();
   T.translation() = Eigen::Vector3d(x, y, z);

@@ -10,8 +10,7 @@
 namespace vantage::slam {
 std::vector<Eigen::Vector3d> voxel_downsample(const CloudView& cloud, const VoxelParams& p) {
   if (!(p.voxel_m > 0.0)) {
-    throw std::invalid_argument("voxel_downsample: voxel_m must be > 0, got " +
-                                std::to_string(p.voxel_m));
+    throw std::invalid_argument("voxel_downsample: voxel_m must be > 0, got " + std::to_string(p.voxel_m));
   }
   const std::size_t n = cloud.size();
   const double inv = 1.0 / p.voxel_m;
@@ -33,9 +32,8 @@ std::vector<Eigen::Vector3d> voxel_downsample(const CloudView& cloud, const Voxe
     if (r2 < min2 || r2 > max2) continue;
     const double fi = std::floor(x * inv), fj = std::floor(y * inv), fk = std::floor(z * inv);
     if (std::abs(fi) > limit || std::abs(fj) > limit || std::abs(fk) > limit) continue;
-    const std::uint64_t key = voxel_key(static_cast<std::int64_t>(fi),
-                                        static_cast<std::int64_t>(fj),
-                                        static_cast<std::int64_t>(fk));
+    const std::uint64_t key =
+        voxel_key(static_cast<std::int64_t>(fi), static_cast<std::int64_t>(fj), static_cast<std::int64_t>(fk));
     std::size_t slot = mix_voxel_key(key) & (capacity - 1);
     while (used[slot] && keys[slot] != key) slot = (slot + 1) & (capacity - 1);
     if (used[slot]) continue;

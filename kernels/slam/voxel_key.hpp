@@ -10,8 +10,7 @@ namespace vantage::slam {
 inline std::uint64_t voxel_key(std::int64_t i, std::int64_t j, std::int64_t k) {
   constexpr std::int64_t bias = std::int64_t{1} << 20;
   constexpr std::uint64_t mask = (std::uint64_t{1} << 21) - 1;
-  return (static_cast<std::uint64_t>(i + bias) & mask) |
-         ((static_cast<std::uint64_t>(j + bias) & mask) << 21) |
+  return (static_cast<std::uint64_t>(i + bias) & mask) | ((static_cast<std::uint64_t>(j + bias) & mask) << 21) |
          ((static_cast<std::uint64_t>(k + bias) & mask) << 42);
 }
 

@@ -48,8 +48,9 @@ const std::vector<Rule>& rules() {
        {"kernels/", "engine/model/", "engine/analysis/", "engine/grid/", "engine/registration/", "engine/config/",
         "engine/session/"}},
       // The loop over the driver interfaces: drivers/*.hpp, not a backend.
-      {"engine/explore/", {"kernels/core/", "engine/model/", "engine/session/", "engine/explore/", "drivers/base.hpp",
-                           "drivers/laser.hpp", "drivers/turret.hpp"}},
+      {"engine/explore/",
+       {"kernels/core/", "engine/model/", "engine/session/", "engine/explore/", "drivers/base.hpp", "drivers/laser.hpp",
+        "drivers/turret.hpp"}},
       {"engine/simulation/", {"kernels/core/", "engine/model/", "engine/config/", "engine/simulation/", "drivers/"}},
   };
   return r;
@@ -147,7 +148,9 @@ TEST(Layers, EveryIncludeIsAllowedForItsFolder) {
     ++checked[inc.file.substr(0, inc.file.find('/'))];
     const bool ok = std::any_of(rule->may_include.begin(), rule->may_include.end(),
                                 [&](const std::string& p) { return starts_with(inc.target, p); });
-    if (!ok) bad << inc.file << ":" << inc.line << ": includes " << inc.target << " (" << rule->folder << " may include only its own folder and the layers below it)\n";
+    if (!ok)
+      bad << inc.file << ":" << inc.line << ": includes " << inc.target << " (" << rule->folder
+          << " may include only its own folder and the layers below it)\n";
   }
   for (const char* top : {"kernels", "engine", "io", "drivers"}) EXPECT_GT(checked[top], 0u) << top;
   EXPECT_EQ(bad.str(), "") << bad.str();
@@ -161,8 +164,8 @@ TEST(Layers, EveryIncludedComponentIsLinked) {
     const std::string from = owner(components, inc.file), to = owner(components, inc.target);
     if (from.empty() || to.empty() || from == to) continue;
     if (!reachable(components, from).count(to))
-      bad << inc.file << ":" << inc.line << ": includes " << inc.target << " of vantage::" << to << ", but vantage::" << from
-          << " does not depend on it (its CMakeLists.txt)\n";
+      bad << inc.file << ":" << inc.line << ": includes " << inc.target << " of vantage::" << to
+          << ", but vantage::" << from << " does not depend on it (its CMakeLists.txt)\n";
   }
   EXPECT_EQ(bad.str(), "") << bad.str();
 }

@@ -90,10 +90,11 @@ class Explore : public ::testing::Test {
       fs::remove(runs() / "stamp");
       const std::string common = " --world simple --seed " + kSeed + " --quiet";
       const std::string nbv = "explore" + common + " --weights 0.65,0.25,0.10,0.09";
-      std::ofstream(runs() / "codes") << run(nbv + " --threads 2 --out " + (runs() / "nbv").string()).code << " "
-                                      << run(nbv + " --threads 1 --no-model --out " + (runs() / "nbv_1thread").string()).code << " "
-                                      << run("explore" + common + " --planner greedy --threads 2 --no-model --out " +
-                                             (runs() / "greedy").string()).code;
+      std::ofstream(runs() / "codes")
+          << run(nbv + " --threads 2 --out " + (runs() / "nbv").string()).code << " "
+          << run(nbv + " --threads 1 --no-model --out " + (runs() / "nbv_1thread").string()).code << " "
+          << run("explore" + common + " --planner greedy --threads 2 --no-model --out " + (runs() / "greedy").string())
+                 .code;
       std::ofstream(runs() / "stamp") << stamp;
     }
     std::istringstream codes(read(runs() / "codes"));

@@ -9,8 +9,7 @@ namespace vantage::test {
 template <class A, class B>
 bool same_bits(const A& a, const B& b) {
   static_assert(sizeof(*a.data()) == sizeof(*b.data()), "ranges of different element types");
-  return a.size() == b.size() &&
-         (a.size() == 0 || std::memcmp(a.data(), b.data(), a.size() * sizeof(*a.data())) == 0);
+  return a.size() == b.size() && (a.size() == 0 || std::memcmp(a.data(), b.data(), a.size() * sizeof(*a.data())) == 0);
 }
 
 }  // namespace vantage::test

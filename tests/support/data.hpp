@@ -23,9 +23,9 @@ inline bool running_in_ci() {
 }  // namespace vantage::test
 
 // Sets `var` to the path of data file `rel`, or skips (fails under CI=true).
-#define VANTAGE_REQUIRE_DATA(var, rel)                                                  \
-  const std::filesystem::path var = ::vantage::test::data_root() / (rel);               \
-  if (!std::filesystem::exists(var)) {                                                  \
-    if (::vantage::test::running_in_ci()) FAIL() << "missing data file " << var;        \
-    GTEST_SKIP() << "data file " << var << " is absent (set VANTAGE_DATA_DIR)";         \
+#define VANTAGE_REQUIRE_DATA(var, rel)                                           \
+  const std::filesystem::path var = ::vantage::test::data_root() / (rel);        \
+  if (!std::filesystem::exists(var)) {                                           \
+    if (::vantage::test::running_in_ci()) FAIL() << "missing data file " << var; \
+    GTEST_SKIP() << "data file " << var << " is absent (set VANTAGE_DATA_DIR)";  \
   }

@@ -10,8 +10,7 @@ namespace vantage::test {
 
 // A fresh, empty folder per test under the build tree: <build>/test_scratch/<group>/<name>.
 inline std::filesystem::path scratch_dir(const std::string& group, const std::string& name) {
-  const std::filesystem::path dir =
-      std::filesystem::path(VANTAGE_BINARY_DIR) / "test_scratch" / group / name;
+  const std::filesystem::path dir = std::filesystem::path(VANTAGE_BINARY_DIR) / "test_scratch" / group / name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

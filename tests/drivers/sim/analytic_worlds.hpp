@@ -20,8 +20,7 @@ inline void add_ground(TriangleMesh& mesh, double half_m = 100.0) {
 inline World plane_world() {
   TriangleMesh mesh;
   add_ground(mesh);
-  return World("plane", std::move(mesh), ExplorationArea::rectangle(-50, -50, 50, 50),
-               Eigen::Isometry3d::Identity());
+  return World("plane", std::move(mesh), ExplorationArea::rectangle(-50, -50, 50, 50), Eigen::Isometry3d::Identity());
 }
 
 // Ground plus a closed 2 x 2 x 2 m box (building) with faces at x = 4 and 6,
@@ -30,8 +29,7 @@ inline World box_world() {
   TriangleMesh mesh;
   add_ground(mesh);
   add_prism(mesh, Footprint{{5.0, 0.0}, 0.0, 1.0, 1.0}, 0.0, 2.0, true, surface_label::building);
-  return World("box", std::move(mesh), ExplorationArea::rectangle(-50, -50, 50, 50),
-               Eigen::Isometry3d::Identity());
+  return World("box", std::move(mesh), ExplorationArea::rectangle(-50, -50, 50, 50), Eigen::Isometry3d::Identity());
 }
 
 }  // namespace vantage::sim::test

@@ -28,8 +28,7 @@ World ramp_and_wall_world() {
   const auto c = mesh.add_vertex({15, 3, rise}), d = mesh.add_vertex({10, 3, 0.001f});
   mesh.add_quad(a, b, c, d, surface_label::rock);
   add_prism(mesh, Footprint{{0, 10}, 0.0, 5.0, 0.2}, 0.0, 2.0, true, surface_label::building);
-  return World("ramp", std::move(mesh), ExplorationArea::rectangle(-50, -50, 50, 50),
-               Eigen::Isometry3d::Identity());
+  return World("ramp", std::move(mesh), ExplorationArea::rectangle(-50, -50, 50, 50), Eigen::Isometry3d::Identity());
 }
 
 TEST(SimBase, FollowsWaypointsOnHillyTerrainWithPitchAndRollFromTheGround) {
@@ -109,7 +108,7 @@ TEST(SimBase, BacksUpAlongItsTrackWhenItStops) {
   EXPECT_LT(y, 9.8 - 1.0 + 1e-9);
   EXPECT_NEAR(base.T_world_base().translation().x(), 0.0, 1e-9);
   EXPECT_NEAR(yaw_of(base.T_world_base().linear()), 0.5 * std::numbers::pi, 1e-9);  // reversed, not turned
-  EXPECT_NEAR(r.distance_m, (y + 1.0) + 1.0, 1e-6);  // to the stop and back
+  EXPECT_NEAR(r.distance_m, (y + 1.0) + 1.0, 1e-6);                                 // to the stop and back
   EXPECT_NEAR(base.odometer_m(), r.distance_m, 1e-9);
   // A base placed at a new stop has no track to back up along.
   base.place(0.0, 9.35, 0.5 * std::numbers::pi);
@@ -149,8 +148,8 @@ TEST(SimBase, SteersForThePathAheadNotForAWaypointBesideIt) {
 TEST(SimBase, DrivesAPathThatLoopsBackOnItself) {
   const World w = test::plane_world();
   SimBase base(w, {}, 4);
-  const std::vector<Eigen::Vector2d> loop = {{0, 0},       {0.5, 0.5}, {1.0, 1.0}, {0.5, 1.5}, {0.5, 1.0},
-                                             {1.0, 0.5},   {1.5, 0.0}, {2.0, 0.5}, {2.7, -0.2}};
+  const std::vector<Eigen::Vector2d> loop = {{0, 0},     {0.5, 0.5}, {1.0, 1.0}, {0.5, 1.5}, {0.5, 1.0},
+                                             {1.0, 0.5}, {1.5, 0.0}, {2.0, 0.5}, {2.7, -0.2}};
   double length = 0;
   for (std::size_t k = 1; k < loop.size(); ++k) length += (loop[k] - loop[k - 1]).norm();
   const DriveOutcome r = base.follow(loop);
@@ -252,7 +251,7 @@ TEST(SimRobot, EachSweepIsCastFromTheBasesTrueSensorPose) {
   Laser& laser = robot.laser;
   Base& base = robot.base;
   const RawScan at_start = laser.acquire_sweep(robot.turret, 0);
-  const std::size_t ahead = (90 + 135) * 2;  // psi 0, beta 90: straight along +x
+  const std::size_t ahead = (90 + 135) * 2;         // psi 0, beta 90: straight along +x
   EXPECT_NEAR(at_start.range_m[ahead], 4.0, 0.06);  // box front face at x = 4
   const std::vector<Eigen::Vector2d> closer = {{2, 0}};
   ASSERT_TRUE(base.follow(closer).reached);

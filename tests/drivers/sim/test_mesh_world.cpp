@@ -123,7 +123,10 @@ TEST(MeshWorld, BadFilesAndNamesGiveClearErrors) {
     EXPECT_NE(std::string(e.what()).find("broken.obj:2:"), std::string::npos) << e.what();
   }
   const auto empty = scratch("empty.obj");
-  { std::ofstream out(empty); out << "v 0 0 0\n"; }
+  {
+    std::ofstream out(empty);
+    out << "v 0 0 0\n";
+  }
   EXPECT_THROW(make_world(empty.string(), 0), std::invalid_argument);
   std::filesystem::remove(path);
   std::filesystem::remove(empty);

@@ -134,8 +134,8 @@ TEST(SimLaser, BoxHitsLandOnTheRightFacesWithTheRightLabels) {
       // On the box's boundary: inside the box grown by the tolerance, and on one face.
       ASSERT_TRUE(p.x() > 4 - tol && p.x() < 6 + tol && std::abs(p.y()) < 1 + tol && p.z() < 2 + tol)
           << "point " << i << " at " << p.transpose();
-      const double to_face = std::min({std::abs(p.x() - 4), std::abs(p.x() - 6), std::abs(p.y() - 1),
-                                       std::abs(p.y() + 1), std::abs(p.z() - 2)});
+      const double to_face = std::min(
+          {std::abs(p.x() - 4), std::abs(p.x() - 6), std::abs(p.y() - 1), std::abs(p.y() + 1), std::abs(p.z() - 2)});
       ASSERT_LE(to_face, tol) << "point " << i << " at " << p.transpose();
       // From (0, 0, 1) only the x = 4 face and nothing of the roof is visible.
       if (std::abs(p.x() - 4) <= tol) ++front;

@@ -84,8 +84,7 @@ TEST(Worlds, SimpleHasHillyTerrainOneBuildingAndOneTree) {
       for (std::size_t g = f; g < m.faces.size() && m.labels[f] == label::building; ++g)
         if (m.labels[g] == label::building)
           for (auto i : m.faces[f])
-            for (auto j : m.faces[g])
-              diag = std::max(diag, (m.vertices[i] - m.vertices[j]).head<2>().norm());
+            for (auto j : m.faces[g]) diag = std::max(diag, (m.vertices[i] - m.vertices[j]).head<2>().norm());
     EXPECT_NEAR(diag, std::hypot(10.0f, 8.0f), 1e-3f);
     EXPECT_GE(b.hi.z() - b.lo.z(), 6.0f);
     EXPECT_GT(e[label::trunk].faces, 0u);
@@ -144,7 +143,10 @@ TEST(Worlds, ClutteredHasSteepGroundRocksTreesAHouseAndTwoBridges) {
     const double gap = layers.front().point.z() - layers.back().point.z();
     if (layers.back().label != label::terrain || gap < 2.5) continue;
     // Driving over: the deck meets the ground within a few metres either way.
-    if (x > 0) over = true; else under = true;
+    if (x > 0)
+      over = true;
+    else
+      under = true;
   }
   EXPECT_TRUE(under);
   EXPECT_TRUE(over);

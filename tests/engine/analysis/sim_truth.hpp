@@ -21,10 +21,14 @@ struct Confusion {
   double precision() const { return tp + fp ? double(tp) / double(tp + fp) : 1.0; }
   double recall() const { return tp + fn ? double(tp) / double(tp + fn) : 1.0; }
   void add(bool truth, bool predicted) {
-    if (truth && predicted) ++tp;
-    else if (!truth && predicted) ++fp;
-    else if (truth) ++fn;
-    else ++tn;
+    if (truth && predicted)
+      ++tp;
+    else if (!truth && predicted)
+      ++fp;
+    else if (truth)
+      ++fn;
+    else
+      ++tn;
   }
   Confusion& operator+=(const Confusion& o) {
     tp += o.tp, fp += o.fp, fn += o.fn, tn += o.tn;
@@ -32,8 +36,8 @@ struct Confusion {
   }
   std::string str() const {
     char b[160];
-    std::snprintf(b, sizeof b, "tp %zu fp %zu fn %zu tn %zu precision %.4f recall %.4f", tp, fp, fn, tn,
-                  precision(), recall());
+    std::snprintf(b, sizeof b, "tp %zu fp %zu fn %zu tn %zu precision %.4f recall %.4f", tp, fp, fn, tn, precision(),
+                  recall());
     return b;
   }
 };
@@ -52,7 +56,8 @@ inline Scan simulate(const sim::World& world, double x, double y, double yaw, st
   const double tilt_deg = sim::tilt_rad(base.T_world_base()) * 180.0 / 3.14159265358979323846;
   if (tilt_deg > base.params().max_slope_deg)
     throw std::invalid_argument("test stop (" + std::to_string(x) + ", " + std::to_string(y) + ") in world " +
-                                world.name() + ": the base tilts " + std::to_string(tilt_deg) + " deg, beyond max_slope_deg");
+                                world.name() + ": the base tilts " + std::to_string(tilt_deg) +
+                                " deg, beyond max_slope_deg");
   const Eigen::Isometry3d T = base.T_world_sensor();
   const sim::LaserParams laser;
   const auto psi = sim::sweep_angles(sim::TurretParams{});
@@ -63,8 +68,8 @@ inline Scan simulate(const sim::World& world, double x, double y, double yaw, st
   return scan_from_raw(raw, 0, prior);
 }
 
-inline LabelScores score(const sim::World& world, const Scan& scan, const AnalysisParams& cfg,
-                         double eps_f = 0.65, double eps_o = 0.83) {
+inline LabelScores score(const sim::World& world, const Scan& scan, const AnalysisParams& cfg, double eps_f = 0.65,
+                         double eps_o = 0.83) {
   LabelScores s;
   const auto& p = scan.points;
   const Eigen::Isometry3d& T = scan.T_world_scan;

@@ -221,9 +221,9 @@ void check_scan(unsigned index, Mount mount, Expected expected) {
   }
   analyse_scan(scan, cfg);
   const analysis::GroundFrame frame = ground_frame(scan, cfg);
-  const double angle = std::acos(std::min(1.0, std::fabs(double(frame.robot_up[0]) * plane.normal.x() +
-                                                         double(frame.robot_up[1]) * plane.normal.y() +
-                                                         double(frame.robot_up[2]) * plane.normal.z())));
+  const double angle = std::acos(std::min(
+      1.0, std::fabs(double(frame.robot_up[0]) * plane.normal.x() + double(frame.robot_up[1]) * plane.normal.y() +
+                     double(frame.robot_up[2]) * plane.normal.z())));
 
   std::size_t kept = 0;
   for (auto k : scan.triangles.kept) kept += k;
@@ -242,21 +242,23 @@ void check_scan(unsigned index, Mount mount, Expected expected) {
   }
   static const char* const kMount[] = {"level", "robot up from the test's plane", "plane estimated",
                                        "robot up from the registered pose"};
-  std::printf("scan%03u (%s): %zu triangles (%zu kept), %zu zones; robot up %.3f %.3f %.3f, %.2f deg from the"
-              " test's plane, sensor %.3f m above the ground\n",
-              index, kMount[static_cast<int>(mount)], scan.triangles.size(), kept, scan.interest_zones.size(),
-              frame.robot_up[0], frame.robot_up[1], frame.robot_up[2], angle * 180.0 / 3.14159265358979,
-              frame.sensor_height_m);
+  std::printf(
+      "scan%03u (%s): %zu triangles (%zu kept), %zu zones; robot up %.3f %.3f %.3f, %.2f deg from the"
+      " test's plane, sensor %.3f m above the ground\n",
+      index, kMount[static_cast<int>(mount)], scan.triangles.size(), kept, scan.interest_zones.size(),
+      frame.robot_up[0], frame.robot_up[1], frame.robot_up[2], angle * 180.0 / 3.14159265358979, frame.sensor_height_m);
   std::printf("  F>=eps_f within 6 m: %zu of %zu points\n", on_local.extracted, judged);
-  std::printf("  local surface: %zu points (%.3f of all, %zu more too steep); F's ground on it %.4f; its points"
-              " found by F %.4f\n",
-              on_local.points, double(on_local.points) / double(std::max<std::size_t>(judged, 1)), local.steep,
-              on_local.of_f(), on_local.of_criterion());
-  std::printf("  plane n=(%.3f %.3f %.3f), sensor %.3f m above it: %zu points; F's ground on it %.4f (%.4f within"
-              " 0.1 m); its points found by F %.4f\n",
-              plane.normal.x(), plane.normal.y(), plane.normal.z(), plane.offset, on_plane.points, on_plane.of_f(),
-              on_tight.of_f(), on_plane.of_criterion());
-  EXPECT_GT(kept, 50000u);                     // a real mesh, not a few scraps
+  std::printf(
+      "  local surface: %zu points (%.3f of all, %zu more too steep); F's ground on it %.4f; its points"
+      " found by F %.4f\n",
+      on_local.points, double(on_local.points) / double(std::max<std::size_t>(judged, 1)), local.steep, on_local.of_f(),
+      on_local.of_criterion());
+  std::printf(
+      "  plane n=(%.3f %.3f %.3f), sensor %.3f m above it: %zu points; F's ground on it %.4f (%.4f within"
+      " 0.1 m); its points found by F %.4f\n",
+      plane.normal.x(), plane.normal.y(), plane.normal.z(), plane.offset, on_plane.points, on_plane.of_f(),
+      on_tight.of_f(), on_plane.of_criterion());
+  EXPECT_GT(kept, 50000u);                      // a real mesh, not a few scraps
   EXPECT_GT(scan.interest_zones.size(), 100u);  // depth jumps exist in a real scene
   EXPECT_GT(plane.normal.z(), 0.95);            // the robot stands on near-level ground
   EXPECT_GT(on_local.extracted, 500u);          // least: registered scan 2, 907

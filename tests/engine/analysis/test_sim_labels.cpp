@@ -22,7 +22,18 @@ struct Stop {
 };
 
 // Obstacle readings scored side by side (ObstacleParams, docs/analysis.md).
-enum Variant { kDefault, kUpright, kLiteral, kNoMargin, kZeroNeighbours, kNoCreases, kOwnCell, kNoLedges, kFormer, kVariants };
+enum Variant {
+  kDefault,
+  kUpright,
+  kLiteral,
+  kNoMargin,
+  kZeroNeighbours,
+  kNoCreases,
+  kOwnCell,
+  kNoLedges,
+  kFormer,
+  kVariants
+};
 constexpr const char* kVariantNames[kVariants] = {
     "default (too steep for theta, creases, raised cells skipped, band margin, in-band mean)",
     "upright (5) |N_xy|, ledges not read, otherwise default",
@@ -49,8 +60,8 @@ AnalysisParams variant(Variant v) {
 }
 
 struct WorldScores {
-  test::Confusion ground;                // defaults
-  test::Confusion ground_plane_only;     // (2)'s h from the plane under the robot alone
+  test::Confusion ground;             // defaults
+  test::Confusion ground_plane_only;  // (2)'s h from the plane under the robot alone
   test::Confusion obstacle[kVariants];
 };
 
@@ -62,8 +73,8 @@ WorldScores run_world(const char* name, std::uint64_t world_seed, std::initializ
   std::uint64_t seed = 100;
   for (const Stop& s : stops) {
     Scan scan = test::simulate(world, s.x, s.y, s.yaw, seed++);
-    std::printf("%s (world seed %llu) at (%.1f, %.1f, %.1f)\n", name, static_cast<unsigned long long>(world_seed),
-                s.x, s.y, s.yaw);
+    std::printf("%s (world seed %llu) at (%.1f, %.1f, %.1f)\n", name, static_cast<unsigned long long>(world_seed), s.x,
+                s.y, s.yaw);
     for (int v = 0; v < kVariants; ++v) {
       if (only_asserted && v != kDefault && v != kNoLedges) continue;
       const AnalysisParams cfg = variant(static_cast<Variant>(v));
@@ -175,7 +186,7 @@ TEST(SimLabels, ClutteredWorldThirdSeed) {
   EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
   EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kNoLedges].recall() + 0.15);  // 0.964 against 0.754
   EXPECT_GE(s.obstacle[kDefault].recall(), s.obstacle[kOwnCell].recall());          // 0.964 against 0.957
-  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall() + 0.15);  // upright 0.431
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall() + 0.15);   // upright 0.431
 }
 
 // Stops right beside rocks (0.5-0.75 m from the robot's centre, found on a 1 m
@@ -225,8 +236,8 @@ TEST(SimLabels, SimulatedLaserReportsTheTurretStep) {
     sim::TurretParams turret;
     turret.step_deg = 1.0;
     turret.sweep_deg = full ? 360.0 : 180.0;
-    const RawScan raw = sim::simulate_sweep(world, Eigen::Isometry3d::Identity(), sim::LaserParams{},
-                                            sim::sweep_angles(turret), 1, 0);
+    const RawScan raw =
+        sim::simulate_sweep(world, Eigen::Isometry3d::Identity(), sim::LaserParams{}, sim::sweep_angles(turret), 1, 0);
     EXPECT_NEAR(raw.profile_step_rad, 3.14159265358979323846 / 180.0, 1e-12);
     const Scan scan = scan_from_raw(raw, 0, PosePrior{});
     EXPECT_EQ(scan.profile_step_rad, raw.profile_step_rad);

@@ -70,12 +70,12 @@ TEST(Config, RoundTripsThroughToml) {
   c.stop.max_scans = 12;
   const Config back = parse_config(to_toml(c), "roundtrip.toml");
   EXPECT_TRUE(back == c);
-  EXPECT_EQ(back.analysis.quality.max_point_area_m2, c.analysis.quality.max_point_area_m2);  // shortest round-trip form is exact
+  EXPECT_EQ(back.analysis.quality.max_point_area_m2,
+            c.analysis.quality.max_point_area_m2);  // shortest round-trip form is exact
   EXPECT_EQ(back.analysis.obstacle.steep_angle_rad, c.analysis.obstacle.steep_angle_rad);
   c.planner.utility.w_A = 0.37;
   EXPECT_FALSE(back == c);
 }
-
 
 TEST(Config, NegativeWeightNamesKeyValueAndLine) {
   const std::string e = error_of("[planner]\nw_A = 0.5\nw_C = -0.2\n");

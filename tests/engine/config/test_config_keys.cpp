@@ -185,7 +185,7 @@ TEST(ConfigKeys, DegreeKeysKeepTheirDegrees) {
   EXPECT_EQ(c.engine.analysis.obstacle.steep_angle_rad, deg_to_rad(34.2));
   EXPECT_EQ(t.find("analysis", "steep_angle_deg")->text(), "34.2");
   EXPECT_NE(t.find("analysis", "steep_angle_deg")->set(KeyValue{0.0}), "");  // (0, 90]
-  EXPECT_EQ(c.engine.analysis.obstacle.steep_angle_rad, deg_to_rad(34.2));  // a refused value changes nothing
+  EXPECT_EQ(c.engine.analysis.obstacle.steep_angle_rad, deg_to_rad(34.2));   // a refused value changes nothing
 }
 
 TEST(ConfigKeys, ShippedDefaultsFileIsTheGeneratedOne) {

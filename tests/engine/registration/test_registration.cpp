@@ -50,7 +50,8 @@ Drive drive(int n, double radius, int threads) {
     const PosePrior p = base.pose_prior();
     d.truth.push_back(base.T_world_sensor());
     d.prior.push_back(p.T_world_sensor);
-    const RawScan raw = sim::simulate_sweep(world, base.T_world_sensor(), laser, turret, 3, static_cast<std::uint64_t>(i));
+    const RawScan raw =
+        sim::simulate_sweep(world, base.T_world_sensor(), laser, turret, 3, static_cast<std::uint64_t>(i));
     d.scans.push_back(scan_from_raw(raw, static_cast<std::uint32_t>(i), p));
     const RegistrationReport rep = registrar.add(d.scans);
     EXPECT_TRUE(rep.registered) << "scan " << i;
@@ -70,8 +71,8 @@ TEST(ScanRegistration, TwentyScanLoopInSimpleWorldClosesTheLoop) {
   const Errors e_prior = relative_errors(d.prior, d.truth);
   const Errors e_slam = relative_errors(est, d.truth);
   std::cout << "20-scan loop: prior RMS " << e_prior.rms_m * 100 << " cm / " << e_prior.rms_deg << " deg; after SLAM "
-            << e_slam.rms_m * 100 << " cm / " << e_slam.rms_deg << " deg; " << d.loops << " loop closures, "
-            << d.edges << " edges\n";
+            << e_slam.rms_m * 100 << " cm / " << e_slam.rms_deg << " deg; " << d.loops << " loop closures, " << d.edges
+            << " edges\n";
   EXPECT_GE(d.loops, 1);
   EXPECT_GE(e_prior.rms_m, 0.30);
   EXPECT_LE(e_slam.rms_m, 0.05);
@@ -103,7 +104,8 @@ WorldErrors exploration_stops(const RegistrationParams& params) {
     if (i > 0) base.follow(std::span(&stops[i - 1], 1));
     const PosePrior p = base.pose_prior();
     truth.push_back(base.T_world_sensor());
-    const RawScan raw = sim::simulate_sweep(world, base.T_world_sensor(), laser, turret, 3, static_cast<std::uint64_t>(i));
+    const RawScan raw =
+        sim::simulate_sweep(world, base.T_world_sensor(), laser, turret, 3, static_cast<std::uint64_t>(i));
     scans.push_back(scan_from_raw(raw, static_cast<std::uint32_t>(i), p));
     const RegistrationReport rep = registrar.add(scans);
     e.registered += rep.registered && i > 0 ? 1 : 0;
@@ -112,7 +114,8 @@ WorldErrors exploration_stops(const RegistrationParams& params) {
   }
   for (std::size_t i = 0; i < scans.size(); ++i) {
     e.final_rms_m += (scans[i].T_world_scan.translation() - truth[i].translation()).head<2>().squaredNorm();
-    e.final_rms_deg += std::pow(slam::rotation_error_rad(scans[i].T_world_scan, truth[i]) * 180.0 / std::numbers::pi, 2);
+    e.final_rms_deg +=
+        std::pow(slam::rotation_error_rad(scans[i].T_world_scan, truth[i]) * 180.0 / std::numbers::pi, 2);
   }
   const double n = static_cast<double>(scans.size());
   e.prior_rms_m = std::sqrt(e.prior_rms_m / n);
@@ -135,8 +138,8 @@ TEST(ScanRegistration, StopsTwelveMetresApartArePlacedByAllFixesTogether) {
   params.relax_every_scan = true;
   const WorldErrors e = exploration_stops(params);
   std::cout << "7 stops 11-14 m apart: prior RMS " << e.prior_rms_m * 100 << " cm; at their scan "
-            << e.at_scan_rms_m * 100 << " cm; final " << e.final_rms_m * 100 << " cm / " << e.final_rms_deg
-            << " deg; " << e.registered << "/6 registered\n";
+            << e.at_scan_rms_m * 100 << " cm; final " << e.final_rms_m * 100 << " cm / " << e.final_rms_deg << " deg; "
+            << e.registered << "/6 registered\n";
   EXPECT_GE(e.registered, 5u);  // measured 6 (before: 4)
   EXPECT_GE(e.prior_rms_m, 0.3);
   EXPECT_LE(e.final_rms_m, 0.20);    // measured 14.8 cm (before: 41.7 cm)

@@ -4,9 +4,9 @@
 
 #include <tbb/global_control.h>
 
+#include <unistd.h>
 #include <cstring>
 #include <filesystem>
-#include <unistd.h>
 
 #include "drivers/sim/builtin_worlds.hpp"
 #include "drivers/sim/sim_base.hpp"
@@ -132,7 +132,10 @@ TEST(Session, ReplayOfTheLogRebuildsTheSameState) {
   }
   std::unique_ptr<Session> replayed;
   const io::SessionLogSummary sum = io::replay_session_log(
-      log, [&](const std::string& toml) { replayed = std::make_unique<Session>(parse_config(toml, log.string()), test_area()); },
+      log,
+      [&](const std::string& toml) {
+        replayed = std::make_unique<Session>(parse_config(toml, log.string()), test_area());
+      },
       [&](const RawScan& raw, const PosePrior& prior) { replayed->ingest(raw, prior); });
   fs::remove(log);
   EXPECT_EQ(sum.scans, 3u);

@@ -35,7 +35,7 @@ std::vector<Stop> two_stops(double dz) {
     base.place(at[k][0], at[k][1], at[k][2]);
     laser.set_pose(base.T_world_sensor());
     Stop s{laser.acquire_sweep(turret, static_cast<std::uint64_t>(k)), base.pose_prior()};
-    s.prior.T_world_sensor = base.T_world_sensor();  // the true pose ...
+    s.prior.T_world_sensor = base.T_world_sensor();              // the true pose ...
     if (k == 1) s.prior.T_world_sensor.translation().z() += dz;  // ... but for its height
     stops.push_back(s);
   }
@@ -112,7 +112,8 @@ RunRecord refused_once(double refused_radius_m, double refused_step_m = 1.0,
   RunRecord run = explore(session, Robot{laser, turret, base});
   const GridGeometry& geo = session.grid().geometry();
   if (steps != nullptr)
-    for (const std::uint32_t cell : session.refused_step_cells()) steps->emplace_back(geo.centre_x(cell), geo.centre_y(cell));
+    for (const std::uint32_t cell : session.refused_step_cells())
+      steps->emplace_back(geo.centre_x(cell), geo.centre_y(cell));
   return run;
 }
 
@@ -140,7 +141,8 @@ TEST(SessionPlan, ARefusedTargetIsNotChosenAgain) {
   EXPECT_DOUBLE_EQ(path.back()[0], with.scans[1].plan.target_x);
   EXPECT_DOUBLE_EQ(path.back()[1], with.scans[1].plan.target_y);
   EXPECT_LT(std::hypot(path.front()[0] - with.scans[1].T_world_scan.translation().x(),
-                       path.front()[1] - with.scans[1].T_world_scan.translation().y()), 1.0);
+                       path.front()[1] - with.scans[1].T_world_scan.translation().y()),
+            1.0);
   EXPECT_TRUE(with.scans[1].drive.reached) << with.scans[1].drive.why_stopped;
   // Nor does the new path cross the refused disk (blocked cells, PlanLimits).
   for (const auto& w : path)
@@ -164,7 +166,7 @@ TEST(SessionPlan, AStepTheBaseRefusedIsNotTakenAgain) {
   const auto& refused = with.scans[0].plan.path;
   for (const auto& c : steps) {
     EXPECT_LE((c - stood).norm(), 1.0 + 0.75) << c.transpose();  // ahead by at most 1 m (and half a cell diagonal)
-    double to_path = 1e9;  // on the refused path
+    double to_path = 1e9;                                        // on the refused path
     for (const auto& w : refused) to_path = std::min(to_path, std::hypot(w[0] - c.x(), w[1] - c.y()));
     EXPECT_LE(to_path, 0.36) << c.transpose();
   }

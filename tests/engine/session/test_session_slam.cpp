@@ -16,8 +16,8 @@
 #include "drivers/sim/sim_robot.hpp"
 #include "engine/session/session.hpp"
 #include "kernels/slam/se3.hpp"
-#include "tests/support/pose_errors.hpp"
 #include "tests/support/grid_compare.hpp"
+#include "tests/support/pose_errors.hpp"
 
 namespace vantage {
 namespace {
@@ -53,7 +53,8 @@ Drive drive(int n, double radius) {
     const PosePrior prior = robot.base.pose_prior();
     d.truth.push_back(robot.base.T_world_sensor());
     d.prior.push_back(prior.T_world_sensor);
-    d.reports.push_back(d.session->ingest(robot.laser.acquire_sweep(robot.turret, static_cast<std::uint64_t>(i)), prior));
+    d.reports.push_back(
+        d.session->ingest(robot.laser.acquire_sweep(robot.turret, static_cast<std::uint64_t>(i)), prior));
   }
   return d;
 }

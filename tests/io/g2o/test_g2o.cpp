@@ -27,7 +27,8 @@ const char* kInfo = " 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 4 0 0 4 0 4";
 TEST(G2o, ReadsVerticesEdgesAndFix) {
   const auto p = temp("small.g2o");
   write_text(p, std::string("VERTEX_SE3:QUAT 10 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 20 1 0 0 0 0 0.7071068 0.7071068\n"
-                            "EDGE_SE3:QUAT 10 20 1 0 0 0 0 0 2") + kInfo + "\nFIX 20\n");
+                            "EDGE_SE3:QUAT 10 20 1 0 0 0 0 0 2") +
+                    kInfo + "\nFIX 20\n");
   const G2oGraph g = read_g2o(p);
   ASSERT_EQ(g.graph.T_world_node.size(), 2u);
   ASSERT_EQ(g.graph.edges.size(), 1u);
@@ -65,8 +66,10 @@ TEST(G2o, ErrorsNameFileLineTagAndField) {
 }
 
 TEST(G2o, EveryTruncationIsACleanError) {
-  const std::string text = std::string("VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n"
-                                       "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1") + kInfo + "\n";
+  const std::string text = std::string(
+                               "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n"
+                               "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1") +
+                           kInfo + "\n";
   const auto p = temp("cut.g2o");
   std::size_t errors = 0;
   for (std::size_t n = 0; n < text.size(); ++n) {

@@ -104,9 +104,9 @@ TEST(RosMap, TrinaryRoundTripNorthUp) {
   g.geometry.origin_y = 3.0 / 7.0;
   const float nan = std::numeric_limits<float>::quiet_NaN();
   // Row 0 (south): free, occupied, unknown, between the thresholds (unknown).
-  g.occupancy = {0.0f, 1.0f, nan, 0.4f,   // row 0
-                 0.1f, 0.9f, 0.0f, 0.0f,  // row 1
-                 1.0f, 1.0f, 1.0f, 0.0f}; // row 2 (north)
+  g.occupancy = {0.0f, 1.0f, nan,  0.4f,   // row 0
+                 0.1f, 0.9f, 0.0f, 0.0f,   // row 1
+                 1.0f, 1.0f, 1.0f, 0.0f};  // row 2 (north)
   write_ros_map(dir / "navmap", g);
   EXPECT_EQ(2u, files_in(dir));
   const RosMapInfo info = read_ros_map_yaml(dir / "navmap.yaml");
@@ -120,7 +120,7 @@ TEST(RosMap, TrinaryRoundTripNorthUp) {
   const GrayImage img = read_pgm(dir / info.image);
   ASSERT_EQ(4u, img.width);
   ASSERT_EQ(3u, img.height);
-  const int expect_top[4] = {1, 1, 1, 0};      // image row 0 = grid row 2 (north)
+  const int expect_top[4] = {1, 1, 1, 0};       // image row 0 = grid row 2 (north)
   const int expect_bottom[4] = {0, 1, -1, -1};  // image row 2 = grid row 0 (south, at the origin)
   for (std::uint32_t x = 0; x < 4; ++x) {
     EXPECT_EQ(expect_top[x], map_server_reads(img.at(x, 0), info)) << "x " << x;
@@ -182,8 +182,9 @@ TEST(RosMap, BadInputNamesFieldAndLine) {
   g.geometry.cell_m = 0.0;
   expect_parts(error_of([&] { write_ros_map(dir / "m", g); }), {"cell_m"});
   g.geometry.cell_m = 0.5;
-  expect_parts(error_of([&] { write_ros_map(dir / "m", g, RosMapOptions{.occupied_thresh = 0.1, .free_thresh = 0.2}); }),
-               {"thresholds"});
+  expect_parts(
+      error_of([&] { write_ros_map(dir / "m", g, RosMapOptions{.occupied_thresh = 0.1, .free_thresh = 0.2}); }),
+      {"thresholds"});
   EXPECT_EQ(0u, files_in(dir));
 
   const std::string good =
@@ -291,8 +292,8 @@ TEST(ColourMap, CoolWarmIsOrderedAndColderIsBetter) {
 
 TEST(ColourMap, GridImageIsNorthUp) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  const std::vector<float> v = {0.0f, 1.0f,   // row 0, south
-                                nan, 0.5f};   // row 1, north
+  const std::vector<float> v = {0.0f, 1.0f,  // row 0, south
+                                nan, 0.5f};  // row 1, north
   const RgbImage img = colourize_grid(v, 2, 2, 0.0, 1.0, {1, 2, 3});
   EXPECT_EQ(kWarmEnd, img.at(0, 1));
   EXPECT_EQ(kCoolEnd, img.at(1, 1));
@@ -365,8 +366,8 @@ TEST(Draw, LinesDiscsDigitsAndGridPixels) {
   RgbImage digits(12, 12);
   draw_digits(digits, 1, 1, "1", white, 2);
   EXPECT_EQ(32u, count(digits, white));
-  EXPECT_EQ(white, digits.at(1 + 2, 1));       // top row, middle column
-  EXPECT_NE(white, digits.at(1, 1));           // top row, left column is off
+  EXPECT_EQ(white, digits.at(1 + 2, 1));  // top row, middle column
+  EXPECT_NE(white, digits.at(1, 1));      // top row, left column is off
   // Upscaling and world -> pixel: the south-west cell is the bottom-left block.
   const RgbImage big = upscale(colourize_grid(std::vector<float>{0.0f, 1.0f, 1.0f, 1.0f}, 2, 2, 0, 1), 4);
   EXPECT_EQ(8u, big.width);
@@ -395,10 +396,10 @@ TEST(Draw, MapFigureHasPathAndNumberedScans) {
   auto at = [&](double x, double y) {
     return img.at(static_cast<std::uint32_t>(std::lround(gp.px(x))), static_cast<std::uint32_t>(std::lround(gp.py(y))));
   };
-  EXPECT_EQ(style.path, at(-4.0, -4.0));   // on the first leg
-  EXPECT_EQ(style.path, at(0.0, 2.0));     // on the second leg
-  EXPECT_EQ(style.unknown, at(-8.0, 6.0)); // the unexplored north half
-  EXPECT_EQ(kWarmEnd, at(-9.9, -4.9));     // quality 0 in the west, bottom-left
+  EXPECT_EQ(style.path, at(-4.0, -4.0));    // on the first leg
+  EXPECT_EQ(style.path, at(0.0, 2.0));      // on the second leg
+  EXPECT_EQ(style.unknown, at(-8.0, 6.0));  // the unexplored north half
+  EXPECT_EQ(kWarmEnd, at(-9.9, -4.9));      // quality 0 in the west, bottom-left
   EXPECT_GT(count(img, style.scan_label), 10u) << "the numbers are drawn";
   EXPECT_GT(count(img, style.scan), 50u) << "the scan discs are drawn";
   write_png(dir / "quality.png", img);

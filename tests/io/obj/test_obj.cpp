@@ -28,11 +28,11 @@ TEST(Obj, ReadsVerticesFacesAndGroups) {
       "mtllib scene.mtl\n"
       "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0  # trailing comment\n"
       "vt 0 0\nvn 0 0 1\n"
-      "f 1 2 3 4\n"                    // before any g: group "default", fanned
+      "f 1 2 3 4\n"  // before any g: group "default", fanned
       "g roof top\n"
-      "v 0.5 0.5 2.5 1.0\n"            // optional w
+      "v 0.5 0.5 2.5 1.0\n"  // optional w
       "usemtl red\ns off\n"
-      "f 1/1/1 2//1 -1\n"              // v/t/n, v//n and relative forms
+      "f 1/1/1 2//1 -1\n"  // v/t/n, v//n and relative forms
       "g ground\n"
       "f 3 4 5\n";
   const ObjMesh m = parse_obj(text, "scene.obj");
@@ -115,8 +115,12 @@ TEST(Obj, MutatedFilesEitherParseConsistentlyOrThrowObjError) {
       const std::size_t at = next() % (text.size() + 1);
       switch (next() % 3) {
         case 0: text.insert(at, 1, alphabet[next() % (sizeof(alphabet) - 1)]); break;
-        case 1: if (at < text.size()) text.erase(at, 1); break;
-        default: if (at < text.size()) text[at] = alphabet[next() % (sizeof(alphabet) - 1)]; break;
+        case 1:
+          if (at < text.size()) text.erase(at, 1);
+          break;
+        default:
+          if (at < text.size()) text[at] = alphabet[next() % (sizeof(alphabet) - 1)];
+          break;
       }
     }
     try {

@@ -13,9 +13,7 @@ std::filesystem::path temp(const std::string& name) {
   return std::filesystem::path(VANTAGE_BINARY_DIR) / ("pcd_test_" + name);
 }
 
-void write_text(const std::filesystem::path& p, const std::string& s) {
-  std::ofstream(p, std::ios::binary) << s;
-}
+void write_text(const std::filesystem::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
 
 std::string error_of(const std::filesystem::path& p) {
   try {
@@ -44,8 +42,9 @@ TEST(Pcd, RoundTripsBinaryAndAscii) {
 
 TEST(Pcd, AsciiWithExtraFieldsAndNanDropsNonFinite) {
   const auto p = temp("extra.pcd");
-  write_text(p, "VERSION .7\nFIELDS rgb x y z\nSIZE 4 4 4 4\nTYPE U F F F\nCOUNT 1 1 1 1\nWIDTH 3\nHEIGHT 1\n"
-                "POINTS 3\nDATA ascii\n7 1 2 3\n8 nan nan nan\n9 4 5 6\n");
+  write_text(p,
+             "VERSION .7\nFIELDS rgb x y z\nSIZE 4 4 4 4\nTYPE U F F F\nCOUNT 1 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+             "POINTS 3\nDATA ascii\n7 1 2 3\n8 nan nan nan\n9 4 5 6\n");
   const PcdCloud r = read_pcd(p);
   ASSERT_EQ(r.points.size(), 2u);
   EXPECT_FLOAT_EQ(r.points.x[1], 4.0f);

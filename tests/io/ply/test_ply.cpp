@@ -25,16 +25,16 @@ using test::write_bytes;
 // Every column type, awkward float values, and faces.
 PlyMesh sample_mesh() {
   PlyMesh m;
-  m.add_column<float>("x", {0.0f, -0.0f, 1.0f / 3.0f, std::numeric_limits<float>::max(),
-                            std::numeric_limits<float>::denorm_min()});
+  m.add_column<float>(
+      "x", {0.0f, -0.0f, 1.0f / 3.0f, std::numeric_limits<float>::max(), std::numeric_limits<float>::denorm_min()});
   m.add_column<float>("y", {1.5f, -2.25f, 1e-30f, 3.0f, -7.0f});
   m.add_column<double>("z", {0.1, std::numeric_limits<double>::lowest(), 2.0 / 3.0, 1e300, -0.0});
   m.add_column<std::uint8_t>("red", {0, 1, 127, 128, 255});
   m.add_column<std::uint16_t>("scan_id", {0, 1, 65535, 300, 7});
   m.add_column<std::int32_t>("label", {INT32_MIN, -1, 0, 1, INT32_MAX});
   m.add_column<std::uint32_t>("stamp", {0, 1, UINT32_MAX, 123456789, 42});
-  m.add_column<float>("quality", {std::numeric_limits<float>::quiet_NaN(),
-                                  std::numeric_limits<float>::infinity(), 0.5f, 0.25f, 1.0f});
+  m.add_column<float>(
+      "quality", {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), 0.5f, 0.25f, 1.0f});
   m.faces = {{0, 1, 2}, {2, 3, 4}, {4, 0, 1}};
   m.comments = {"vantage test mesh", "second comment"};
   return m;
@@ -51,8 +51,7 @@ void expect_identical(const PlyMesh& a, const PlyMesh& b) {
           using V = std::decay_t<decltype(va)>;
           const V& vb = std::get<V>(b.vertex[i].values);
           ASSERT_EQ(va.size(), vb.size());
-          EXPECT_EQ(0, std::memcmp(va.data(), vb.data(), va.size() * sizeof(va[0])))
-              << "column " << a.vertex[i].name;
+          EXPECT_EQ(0, std::memcmp(va.data(), vb.data(), va.size() * sizeof(va[0]))) << "column " << a.vertex[i].name;
         },
         a.vertex[i].values);
   }
@@ -158,7 +157,7 @@ TEST(PlyRead, AcceptsAliasesWidensCharShortAndSkipsExtras) {
   EXPECT_EQ(65535, m.column<std::uint16_t>("b")[1]);
   EXPECT_EQ(INT32_MIN, m.column<std::int32_t>("c")[1]);
   EXPECT_EQ(UINT32_MAX, m.column<std::uint32_t>("d")[1]);
-  EXPECT_EQ(-8, m.column<std::int32_t>("e")[0]);  // char widened to int32
+  EXPECT_EQ(-8, m.column<std::int32_t>("e")[0]);     // char widened to int32
   EXPECT_EQ(32767, m.column<std::int32_t>("f")[1]);  // short widened to int32
   // A triangle and a quad (split into a fan).
   const std::vector<std::array<std::uint32_t, 3>> faces = {{0, 1, 2}, {0, 1, 2}, {0, 2, 1}};
@@ -190,7 +189,8 @@ TEST(PlyRead, BinaryUintIndicesAndBigEndian) {
     b.s = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
           " 1.0\nelement vertex 4\nproperty float x\nproperty double y\nproperty short z\n"
           "element face 1\nproperty list ushort uint vertex_indices\nend_header\n";
-    for (int i = 0; i < 4; ++i) b.put<float>(0.5f * i).put<double>(-1.0 * i).put<std::int16_t>(static_cast<std::int16_t>(-i));
+    for (int i = 0; i < 4; ++i)
+      b.put<float>(0.5f * i).put<double>(-1.0 * i).put<std::int16_t>(static_cast<std::int16_t>(-i));
     b.put<std::uint16_t>(4).put<std::uint32_t>(3).put<std::uint32_t>(2).put<std::uint32_t>(1).put<std::uint32_t>(0);
     const PlyMesh m = parse_ply(b.s, "uint.ply");
     EXPECT_EQ(1.5f, m.column<float>("x")[3]);
@@ -233,7 +233,8 @@ TEST(PlyErrors, HeaderProblemsNameTheLine) {
   expect_error("ply\nformat ascii 1.0\nelement vertex -3\nend_header\n", {"line 3", "element 'vertex'", "bad count"});
   expect_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float x\nend_header\n",
                {"line 5", "'x' declared twice"});
-  expect_error("ply\nformat ascii 1.0\nelemnt vertex 1\nend_header\n", {"line 3", "unknown header keyword", "'elemnt'"});
+  expect_error("ply\nformat ascii 1.0\nelemnt vertex 1\nend_header\n",
+               {"line 3", "unknown header keyword", "'elemnt'"});
   expect_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", {"line 5", "end_header"});
   expect_error("ply\nformat ascii 1.0\nelement face 1\nproperty list uchar float vertex_indices\nend_header\n",
                {"line 3", "element 'face'", "integer"});
@@ -251,7 +252,8 @@ TEST(PlyErrors, AsciiBodyProblemsNameTheLine) {
   expect_error(kAsciiHead + "0 0 0\n1 0x 0\n0 1 0\n3 0 1 2\n", {"line 11", "property 'y'", "bad float", "'0x'"});
   expect_error(kAsciiHead + "0 0 0\n1 0 0\n0 1 0\n300 0 1 2\n", {"line 13", "element 'face'", "bad uchar", "'300'"});
   // Index out of range, negative index, too few corners.
-  expect_error(kAsciiHead + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", {"line 13", "element 'face' row 0", "vertex index 3", "out of range"});
+  expect_error(kAsciiHead + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n",
+               {"line 13", "element 'face' row 0", "vertex index 3", "out of range"});
   expect_error(kAsciiHead + "0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", {"line 13", "vertex index -1"});
   expect_error(kAsciiHead + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n", {"line 13", "2 corners"});
   // Non-finite coordinates (allowed on request, and in other columns).
@@ -279,7 +281,8 @@ TEST(PlyErrors, BinaryBodyProblemsNameTheByte) {
   EXPECT_EQ("", error_of(good));
   // Truncated in the vertices, and in the face list.
   expect_error(good.substr(0, body + 20), {"element 'vertex'", "truncated", "byte"});
-  expect_error(good.substr(0, good.size() - 2), {"byte " + std::to_string(body + 36 + 1), "element 'face' row 0", "truncated"});
+  expect_error(good.substr(0, good.size() - 2),
+               {"byte " + std::to_string(body + 36 + 1), "element 'face' row 0", "truncated"});
   // Trailing garbage.
   expect_error(good + "xyz", {"byte " + std::to_string(good.size()), "3 bytes", "after the last element"});
   // Index out of range: third corner = 7.

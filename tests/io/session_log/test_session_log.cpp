@@ -35,22 +35,24 @@ RawScan make_scan(std::uint64_t seq) {
 
 PosePrior make_prior(std::uint64_t seq) {
   PosePrior p;
-  p.T_world_sensor = Eigen::Translation3d(1.5 * seq, -2.0, 1.0) * Eigen::AngleAxisd(0.3 * seq, Eigen::Vector3d::UnitZ());
+  p.T_world_sensor =
+      Eigen::Translation3d(1.5 * seq, -2.0, 1.0) * Eigen::AngleAxisd(0.3 * seq, Eigen::Vector3d::UnitZ());
   p.sigma_xy_m = 0.25 + seq;
   return p;
 }
 
 struct TempLog {
-  fs::path path = fs::temp_directory_path() /
-                  ("vantage_log_" + std::to_string(::getpid()) + "_" +
-                   ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".vlog");
+  fs::path path =
+      fs::temp_directory_path() / ("vantage_log_" + std::to_string(::getpid()) + "_" +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".vlog");
   TempLog() { fs::remove(path); }
   ~TempLog() { fs::remove(path); }
 };
 
 std::vector<std::pair<RawScan, PosePrior>> read_all(const fs::path& p, SessionLogSummary* s = nullptr) {
   std::vector<std::pair<RawScan, PosePrior>> out;
-  const SessionLogSummary sum = replay_session_log(p, [&](const RawScan& r, const PosePrior& q) { out.emplace_back(r, q); });
+  const SessionLogSummary sum =
+      replay_session_log(p, [&](const RawScan& r, const PosePrior& q) { out.emplace_back(r, q); });
   if (s) *s = sum;
   return out;
 }
@@ -175,7 +177,8 @@ TEST(SessionLog, MalformedScanRecordNamesTheField) {
 
 TEST(SessionLog, DriveRecordsRoundTripAndMustFollowTheirScan) {
   TempLog t;
-  const LoggedDrive drive{0, {{{1.0, 2.0}, {1.5, 2.5}, {3.25, -4.0}}, {false, 1.75, "stopped at (1.50, 2.50): ledge ahead"}}};
+  const LoggedDrive drive{
+      0, {{{1.0, 2.0}, {1.5, 2.5}, {3.25, -4.0}}, {false, 1.75, "stopped at (1.50, 2.50): ledge ahead"}}};
   {
     auto w = SessionLogWriter::create(t.path, "cfg");
     w.append_scan(make_scan(0), make_prior(0));

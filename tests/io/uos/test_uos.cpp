@@ -63,10 +63,22 @@ TEST(UosFrame, EulerMatchesSlam6dAndYawIsAboutOurUp) {
   const double rx = 0.3, ry = -0.7, rz = 1.1;
   const double sx = std::sin(rx), cx = std::cos(rx), sy = std::sin(ry), cy = std::cos(ry);
   const double sz = std::sin(rz), cz = std::cos(rz);
-  const std::array<double, 16> m = {cy * cz, sx * sy * cz + cx * sz, -cx * sy * cz + sx * sz, 0,
-                                    -cy * sz, -sx * sy * sz + cx * cz, cx * sy * sz + sx * cz, 0,
-                                    sy, -sx * cy, cx * cy, 0,
-                                    1, 2, 3, 1};
+  const std::array<double, 16> m = {cy * cz,
+                                    sx * sy * cz + cx * sz,
+                                    -cx * sy * cz + sx * sz,
+                                    0,
+                                    -cy * sz,
+                                    -sx * sy * sz + cx * cz,
+                                    cx * sy * sz + sx * cz,
+                                    0,
+                                    sy,
+                                    -sx * cy,
+                                    cx * cy,
+                                    0,
+                                    1,
+                                    2,
+                                    3,
+                                    1};
   const Eigen::Matrix4d t = uos::matrix_from_column_major(m);
   const Eigen::Matrix3d r = uos::rotation_from_3dtk_euler({rx, ry, rz});
   EXPECT_LT((t.topLeftCorner<3, 3>() - r).cwiseAbs().maxCoeff(), 1e-12);
@@ -128,8 +140,8 @@ TEST(UosRead, RealScansAreOrganizedProfilesOfBeams) {
     // The nodding step itself, seen by the middle beam (perpendicular to the
     // nodding axis; beams nearer the axis sweep less, like our turret's poles).
     EXPECT_NEAR(0.517, s.scan.profile_step_rad / kDeg, 0.01);
-    std::printf("[ uos ] scan%03u: %zu valid, %zu too close, %zu no echo; profile step %.3f deg\n", index, valid,
-                close, none, s.scan.profile_step_rad / kDeg);
+    std::printf("[ uos ] scan%03u: %zu valid, %zu too close, %zu no echo; profile step %.3f deg\n", index, valid, close,
+                none, s.scan.profile_step_rad / kDeg);
   }
 }
 
@@ -189,7 +201,9 @@ struct WorldCloud {
   std::size_t kdtree_get_point_count() const { return pts.size(); }
   float kdtree_get_pt(std::size_t i, std::size_t d) const { return pts[i][static_cast<Eigen::Index>(d)]; }
   template <class B>
-  bool kdtree_get_bbox(B&) const { return false; }
+  bool kdtree_get_bbox(B&) const {
+    return false;
+  }
 };
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, WorldCloud>, WorldCloud, 3>;
 
@@ -257,8 +271,10 @@ TEST(UosRead, FramesRegisterOverlappingScansBetterThanOdometry) {
     ASSERT_GT(reg.size(), 3000u) << "scans " << a << " and " << a + 1 << " overlap";
     const double med_reg = median(reg);
     const double med_odo = median(odo);
-    std::printf("[ uos ] scan%03u on scan%03u, %zu overlap points: median point-to-plane %.4f m with "
-                ".frames, %.4f m with .pose\n", a + 1, a, reg.size(), med_reg, med_odo);
+    std::printf(
+        "[ uos ] scan%03u on scan%03u, %zu overlap points: median point-to-plane %.4f m with "
+        ".frames, %.4f m with .pose\n",
+        a + 1, a, reg.size(), med_reg, med_odo);
     EXPECT_LT(med_reg, 0.03) << "registered scans agree within a few cm";
     EXPECT_GE(med_odo, med_reg) << "the odometry prior is not better than the registration";
   }
@@ -293,7 +309,7 @@ TEST(UosErrors, ValidTinyScan) {
   const UosScan s = read_uos_scan(tiny_scan(dir), UosOptions{.cols = 3});
   EXPECT_EQ(7u, s.scan.id);
   EXPECT_EQ(2u, s.scan.points.rows);
-  const std::vector<std::uint8_t> flags = {point_flag::valid, point_flag::valid, point_flag::valid,
+  const std::vector<std::uint8_t> flags = {point_flag::valid,     point_flag::valid,     point_flag::valid,
                                            point_flag::no_return, point_flag::too_close, point_flag::no_return};
   EXPECT_EQ(flags, std::vector<std::uint8_t>(s.scan.points.flags.begin(), s.scan.points.flags.end()));
   EXPECT_FLOAT_EQ(-1.0f, s.scan.points.y[0]);  // 3DTK x right -> our -y
@@ -345,12 +361,15 @@ TEST(UosErrors, MalformedFilesNameFileAndLine) {
 // Truncations and byte flips of a valid scan text parse or throw UosError, never crash.
 TEST(UosFuzz, TruncationsAndFlipsNeverCrash) {
   std::string good = "4 x 2\n";
-  for (int i = 0; i < 8; ++i) good += std::to_string(10 * i - 35) + ".25 -" + std::to_string(i) + "e1 " + std::to_string(90 + i) + "\n";
+  for (int i = 0; i < 8; ++i)
+    good += std::to_string(10 * i - 35) + ".25 -" + std::to_string(i) + "e1 " + std::to_string(90 + i) + "\n";
   EXPECT_EQ(8u, parse_uos_points(good, "fuzz.3d", UosOptions{.cols = 4}).size());
   int parsed = 0, rejected = 0;
   for (std::uint64_t trial = 0; trial < 3000; ++trial) {
     std::string bytes = good;
-    const auto pick = [&](std::uint64_t k, std::size_t n) { return static_cast<std::size_t>(rng::key(77, trial, k) % n); };
+    const auto pick = [&](std::uint64_t k, std::size_t n) {
+      return static_cast<std::size_t>(rng::key(77, trial, k) % n);
+    };
     for (std::size_t f = 0, flips = pick(0, 4); f < flips; ++f) {
       bytes[pick(1 + 2 * f, bytes.size())] = static_cast<char>(pick(2 + 2 * f, 256));
     }

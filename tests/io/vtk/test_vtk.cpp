@@ -28,7 +28,8 @@ std::string error_of(F&& f) {
 
 TEST(Vtk, ReadsAsciiPointsOverSeveralLines) {
   const auto p = temp("a.vtk");
-  write_text(p, "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n1 2 3 4\n5 6\n7 8 9\nVERTICES 1 2\n");
+  write_text(
+      p, "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n1 2 3 4\n5 6\n7 8 9\nVERTICES 1 2\n");
   const auto c = read_vtk_points(p);
   ASSERT_EQ(c.size(), 3u);
   EXPECT_FLOAT_EQ(c.x[1], 4.0f);

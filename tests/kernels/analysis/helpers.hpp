@@ -11,8 +11,7 @@
 namespace vantage::test {
 
 // An organized scan from explicit points; a NaN x marks a missing return.
-inline Scan scan_from_points(std::uint32_t rows, std::uint32_t cols,
-                             const std::vector<std::array<float, 3>>& pts) {
+inline Scan scan_from_points(std::uint32_t rows, std::uint32_t cols, const std::vector<std::array<float, 3>>& pts) {
   Scan s;
   s.points.resize(rows, cols);
   for (std::size_t i = 0; i < pts.size(); ++i) {

@@ -24,9 +24,9 @@ inline double deg(double d) { return d * std::numbers::pi / 180.0; }
 
 // A turret scan: `rows` profiles from turret angle psi0 in steps dpsi, the
 // LMS-111 fan of `cols` beams from first_beam in 0.5 degree steps.
-inline Scan cast_scan(const std::vector<Plane>& planes, std::uint32_t rows, std::uint32_t cols,
-                      double psi0, double dpsi, double first_beam = deg(-135.0),
-                      double beam_step = deg(0.5), double max_range = 20.0) {
+inline Scan cast_scan(const std::vector<Plane>& planes, std::uint32_t rows, std::uint32_t cols, double psi0,
+                      double dpsi, double first_beam = deg(-135.0), double beam_step = deg(0.5),
+                      double max_range = 20.0) {
   RawScan raw;
   raw.fan = FanGeometry{rows, cols, first_beam, beam_step, 0.5, max_range};
   raw.turret_rad.resize(rows);

@@ -18,9 +18,7 @@ using test::Plane;
 const double step = deg(0.5);
 
 // Profiles -15..15 degrees of turret, the full 270 degree fan.
-Scan front_scan(const std::vector<Plane>& planes) {
-  return test::cast_scan(planes, 61, 541, deg(-15), step);
-}
+Scan front_scan(const std::vector<Plane>& planes) { return test::cast_scan(planes, 61, 541, deg(-15), step); }
 
 TEST(Normals, FlatGroundFacesUp) {
   Scan scan = front_scan({test::ground_plane()});

@@ -23,8 +23,8 @@ using test::Plane;
 TEST(GroundPlane, RecoversATiltedMountBesideAWall) {
   const double t = deg(6.0), h = 0.8;
   const double up[3] = {std::sin(t), 0.0, std::cos(t)};
-  Scan scan = test::cast_scan({Plane{{-up[0], 0.0, -up[2]}, h}, Plane{{1.0, 0.0, 0.0}, 4.0}}, 361, 541,
-                              deg(-90), deg(0.5));
+  Scan scan =
+      test::cast_scan({Plane{{-up[0], 0.0, -up[2]}, h}, Plane{{1.0, 0.0, 0.0}, 4.0}}, 361, 541, deg(-90), deg(0.5));
   analyse_scan(scan);  // normals for the fine fit
   for (bool with_normals : {false, true}) {
     const auto plane = estimate_ground_plane(scan.points.view(), with_normals ? scan.points.normals() : NormalsView{});

@@ -25,8 +25,7 @@ void expect_well_formed(const Scan& scan, const char* what) {
     for (float v : {p.ground[i], p.obstacle[i], p.quality[i]}) {
       ASSERT_TRUE(v >= 0.0f && v <= 1.0f) << what << ": point " << i << " has value " << v;
     }
-    ASSERT_TRUE(std::isfinite(p.nx[i]) && std::isfinite(p.ny[i]) && std::isfinite(p.nz[i]))
-        << what << ": point " << i;
+    ASSERT_TRUE(std::isfinite(p.nx[i]) && std::isfinite(p.ny[i]) && std::isfinite(p.nz[i])) << what << ": point " << i;
     ASSERT_TRUE(std::isfinite(p.area[i]) && p.area[i] >= 0.0f) << what << ": point " << i;
     const float len = p.nx[i] * p.nx[i] + p.ny[i] * p.ny[i] + p.nz[i] * p.nz[i];
     ASSERT_TRUE(len == 0.0f || std::fabs(len - 1.0f) < 1e-4f) << what << ": normal of " << i;
@@ -43,10 +42,10 @@ void expect_well_formed(const Scan& scan, const char* what) {
 // A cluttered analytic scene with a seeded range noise and dropouts.
 Scan noisy_scene(std::uint32_t rows, std::uint64_t seed) {
   using test::Plane;
-  Scan scan = test::cast_scan({test::ground_plane(), Plane{{1, 0, 0}, 6.0, {-1e9, -1.0, -1e9}, {1e9, 2.0, 1e9}},
-                               Plane{{0.6, 0.8, 0}, 9.0}, Plane{{0, 0, 1}, 2.5, {3, -1e9, -1e9}, {9, 1e9, 1e9}},
-                               Plane{{-1, 0, 0}, 7.0}},
-                              rows, 541, 0.0, test::deg(360.0 / rows));
+  Scan scan = test::cast_scan(
+      {test::ground_plane(), Plane{{1, 0, 0}, 6.0, {-1e9, -1.0, -1e9}, {1e9, 2.0, 1e9}}, Plane{{0.6, 0.8, 0}, 9.0},
+       Plane{{0, 0, 1}, 2.5, {3, -1e9, -1e9}, {9, 1e9, 1e9}}, Plane{{-1, 0, 0}, 7.0}},
+      rows, 541, 0.0, test::deg(360.0 / rows));
   auto& p = scan.points;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (!is_valid(p.flags[i])) continue;

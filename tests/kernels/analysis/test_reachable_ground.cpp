@@ -87,7 +87,7 @@ TEST(ReachableGround, ClimbsALowStepButNotAHighOne) {
   EXPECT_NEAR(height_at(w, 0, 5.0), 0.0f, 1e-3);
   EXPECT_NEAR(height_at(w, 0, 7.0), 0.0f, 1e-3);
   EXPECT_NEAR(height_at(w, second, 5.0), 0.30f, 1e-3);  // measured from the ground before the step
-  EXPECT_TRUE(std::isnan(height_at(w, second, 6.5)));     // 2 m past the last ring reached (3.875)
+  EXPECT_TRUE(std::isnan(height_at(w, second, 6.5)));   // 2 m past the last ring reached (3.875)
   EXPECT_NEAR(height_at(w, second, 3.0), 0.0f, 1e-3);
 }
 

@@ -7,8 +7,8 @@
 #include <limits>
 
 #include "helpers.hpp"
-#include "kernels/core/random.hpp"
 #include "kernels/analysis/triangulate.hpp"
+#include "kernels/core/random.hpp"
 #include "scene.hpp"
 
 namespace vantage::analysis {
@@ -77,8 +77,7 @@ TEST(Triangulate, NoTriangleTouchesAMissingReturn) {
 
 TEST(Triangulate, PastMaxRangeMakesNoTriangle) {
   // Half a wall 5 m ahead: rays past its edge see nothing within 20 m.
-  Scan full = test::cast_scan({test::Plane{{1, 0, 0}, 5.0}}, 21, 41, test::deg(-5), test::deg(0.5),
-                              test::deg(80));
+  Scan full = test::cast_scan({test::Plane{{1, 0, 0}, 5.0}}, 21, 41, test::deg(-5), test::deg(0.5), test::deg(80));
   test::Plane left{{1, 0, 0}, 5.0, {-1e9, -1e9, -1e9}, {1e9, 0.0, 1e9}};
   Scan half = test::cast_scan({left}, 21, 41, test::deg(-5), test::deg(0.5), test::deg(80));
   analyse_scan(full);
@@ -95,8 +94,7 @@ TEST(Triangulate, PastMaxRangeMakesNoTriangle) {
 }
 
 TEST(Triangulate, WallFacingTheSensorIsKept) {
-  Scan scan = test::cast_scan({test::Plane{{1, 0, 0}, 5.0}}, 21, 41, test::deg(-5), test::deg(0.5),
-                              test::deg(80));
+  Scan scan = test::cast_scan({test::Plane{{1, 0, 0}, 5.0}}, 21, 41, test::deg(-5), test::deg(0.5), test::deg(80));
   analyse_scan(scan);
   ASSERT_EQ(scan.triangles.size(), 2u * 20 * 40);
   for (auto k : scan.triangles.kept) EXPECT_EQ(k, 1);
@@ -171,16 +169,18 @@ TEST(ShapeRatio, KernelTestAgreesWithLawOfSines) {
       w[j] = v[j] - u[j];
     }
     const double cross[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-    auto norm = [](const float* q) { return std::sqrt(double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2]); };
+    auto norm = [](const float* q) {
+      return std::sqrt(double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2]);
+    };
     const double r_mean = (norm(p[0]) + norm(p[1]) + norm(p[2])) / 3.0;
     const bool by_gamma = gamma >= params.gamma_min && gamma <= params.gamma_max;
-    const bool near_edge = std::fabs(gamma - params.gamma_max) < 1e-6 * params.gamma_max ||
-                           std::fabs(gamma - params.gamma_min) < 1e-6;
+    const bool near_edge =
+        std::fabs(gamma - params.gamma_max) < 1e-6 * params.gamma_max || std::fabs(gamma - params.gamma_min) < 1e-6;
     if (!near_edge && by_gamma != keep_triangle(u, v, w, cross, r_mean, params)) ++disagreements;
     kept += by_gamma ? 1 : 0;
   }
   EXPECT_EQ(disagreements, 0);
-  EXPECT_GT(kept, 1000);     // both outcomes occur
+  EXPECT_GT(kept, 1000);  // both outcomes occur
   EXPECT_LT(kept, 19000);
 }
 
@@ -189,8 +189,8 @@ TEST(ShapeRatio, KernelTestAgreesWithLawOfSines) {
 // deg below the horizon: every beam returns.
 Scan box_scan(std::uint32_t rows, double psi0 = 0.0, double dpsi = step) {
   using test::Plane;
-  return test::cast_scan({test::ground_plane(), Plane{{1, 0, 0}, 6.0}, Plane{{-1, 0, 0}, 5.0},
-                          Plane{{0, 1, 0}, 7.0}, Plane{{0, -1, 0}, 4.0}},
+  return test::cast_scan({test::ground_plane(), Plane{{1, 0, 0}, 6.0}, Plane{{-1, 0, 0}, 5.0}, Plane{{0, 1, 0}, 7.0},
+                          Plane{{0, -1, 0}, 4.0}},
                          rows, 181, psi0, dpsi, test::deg(60.0));
 }
 

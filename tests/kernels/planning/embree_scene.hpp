@@ -22,8 +22,8 @@ struct ColumnScene {
       RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
       auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                             3 * sizeof(float), m.xyz.size() / 3));
-      auto* i = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                               3 * sizeof(unsigned), triangles));
+      auto* i = static_cast<unsigned*>(
+          rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triangles));
       std::memcpy(v, m.xyz.data(), m.xyz.size() * sizeof(float));
       std::memcpy(i, m.indices.data(), m.indices.size() * sizeof(unsigned));
       rtcCommitGeometry(geom);

@@ -12,8 +12,7 @@ namespace vantage::planning::test {
 struct HandGrid {
   GridGeometry geo;
   std::vector<std::uint32_t> count, n_pf, n_po, n_normal, zone_begin;
-  std::vector<float> h_min, h_max, sum_f, sum_b, sum_ap, sum_z, nn_xx, nn_xy, nn_xz, nn_yy, nn_yz,
-      nn_zz, nav;
+  std::vector<float> h_min, h_max, sum_f, sum_b, sum_ap, sum_z, nn_xx, nn_xy, nn_xz, nn_yy, nn_yz, nn_zz, nav;
   std::vector<WorldZone> zones;
   std::map<std::uint32_t, std::vector<WorldZone>> zone_list;
 
@@ -21,16 +20,15 @@ struct HandGrid {
     geo = GridGeometry{origin_x, origin_y, cell_m, cols, rows};
     const std::size_t n = geo.size();
     for (auto* a : {&count, &n_pf, &n_po, &n_normal}) a->assign(n, 0);
-    for (auto* a : {&h_min, &h_max, &sum_f, &sum_b, &sum_ap, &sum_z, &nn_xx, &nn_xy, &nn_xz, &nn_yy,
-                    &nn_yz, &nn_zz, &nav})
+    for (auto* a :
+         {&h_min, &h_max, &sum_f, &sum_b, &sum_ap, &sum_z, &nn_xx, &nn_xy, &nn_xz, &nn_yy, &nn_yz, &nn_zz, &nav})
       a->assign(n, 0.0f);
     zone_begin.assign(n + 1, 0);
   }
 
   // `points` points between z0 and z1, all ground (F = f) or obstacle (B = b),
   // mean quality ap, normals all `up` (0,0,1) or horizontal (1,0,0).
-  void set(std::uint32_t c, float z0, float z1, std::uint32_t points, float f, float b, float ap,
-           bool up = true) {
+  void set(std::uint32_t c, float z0, float z1, std::uint32_t points, float f, float b, float ap, bool up = true) {
     count[c] = points;
     h_min[c] = z0;
     h_max[c] = z1;

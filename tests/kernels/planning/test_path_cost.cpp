@@ -15,16 +15,16 @@ constexpr double deg = std::numbers::pi / 180.0;
 
 // (23), DESIGN.md reading, by hand.
 TEST(StepCost, HandComputed) {
-  const PathCostParams p;  // theta_max 20 deg, turn_gain 0.5
-  EXPECT_NEAR(step_cost(0.5, 0.0, 0.0, 1.0f, p), 0.5, 1e-12);      // flat straight: its length
-  EXPECT_NEAR(step_cost(0.5, 0.0, 0.0, 0.8f, p), 0.625, 1e-7);     // / C_nc
+  const PathCostParams p;                                            // theta_max 20 deg, turn_gain 0.5
+  EXPECT_NEAR(step_cost(0.5, 0.0, 0.0, 1.0f, p), 0.5, 1e-12);        // flat straight: its length
+  EXPECT_NEAR(step_cost(0.5, 0.0, 0.0, 0.8f, p), 0.625, 1e-7);       // / C_nc
   EXPECT_NEAR(step_cost(0.5, 90 * deg, 0.0, 1.0f, p), 0.75, 1e-12);  // f_ga(90) = 1.5
   EXPECT_NEAR(turn_factor(180 * deg, p), 2.0, 1e-12);
   // 0.1 m rise over 0.5 m (11.3 deg): 0.5 * (1 + 0.1 / (0.5 sin 20)) = 0.79238
   EXPECT_NEAR(step_cost(0.5, 0.0, 0.1, 1.0f, p), 0.7923804, 1e-6);
   EXPECT_NEAR(step_cost(0.5, 0.0, -0.1, 1.0f, p), 0.7923804, 1e-6);  // drops cost the same
-  EXPECT_TRUE(std::isinf(step_cost(0.5, 0.0, 0.2, 1.0f, p)));   // 21.8 deg > theta_max
-  EXPECT_TRUE(std::isinf(step_cost(0.5, 0.0, 0.0, 0.6f, p)));   // C_nc <= 0.6
+  EXPECT_TRUE(std::isinf(step_cost(0.5, 0.0, 0.2, 1.0f, p)));        // 21.8 deg > theta_max
+  EXPECT_TRUE(std::isinf(step_cost(0.5, 0.0, 0.0, 0.6f, p)));        // C_nc <= 0.6
 }
 
 TEST(TrajectoryCost, StraightCorridorAndTurningBack) {
@@ -109,7 +109,7 @@ TEST(TrajectoryCost, DetoursAroundObstaclesAndUnknownFootprintIsDriven) {
   test::HandGrid h(0.0, 0.0, 9, 9);
   for (std::uint32_t c = 0; c < 81; ++c) h.ground(c);
   for (std::uint32_t r = 0; r < 8; ++r) h.wall(r * 9 + 4, 2.0f);  // wall at col 4, gap at the top row
-  h.count[h.at(0.75, 0.75)] = 0;  // the robot's own cell is unknown (blind cone)
+  h.count[h.at(0.75, 0.75)] = 0;                                  // the robot's own cell is unknown (blind cone)
   h.nav[h.at(0.75, 0.75)] = 0.0f;
   const CellsView g = h.view();
   const std::uint32_t goal = h.at(2.25, 0.75);    // a wall cell

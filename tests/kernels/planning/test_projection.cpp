@@ -19,8 +19,8 @@ TEST(Navigability, HandComputedMixedCell) {
 }
 
 TEST(Navigability, StaysInUnitIntervalAndGuardsUnknown) {
-  EXPECT_EQ(navigability(0, 0, 0.0f, 0, 0.0f), 0.0f);           // unknown: not traversable
-  EXPECT_EQ(navigability(7, 0, 0.0f, 0, 0.0f), 0.5f);           // points, none classified
+  EXPECT_EQ(navigability(0, 0, 0.0f, 0, 0.0f), 0.0f);                 // unknown: not traversable
+  EXPECT_EQ(navigability(7, 0, 0.0f, 0, 0.0f), 0.5f);                 // points, none classified
   EXPECT_NEAR(navigability(100, 100, 100.0f, 0, 0.0f), 1.0f, 1e-6f);  // all ground, F = 1
   EXPECT_NEAR(navigability(100, 0, 0.0f, 100, 100.0f), 0.0f, 1e-6f);  // all obstacle, B = 1
   // Literal (15) would give 0.5 + 1000*1000/2 here; the reading stays at 1.
@@ -51,10 +51,10 @@ TEST(SummariseScan, SumsPerCellInTheWorldFrame) {
   const GridGeometry grid{-5.0, -5.0, 0.5, 20, 20};
   TinyScan s;
   // Sensor turned 90 deg left and 2 m east: sensor (x, y) -> world (2 - y, x).
-  s.add(1.1f, 0.1f, -1.0f, 0.65f, 0.0f, 0.5f);   // world (1.9, 1.1, 0.0): F at eps_f counts
-  s.add(1.2f, 0.2f, -0.6f, 0.64f, 0.9f, 0.3f);   // same cell, F below eps_f, B above eps_o
+  s.add(1.1f, 0.1f, -1.0f, 0.65f, 0.0f, 0.5f);       // world (1.9, 1.1, 0.0): F at eps_f counts
+  s.add(1.2f, 0.2f, -0.6f, 0.64f, 0.9f, 0.3f);       // same cell, F below eps_f, B above eps_o
   s.add(9.0f, 9.0f, 0.0f, 1.0f, 0.0f, 1.0f, false);  // invalid: ignored
-  s.add(30.0f, 0.0f, 0.0f, 1.0f, 0.0f, 1.0f);    // off the grid
+  s.add(30.0f, 0.0f, 0.0f, 1.0f, 0.0f, 1.0f);        // off the grid
   s.zx = {1.1f}, s.zy = {0.1f}, s.zz = {0.0f}, s.znx = {1.0f}, s.zny = {0.0f}, s.znz = {0.0f};
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();

@@ -65,8 +65,10 @@ TEST(Argmax, SkipsUnusableAndBreaksTiesLow) {
 TEST(Candidates, SeededUniformInNavigableCells) {
   test::HandGrid h(-20.0, -20.0, 80, 80);
   for (std::uint32_t c = 0; c < h.geo.size(); ++c)
-    if (h.geo.centre_x(c) > 0.0) h.ground(c);              // east half drivable
-    else if (h.geo.centre_y(c) > 0.0) h.wall(c, 2.0f);    // north-west obstacles
+    if (h.geo.centre_x(c) > 0.0)
+      h.ground(c);  // east half drivable
+    else if (h.geo.centre_y(c) > 0.0)
+      h.wall(c, 2.0f);  // north-west obstacles
   const CellsView g = h.view();
   CandidateParams p;
   std::vector<Candidate> a, b, c;
@@ -114,7 +116,7 @@ TEST(Frontier, TheRobotsOwnBlindDiskIsNoFrontier) {
   test::HandGrid h(0.0, 0.0, 40, 20);
   for (std::uint32_t c = 0; c < h.geo.size(); ++c)
     if (h.geo.centre_x(c) < 15.0) h.ground(c);  // known west of x = 15, unknown east
-  const double rx = 14.25, ry = 5.25;            // the robot, 0.75 m from the edge
+  const double rx = 14.25, ry = 5.25;           // the robot, 0.75 m from the edge
   for (std::uint32_t c = 0; c < h.geo.size(); ++c)
     if (std::hypot(h.geo.centre_x(c) - rx, h.geo.centre_y(c) - ry) <= 1.3) {
       h.count[c] = 0;

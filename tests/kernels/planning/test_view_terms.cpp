@@ -106,7 +106,7 @@ TEST(InformationGain, AZoneOutsideTheMaskCountsForOOnly) {
     EXPECT_EQ(out[0].unexplored, 1u) << spaced;
     EXPECT_EQ(out[0].occluded, 0u) << spaced;
     EXPECT_NEAR(out[0].A, one_cell, 1e-12) << spaced;  // the 5 m cell, share 1
-    EXPECT_GT(out[0].O, 0.99) << spaced;                // the zone is seen head-on
+    EXPECT_GT(out[0].O, 0.99) << spaced;               // the zone is seen head-on
   }
 }
 
@@ -197,9 +197,11 @@ TEST(Occlusion, WallHidesTheFarSideOnly) {
   test::HandGrid h(0.0, 0.0, 80, 40);  // 40 m x 20 m
   for (std::uint32_t c = 0; c < h.geo.size(); ++c) {
     const double x = h.geo.centre_x(c);
-    if (x > 16.0 && x < 18.0) continue;    // an unexplored strip just east of the wall
-    if (x > 15.0 && x < 15.5) h.wall(c, 3.0f);  // the wall, all along y
-    else h.ground(c, 0.0f, 0.2f);
+    if (x > 16.0 && x < 18.0) continue;  // an unexplored strip just east of the wall
+    if (x > 15.0 && x < 15.5)
+      h.wall(c, 3.0f);  // the wall, all along y
+    else
+      h.ground(c, 0.0f, 0.2f);
   }
   const std::uint32_t zone_cell = h.at(16.25, 10.25);  // in the strip, against the wall
   h.set(zone_cell, 0.0f, 0.5f, 10, 1.0f, 0.0f, 0.2f);  // explored, low quality, with a zone

@@ -38,8 +38,8 @@ TEST(IcpReal, VelodynePairMatchesReferenceFromIdentityAndPerturbedStarts) {
   ASSERT_TRUE(r.success) << r.message;
   const double dt = translation_error_m(r.T_target_source, T_ref);
   const double dr = rotation_error_rad(r.T_target_source, T_ref) / deg;
-  std::cout << "velodyne: " << dt * 100 << " cm, " << dr << " deg from relative.txt, "
-            << r.iterations << " iterations, fitness " << r.fitness << "\n";
+  std::cout << "velodyne: " << dt * 100 << " cm, " << dr << " deg from relative.txt, " << r.iterations
+            << " iterations, fitness " << r.fitness << "\n";
   EXPECT_LT(dt, 0.03);
   EXPECT_LT(dr, 0.5);
   // The source re-posed by up to 1 m and 10 degrees: the same answer.
@@ -68,8 +68,8 @@ TEST(IcpReal, LibpointmatcherCarCloudsFromIdentity) {
   ASSERT_TRUE(r.success) << r.message;
   const double dt = translation_error_m(r.T_target_source, T_ref);
   const double dr = rotation_error_rad(r.T_target_source, T_ref) / deg;
-  std::cout << "car clouds: " << dt * 100 << " cm, " << dr << " deg from carCloudList.csv, "
-            << r.iterations << " iterations, fitness " << r.fitness << "\n";
+  std::cout << "car clouds: " << dt * 100 << " cm, " << dr << " deg from carCloudList.csv, " << r.iterations
+            << " iterations, fitness " << r.fitness << "\n";
   EXPECT_LT(dt, 0.05);
   EXPECT_LT(dr, 0.5);
 }

@@ -16,8 +16,7 @@ namespace {
 std::vector<Eigen::Vector3d> random_points(std::size_t n, std::uint64_t seed, double extent) {
   std::vector<Eigen::Vector3d> p(n);
   for (std::size_t i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k)
-      p[i](k) = (2 * rng::uniform(seed, static_cast<std::uint64_t>(k), i) - 1) * extent;
+    for (int k = 0; k < 3; ++k) p[i](k) = (2 * rng::uniform(seed, static_cast<std::uint64_t>(k), i) - 1) * extent;
   return p;
 }
 
@@ -84,10 +83,10 @@ TEST(Nearest, KnnIsSortedAndRespectsK) {
 TEST(VoxelGrid, OnePointPerVoxelAndRangeLimits) {
   PointCloud c;
   c.push_back(1.01f, 1.01f, 1.01f);
-  c.push_back(1.02f, 1.03f, 1.04f);   // same 0.2 m voxel: dropped
-  c.push_back(1.31f, 1.01f, 1.01f);   // next voxel: kept
-  c.push_back(0.0f, 0.0f, 0.0f);      // a missing return: below min range
-  c.push_back(500.0f, 0.0f, 0.0f);    // beyond max range
+  c.push_back(1.02f, 1.03f, 1.04f);  // same 0.2 m voxel: dropped
+  c.push_back(1.31f, 1.01f, 1.01f);  // next voxel: kept
+  c.push_back(0.0f, 0.0f, 0.0f);     // a missing return: below min range
+  c.push_back(500.0f, 0.0f, 0.0f);   // beyond max range
   c.push_back(std::numeric_limits<float>::quiet_NaN(), 1.0f, 1.0f);
   const auto out = voxel_downsample(c.view(), VoxelParams{0.2, 0.5, 120.0});
   ASSERT_EQ(out.size(), 2u);

@@ -17,7 +17,8 @@ namespace {
 
 Vector6d random_increment(std::uint64_t seed, std::uint64_t stream, double t_scale, double r_scale) {
   Vector6d d;
-  for (int k = 0; k < 6; ++k) d(k) = rng::normal(seed, stream, static_cast<std::uint64_t>(k)) * (k < 3 ? t_scale : r_scale);
+  for (int k = 0; k < 6; ++k)
+    d(k) = rng::normal(seed, stream, static_cast<std::uint64_t>(k)) * (k < 3 ? t_scale : r_scale);
   return d;
 }
 
@@ -41,10 +42,10 @@ TEST(PoseGraphJacobian, MatchesCentralDifferences) {
     for (int k = 0; k < 6; ++k) {
       Vector6d d = Vector6d::Zero();
       d(k) = h;
-      const Vector6d num_a = (edge_residual(apply_increment(Ta, d), Tb, e).r -
-                              edge_residual(apply_increment(Ta, -d), Tb, e).r) / (2 * h);
-      const Vector6d num_b = (edge_residual(Ta, apply_increment(Tb, d), e).r -
-                              edge_residual(Ta, apply_increment(Tb, -d), e).r) / (2 * h);
+      const Vector6d num_a =
+          (edge_residual(apply_increment(Ta, d), Tb, e).r - edge_residual(apply_increment(Ta, -d), Tb, e).r) / (2 * h);
+      const Vector6d num_b =
+          (edge_residual(Ta, apply_increment(Tb, d), e).r - edge_residual(Ta, apply_increment(Tb, -d), e).r) / (2 * h);
       EXPECT_LT((num_a - lin.J_from.col(k)).norm(), 1e-6) << "trial " << trial << " from column " << k;
       EXPECT_LT((num_b - lin.J_to.col(k)).norm(), 1e-6) << "trial " << trial << " to column " << k;
     }
@@ -61,7 +62,8 @@ TEST(PoseGraphJacobian, PriorMatchesCentralDifferences) {
     for (int k = 0; k < 6; ++k) {
       Vector6d d = Vector6d::Zero();
       d(k) = h;
-      const Vector6d num = (prior_residual(apply_increment(T, d), q).r - prior_residual(apply_increment(T, -d), q).r) / (2 * h);
+      const Vector6d num =
+          (prior_residual(apply_increment(T, d), q).r - prior_residual(apply_increment(T, -d), q).r) / (2 * h);
       EXPECT_LT((num - lin.J.col(k)).norm(), 1e-6) << "trial " << trial << " column " << k;
     }
   }
@@ -103,7 +105,9 @@ TEST(PoseGraphOptimise, RecoversANoiseFreeLoopFromDriftedStart) {
   EXPECT_LT(r.chi2_final, 1e-12);
   double worst = 0.0;
   for (int i = 0; i < 40; ++i)
-    worst = std::max(worst, (g.T_world_node[static_cast<std::size_t>(i)].translation() - truth[static_cast<std::size_t>(i)].translation()).norm());
+    worst = std::max(worst, (g.T_world_node[static_cast<std::size_t>(i)].translation() -
+                             truth[static_cast<std::size_t>(i)].translation())
+                                .norm());
   EXPECT_LT(worst, 1e-6);
 }
 
@@ -118,7 +122,8 @@ TEST(PoseGraphOptimise, SimplicialAndSupernodalAgree) {
       const std::uint32_t j = (i + step) % 30;
       Matrix6d info = Matrix6d::Identity() * (1.0 + i % 3);
       info(0, 4) = info(4, 0) = 0.3;  // couple translation and rotation
-      g.edges.push_back(PoseEdge{i, j, truth[i].inverse() * truth[j] * random_pose(11, 30 * step + i, 0.05, 0.02), info});
+      g.edges.push_back(
+          PoseEdge{i, j, truth[i].inverse() * truth[j] * random_pose(11, 30 * step + i, 0.05, 0.02), info});
     }
   }
   for (std::uint32_t i = 0; i < 30; ++i) g.T_world_node.push_back(truth[i] * random_pose(13, i, 0.3, 0.1));

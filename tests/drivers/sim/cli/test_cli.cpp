@@ -97,7 +97,8 @@ TEST(Cli, ScanWritesStandardPlyWithTheLibrarysPoints) {
     EXPECT_EQ(std::size_t(row[k]) * raw.fan.cols + col[k], i);
     EXPECT_EQ(range[k], raw.range_m[i]);
     EXPECT_EQ(label[k], raw.label[i]);
-    const Eigen::Vector3d p = base.T_world_sensor() * Eigen::Vector3d(scan.points.x[i], scan.points.y[i], scan.points.z[i]);
+    const Eigen::Vector3d p =
+        base.T_world_sensor() * Eigen::Vector3d(scan.points.x[i], scan.points.y[i], scan.points.z[i]);
     EXPECT_NEAR(x[k], p.x(), 1e-4);
     EXPECT_NEAR(z[k], p.z(), 1e-4);
   }
