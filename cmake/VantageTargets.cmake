@@ -98,9 +98,14 @@ function(vantage_test)
     VANTAGE_DATA_DIR="${VANTAGE_DATA_DIR}"
     VANTAGE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   vantage_warnings(${_t})
+  # Each test carries its suite's name and the suite's labels (e.g. acceptance:
+  # `ctest -LE acceptance` is the fast loop). The list goes through
+  # gtest_discover_tests' PROPERTIES as one escaped value.
+  set(_labels ${ARG_NAME} ${ARG_LABELS})
+  string(REPLACE ";" "\\\\\\\\\\\\\\\\;" _labels "${_labels}")
   gtest_discover_tests(${_t} DISCOVERY_TIMEOUT 60
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
-    PROPERTIES LABELS "${ARG_NAME};${ARG_LABELS}")
+    PROPERTIES LABELS "${_labels}")
 endfunction()
 
 # vantage_bench(NAME n SOURCES ... DEPS ...): a Google Benchmark executable bench_<n>.

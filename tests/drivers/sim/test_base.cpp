@@ -143,8 +143,8 @@ TEST(SimBase, SteersForThePathAheadNotForAWaypointBesideIt) {
 
 // The cost search over (cell, heading) states sometimes turns round through
 // a small loop of cells instead of on the spot; the follower drives the loop
-// and arrives (it once swung between two carrots on such a path until its
-// distance guard stopped it, 170 m later).
+// and arrives, without swinging between two carrots on the loop until its
+// distance guard stops it.
 TEST(SimBase, DrivesAPathThatLoopsBackOnItself) {
   const World w = test::plane_world();
   SimBase base(w, {}, 4);

@@ -1,12 +1,13 @@
-// Acceptance on the three real 3DTK ordered scans (issue: scan analysis): the
-// mesh is built, and the ground F >= eps_f extracts agrees with an independent
-// criterion this test computes itself from the points alone. Two criteria,
-// both on every valid return within 6 m of the sensor (across its z axis):
-//  - the local lowest surface (local_ground below), the one asserted at the
-//    issue's 90 %: ground bends, and a robot judges it over its footprint;
-//  - a single least-squares plane through the lowest near-field points, the
-//    former criterion, printed beside it: on scan 2 the ground falls away
-//    7.5-11 deg ahead and the one plane passes 0.13-0.16 m above parts of it.
+// Acceptance on the three real 3DTK ordered scans: the mesh is built, and the
+// ground F >= eps_f extracts agrees with an independent criterion this test
+// computes itself from the points alone. Two criteria, both on every valid
+// return within 6 m of the sensor (across its z axis):
+//  - the local lowest surface (local_ground below), asserted at 90 % on every
+//    scan: ground bends, and a robot judges it over its footprint;
+//  - a single least-squares plane through the lowest near-field points, a
+//    weaker check where the ground is no plane: on scan 2 it falls away
+//    7.5-11 deg ahead and the one plane passes 0.13-0.16 m above parts of it,
+//    so there its bound only guards against a collapse of F.
 // The criterion itself is checked against the simulator's labels at the end.
 #include <gtest/gtest.h>
 
@@ -17,6 +18,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <utility>
 #include <vector>
 
@@ -24,12 +26,13 @@
 #include "io/uos/uos.hpp"
 #include "sim_truth.hpp"
 #include "tests/support/data.hpp"
+#include "tests/support/measured.hpp"
 
 namespace vantage {
 namespace {
 
 // On the plane: within 0.125 m (half the 0.25 m ledge the base climbs); the
-// share within 0.1 m is printed beside it.
+// share within 0.1 m is recorded beside it.
 constexpr double kOnPlane = 0.125;
 
 struct Plane {
@@ -91,7 +94,7 @@ struct LocalGroundParams {
   double cell_m = 0.1;
   double window_m = 1.0;
   double tolerance_m = 0.125;
-  double max_slope_rad = 20.0 * 3.14159265358979323846 / 180.0;
+  double max_slope_rad = 20.0 * std::numbers::pi / 180.0;
   double max_range_m = 6.0;  // points judged; the raster reaches two windows further
 };
 
@@ -242,18 +245,18 @@ void check_scan(unsigned index, Mount mount, Expected expected) {
   }
   static const char* const kMount[] = {"level", "robot up from the test's plane", "plane estimated",
                                        "robot up from the registered pose"};
-  std::printf(
+  test::measuredf(
       "scan%03u (%s): %zu triangles (%zu kept), %zu zones; robot up %.3f %.3f %.3f, %.2f deg from the"
       " test's plane, sensor %.3f m above the ground\n",
       index, kMount[static_cast<int>(mount)], scan.triangles.size(), kept, scan.interest_zones.size(),
-      frame.robot_up[0], frame.robot_up[1], frame.robot_up[2], angle * 180.0 / 3.14159265358979, frame.sensor_height_m);
-  std::printf("  F>=eps_f within 6 m: %zu of %zu points\n", on_local.extracted, judged);
-  std::printf(
+      frame.robot_up[0], frame.robot_up[1], frame.robot_up[2], angle * 180.0 / std::numbers::pi, frame.sensor_height_m);
+  test::measuredf("  F>=eps_f within 6 m: %zu of %zu points\n", on_local.extracted, judged);
+  test::measuredf(
       "  local surface: %zu points (%.3f of all, %zu more too steep); F's ground on it %.4f; its points"
       " found by F %.4f\n",
       on_local.points, double(on_local.points) / double(std::max<std::size_t>(judged, 1)), local.steep, on_local.of_f(),
       on_local.of_criterion());
-  std::printf(
+  test::measuredf(
       "  plane n=(%.3f %.3f %.3f), sensor %.3f m above it: %zu points; F's ground on it %.4f (%.4f within"
       " 0.1 m); its points found by F %.4f\n",
       plane.normal.x(), plane.normal.y(), plane.normal.z(), plane.offset, on_plane.points, on_plane.of_f(),
@@ -261,8 +264,8 @@ void check_scan(unsigned index, Mount mount, Expected expected) {
   EXPECT_GT(kept, 50000u);                      // a real mesh, not a few scraps
   EXPECT_GT(scan.interest_zones.size(), 100u);  // depth jumps exist in a real scene
   EXPECT_GT(plane.normal.z(), 0.95);            // the robot stands on near-level ground
-  EXPECT_GT(on_local.extracted, 500u);          // least: registered scan 2, 907
-  // A criterion that took everything would agree with any F: it takes 0.28-0.30.
+  EXPECT_GT(on_local.extracted, 500u);          // F finds ground at every stop
+  // A criterion that took everything would agree with any F: it must be selective.
   EXPECT_LT(on_local.points, judged / 2);
   EXPECT_GE(on_local.of_f(), expected.local);
   EXPECT_GE(on_plane.of_f(), expected.plane);
@@ -274,23 +277,20 @@ void check_scan(unsigned index, Mount mount, Expected expected) {
 }
 
 // The engine's own plane (ground_plane.hpp), what `vantage analyse --scan`
-// uses for a scan without a mount calibration: nothing from the test. The
-// same robot took all three, and the estimates agree: sensor 0.340-0.345 m
-// above the ground, its z axis 3.9-4.9 deg off the ground's normal (at most
-// 1.0 deg apart; a fit out to 8 m: 0.362-0.382 m, 2.1-3.9 deg, 1.7 apart).
+// uses for a scan without a mount calibration: nothing from the test. On
+// these scans the sensor stands about 0.34 m above the ground, its z axis
+// 4-5 deg off the ground's normal.
 TEST(Real3dtk, Scan000WithEstimatedPlane) { check_scan(0, Mount::estimated, {0.90, 0.90}); }
 TEST(Real3dtk, Scan001WithEstimatedPlane) { check_scan(1, Mount::estimated, {0.90, 0.90}); }
-// The plane criterion misses 0.90 here (0.846): scan 2's 6 m is no plane; the
-// test's plane (lowest 30 % out to 6 m) and the engine's (the 2 m under the
-// robot) differ by 3.9 deg and 0.10 m. The local surface: 0.979 (0.998 with
-// (2)'s h from the plane under the robot alone: the reachable ground,
-// reachable_ground.hpp, adds 304 points within 6 m, 2 % of F's ground, most
-// of them off the local surface; scans 0 and 1: 0.989 / 0.983 against 0.997 / 0.999).
+// Scan 2's 6 m are no plane: the test's plane (lowest 30 % out to 6 m) and the
+// engine's (the 2 m under the robot) differ by about 4 deg and 0.1 m, so only
+// the local surface is held to 0.90.
 TEST(Real3dtk, Scan002WithEstimatedPlane) { check_scan(2, Mount::estimated, {0.90, 0.84}); }
 
 // The same robot and mount took all three scans, so the plane under it, seen
-// from the sensor, must come out the same at every stop: a check of the
-// estimate that needs no ground criterion at all.
+// from the sensor, must come out the same at every stop (to 1 cm and 1.2 deg,
+// about the spread a fit over 2 m allows; a fit out to 8 m would mix in the
+// ground's bends): a check of the estimate that needs no ground criterion.
 TEST(Real3dtk, EstimatedMountIsTheSameAtEveryStop) {
   analysis::GroundFrame frames[3];
   for (unsigned index = 0; index < 3; ++index) {
@@ -307,11 +307,11 @@ TEST(Real3dtk, EstimatedMountIsTheSameAtEveryStop) {
       const analysis::GroundFrame &fa = frames[a], &fb = frames[b];
       const double dot = double(fa.robot_up[0]) * fb.robot_up[0] + double(fa.robot_up[1]) * fb.robot_up[1] +
                          double(fa.robot_up[2]) * fb.robot_up[2];
-      const double angle = std::acos(std::min(1.0, dot)) * 180.0 / 3.14159265358979;
-      std::printf("scans %u and %u: sensor %.3f and %.3f m above the ground, robot up %.2f deg apart\n", a, b,
-                  fa.sensor_height_m, fb.sensor_height_m, angle);
-      EXPECT_NEAR(fa.sensor_height_m, fb.sensor_height_m, 0.01);  // measured <= 0.005; out to 8 m: 0.020
-      EXPECT_LT(angle, 1.2);                                      // measured <= 0.97; out to 8 m: 1.75
+      const double angle = std::acos(std::min(1.0, dot)) * 180.0 / std::numbers::pi;
+      test::measuredf("scans %u and %u: sensor %.3f and %.3f m above the ground, robot up %.2f deg apart\n", a, b,
+                      fa.sensor_height_m, fb.sensor_height_m, angle);
+      EXPECT_NEAR(fa.sensor_height_m, fb.sensor_height_m, 0.01);
+      EXPECT_LT(angle, 1.2);
     }
 }
 
@@ -319,26 +319,25 @@ TEST(Real3dtk, EstimatedMountIsTheSameAtEveryStop) {
 TEST(Real3dtk, Scan000Level) { check_scan(0, Mount::level, {0.90, 0.90}); }
 TEST(Real3dtk, Scan001Level) { check_scan(1, Mount::level, {0.90, 0.90}); }
 // Scan 2's ground is 6.7 deg off the sensor's z axis, so the plane under the
-// robot is tilted: (2) measured from it alone scored 0.63 here, where the
-// terrain rises towards that plane points 0.2-0.5 m above the ground got h ~
-// 0, while the true ground fell off (F ~ 1 - tan 6.7 / sin 20 = 0.65 at
-// eps_f). The reachable ground follows the true ground from the wheels
-// outward: 0.932 (plane 0.824).
+// robot is tilted: from it alone, where the terrain rises towards that plane
+// points 0.2-0.5 m above the ground get h ~ 0 while the true ground falls off
+// (F ~ 1 - tan 6.7 / sin 20 = 0.65 at eps_f). The reachable ground follows the
+// true ground from the wheels outward, which the 0.90 on the local surface
+// holds.
 TEST(Real3dtk, Scan002Level) { check_scan(2, Mount::level, {0.90, 0.80}); }
 
 // Robot up and sensor height from the test's own plane.
 TEST(Real3dtk, Scan000WithTheTestsPlane) { check_scan(0, Mount::from_test, {0.90, 0.90}); }
 TEST(Real3dtk, Scan001WithTheTestsPlane) { check_scan(1, Mount::from_test, {0.90, 0.90}); }
-// Scan 2 against its own plane: 0.831, where (2) measured from that plane
-// alone gave 0.90; the reachable ground bends away from it (above). Local 0.931.
+// Scan 2 against its own plane: the reachable ground bends away from that
+// plane (above), so again only the local surface is held to 0.90.
 TEST(Real3dtk, Scan002WithTheTestsPlane) { check_scan(2, Mount::from_test, {0.90, 0.82}); }
 
 // The registered pose does not level scan 2: 3DTK's world frame is scan 0's
 // sensor frame (its .frames line is the identity), whose own ground is 3.8 deg
 // off its z axis, and scan 2's registered z is 0.45 deg from it, so world up
-// through the registration is 7.2 deg from scan 2's plane (level: 6.7). From
-// that plane alone (2) was held to 0.40 on the local surface; from the
-// reachable ground it scores 0.931 (plane 0.823).
+// through the registration is 7.2 deg from scan 2's plane (level: 6.7); the
+// reachable ground follows the true ground, as above.
 TEST(Real3dtk, Scan000WithRegisteredPose) { check_scan(0, Mount::registered, {0.90, 0.90}); }
 TEST(Real3dtk, Scan001WithRegisteredPose) { check_scan(1, Mount::registered, {0.90, 0.90}); }
 TEST(Real3dtk, Scan002WithRegisteredPose) { check_scan(2, Mount::registered, {0.90, 0.80}); }
@@ -357,8 +356,8 @@ void check_local_ground_on_sim(const char* name, double x, double y, double yaw)
   const test::Confusion f = test::score(world, judged, cfg).ground;
   for (std::size_t i = 0; i < judged.points.size(); ++i) judged.points.ground[i] = local.ground[i] ? 1.0f : 0.0f;
   const test::Confusion c = test::score(world, judged, cfg).ground;
-  std::printf("%s at (%.1f, %.1f, %.1f), 0-6 m: local surface %s\n  F>=eps_f %s\n", name, x, y, yaw, c.str().c_str(),
-              f.str().c_str());
+  test::measuredf("%s at (%.1f, %.1f, %.1f), 0-6 m: local surface %s\n  F>=eps_f %s\n", name, x, y, yaw,
+                  c.str().c_str(), f.str().c_str());
   EXPECT_GE(c.precision(), 0.95);
   EXPECT_GE(c.recall(), 0.90);
 }

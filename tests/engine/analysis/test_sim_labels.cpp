@@ -1,7 +1,9 @@
-// Acceptance against the simulator's surface labels (issue: scan analysis):
-// ground by F >= eps_f and obstacles by B >= eps_o on the simple and cluttered
-// worlds, three stops each and two world seeds, Table I defaults. Obstacles are
-// scored under each reading of (5) that ObstacleParams offers.
+// Acceptance against the simulator's surface labels: ground by F >= eps_f and
+// obstacles by B >= eps_o on the simple and cluttered worlds, three stops
+// each and three world seeds, Table I defaults. The thresholds are the
+// analysis' targets: precision >= 0.95 and recall >= 0.90 for both. Obstacles
+// are also scored with each refinement of (5) switched off, so every default
+// shows what it adds (docs/analysis.md).
 #include <gtest/gtest.h>
 
 #include <tbb/global_control.h>
@@ -13,6 +15,7 @@
 
 #include "sim_truth.hpp"
 #include "tests/support/bits.hpp"
+#include "tests/support/measured.hpp"
 
 namespace vantage {
 namespace {
@@ -21,7 +24,7 @@ struct Stop {
   double x, y, yaw;
 };
 
-// Obstacle readings scored side by side (ObstacleParams, docs/analysis.md).
+// Obstacle readings scored side by side (ObstacleParams).
 enum Variant {
   kDefault,
   kUpright,
@@ -31,31 +34,31 @@ enum Variant {
   kNoCreases,
   kOwnCell,
   kNoLedges,
-  kFormer,
+  kPlain,
   kVariants
 };
 constexpr const char* kVariantNames[kVariants] = {
     "default (too steep for theta, creases, raised cells skipped, band margin, in-band mean)",
     "upright (5) |N_xy|, ledges not read, otherwise default",
-    "literal (5) |N_xy||P^.N| (DESIGN), ledges not read, otherwise default",
+    "literal (5) |N_xy||P^.N|, ledges not read, otherwise default",
     "no band margin",
     "out-of-band neighbours as B_l = 0",
     "creases not read (mean normal only)",
     "local ground from the own cell even when raised",
     "ledges not read",
-    "first default (literal, no margin, zeros, own cell, no ledges)"};
+    "every refinement off (literal, no margin, zeros, own cell, no ledges)"};
 
 AnalysisParams variant(Variant v) {
   AnalysisParams c;
   analysis::ObstacleParams& o = c.obstacle;
   if (v == kUpright) o.reading = analysis::ObstacleReading::upright;
-  if (v == kLiteral || v == kFormer) o.reading = analysis::ObstacleReading::upright_facing;
-  if (v == kNoMargin || v == kFormer) o.band_margin_m = 0.0;
-  if (v == kZeroNeighbours || v == kFormer) o.in_band_neighbours_only = false;
+  if (v == kLiteral || v == kPlain) o.reading = analysis::ObstacleReading::upright_facing;
+  if (v == kNoMargin || v == kPlain) o.band_margin_m = 0.0;
+  if (v == kZeroNeighbours || v == kPlain) o.in_band_neighbours_only = false;
   if (v == kNoCreases) o.read_creases = false;
-  if (v == kOwnCell || v == kFormer) o.skip_raised_cells = false;
+  if (v == kOwnCell || v == kPlain) o.skip_raised_cells = false;
   // The readings of (5) are scored on their own: a ledge sets B_l = 1 whatever they say.
-  if (v == kNoLedges || v == kUpright || v == kLiteral || v == kFormer) o.read_ledges = false;
+  if (v == kNoLedges || v == kUpright || v == kLiteral || v == kPlain) o.read_ledges = false;
   return c;
 }
 
@@ -73,8 +76,8 @@ WorldScores run_world(const char* name, std::uint64_t world_seed, std::initializ
   std::uint64_t seed = 100;
   for (const Stop& s : stops) {
     Scan scan = test::simulate(world, s.x, s.y, s.yaw, seed++);
-    std::printf("%s (world seed %llu) at (%.1f, %.1f, %.1f)\n", name, static_cast<unsigned long long>(world_seed), s.x,
-                s.y, s.yaw);
+    test::measuredf("%s (world seed %llu) at (%.1f, %.1f, %.1f)\n", name, static_cast<unsigned long long>(world_seed),
+                    s.x, s.y, s.yaw);
     for (int v = 0; v < kVariants; ++v) {
       if (only_asserted && v != kDefault && v != kNoLedges) continue;
       const AnalysisParams cfg = variant(static_cast<Variant>(v));
@@ -82,23 +85,23 @@ WorldScores run_world(const char* name, std::uint64_t world_seed, std::initializ
       const test::LabelScores a = test::score(world, scan, cfg);
       if (v == kDefault) {
         total.ground += a.ground;
-        std::printf("  ground   %s\n", a.ground.str().c_str());
+        test::measuredf("  ground   %s\n", a.ground.str().c_str());
       }
-      std::printf("  obstacle %s: %s\n", kVariantNames[v], a.obstacle.str().c_str());
+      test::measuredf("  obstacle %s: %s\n", kVariantNames[v], a.obstacle.str().c_str());
       total.obstacle[v] += a.obstacle;
     }
     AnalysisParams plane_only;
     plane_only.ground.reachable.on = false;
     analyse_scan(scan, plane_only);
     const test::Confusion g = test::score(world, scan, plane_only).ground;
-    std::printf("  ground, h from the plane under the robot alone: %s\n", g.str().c_str());
+    test::measuredf("  ground, h from the plane under the robot alone: %s\n", g.str().c_str());
     total.ground_plane_only += g;
   }
-  std::printf("%s (world seed %llu) total\n  ground   %s\n", name, static_cast<unsigned long long>(world_seed),
-              total.ground.str().c_str());
+  test::measuredf("%s (world seed %llu) total\n  ground   %s\n", name, static_cast<unsigned long long>(world_seed),
+                  total.ground.str().c_str());
   for (int v = 0; v < kVariants; ++v)
     if (!only_asserted || v == kDefault || v == kNoLedges)
-      std::printf("  obstacle %s: %s\n", kVariantNames[v], total.obstacle[v].str().c_str());
+      test::measuredf("  obstacle %s: %s\n", kVariantNames[v], total.obstacle[v].str().c_str());
   return total;
 }
 
@@ -106,12 +109,12 @@ TEST(SimLabels, SimpleWorld) {
   const auto s = run_world("simple", 1, {{0, 0, 0}, {6, -4, 1.0}, {-5, 5, 2.0}});
   EXPECT_GE(s.ground.precision(), 0.95);
   EXPECT_GE(s.ground.recall(), 0.90);
-  // The issue: obstacles by B >= eps_o catch >= 0.90 of the building and trunk
-  // points in the height band (measured 0.913 with the defaults).
+  // Obstacles by B >= eps_o catch >= 0.90 of the building and trunk points
+  // in the height band.
   EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
   EXPECT_GE(s.obstacle[kDefault].precision(), 0.95);
   EXPECT_GE(s.obstacle[kUpright].recall(), 0.90);
-  // DESIGN's literal (5): walls seen obliquely score cos(incidence) < eps_o.
+  // The literal (5): walls seen obliquely score cos(incidence) < eps_o.
   EXPECT_LT(s.obstacle[kLiteral].recall(), 0.5);
   EXPECT_GE(s.obstacle[kLiteral].precision(), 0.95);
   // Each default choice pays for itself.
@@ -124,7 +127,7 @@ TEST(SimLabels, SimpleWorldSecondSeed) {
   EXPECT_GE(s.ground.recall(), 0.90);
   EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
   EXPECT_GE(s.obstacle[kDefault].precision(), 0.95);
-  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall());  // 0.988 against 0.930
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall());
   EXPECT_LT(s.obstacle[kLiteral].recall(), s.obstacle[kDefault].recall());
 }
 
@@ -137,20 +140,19 @@ TEST(SimLabels, SimpleWorldThirdSeed) {
 }
 
 // Cluttered: rocks (many half-buried, their shoulders 25-55 degrees), trunks
-// under crowns, a bridge. Obstacle recall with the defaults (seeds 1 / 2 / 3):
-// 0.942 / 0.980 / 0.964; from the own cell only 0.942 / 0.920 / 0.957,
-// without ledges 0.916 / 0.970 / 0.754; upright (no ledges, no chords) 0.580
-// / 0.642 / 0.431 (docs/analysis.md).
+// under crowns, a bridge. The margins say what each refinement of (5) must
+// add at least: creases at a rock's foot, the raised-cell rule under a crown,
+// ledges beside the robot, too_steep against |N_xy| alone.
 TEST(SimLabels, ClutteredWorld) {
   const auto s = run_world("cluttered", 1, {{0, 0, 0}, {-8, 0, 3.14}, {6, 0.5, 0.0}});
   EXPECT_GE(s.ground.precision(), 0.95);
   EXPECT_GE(s.ground.recall(), 0.90);
-  // The issue's 0.90. At the foot of a rock or trunk the mean normal averages
-  // in the ground; the steep side of the crease is read too (creases).
+  // At the foot of a rock or trunk the mean normal averages in the ground;
+  // the steep side of the crease is read too (creases).
   EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
-  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kNoCreases].recall() + 0.05);  // 0.942 against 0.887
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kNoCreases].recall() + 0.05);
   EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall() + 0.15);
-  EXPECT_GT(s.obstacle[kUpright].recall(), s.obstacle[kFormer].recall());
+  EXPECT_GT(s.obstacle[kUpright].recall(), s.obstacle[kPlain].recall());
 }
 
 TEST(SimLabels, ClutteredWorldSecondSeed) {
@@ -158,49 +160,39 @@ TEST(SimLabels, ClutteredWorldSecondSeed) {
   EXPECT_GE(s.ground.precision(), 0.95);
   EXPECT_GE(s.ground.recall(), 0.90);
   EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
-  // A trunk 14 m away whose cell holds only its crown's underside: measured
-  // from it, the trunk lay below the band (0.970 against 0.910).
+  // A trunk 14 m away whose cell holds only its crown's underside: with the
+  // local ground taken from that cell, the trunk lies below the band.
   EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kOwnCell].recall() + 0.03);
-  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kNoCreases].recall() + 0.05);  // 0.970 against 0.880
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kNoCreases].recall() + 0.05);
   EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall() + 0.15);
 }
 
 TEST(SimLabels, ClutteredWorldThirdSeed) {
-  // The second stop was (-4, -5) until the stops were checked: there the base
-  // rested on a rock, tilted 42 degrees, where no robot of theta = 20 degrees
-  // stands (ground recall 0.15 at that stop); (-6, -5) is terrain, 7.8 degrees.
-  // There a rock stands right beside the robot (0.6-1.1 m away, its top 0.5-1
-  // m above the ground): its rounded top, in the near field where B_l was
-  // |N_xy| (about 0.6), scored below eps_o (obstacle recall 0.418 at that
-  // stop, 0.472 in all) until a ledge, a point higher than the base reaches
-  // from the flat ground around it, became an obstacle however flat, and
-  // too_steep read the slope there over 8 cm chords (0.961 at the stop, 0.964
-  // in all; 0.754 without ledges). Its ground, in the near field where the
-  // range noise tilts the mesh normals 30-60 degrees, had recall 0.809 (0.892
-  // in all) until (2) read |N_z| there over chords of 3 cm or more (0.849 at
-  // the stop, 0.908 in all), and to 0.981 in all once (2) measured h from the
-  // reachable ground where the terrain bends (reachable_ground.hpp).
+  // The second stop, (-6, -5), has a rock right beside the robot (0.6-1.1 m
+  // away, its top 0.5-1 m above the ground): its rounded top is an obstacle
+  // only as a ledge, a point higher than the base reaches from the flat
+  // ground around it. Its near field, where the range noise tilts the mesh
+  // normals 30-60 degrees, is ground only with |N_z| read over chords and h
+  // measured from the reachable ground (reachable_ground.hpp).
   const auto s = run_world("cluttered", 3, {{0, 0, 0}, {-6, -5, 1.0}, {4, 5, -2.5}});
   EXPECT_GE(s.ground.precision(), 0.95);
   EXPECT_GE(s.ground.recall(), 0.90);
   EXPECT_GE(s.obstacle[kDefault].recall(), 0.90);
-  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kNoLedges].recall() + 0.15);  // 0.964 against 0.754
-  EXPECT_GE(s.obstacle[kDefault].recall(), s.obstacle[kOwnCell].recall());          // 0.964 against 0.957
-  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall() + 0.15);   // upright 0.431
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kNoLedges].recall() + 0.15);
+  EXPECT_GE(s.obstacle[kDefault].recall(), s.obstacle[kOwnCell].recall());
+  EXPECT_GT(s.obstacle[kDefault].recall(), s.obstacle[kUpright].recall() + 0.15);
 }
 
 // Stops right beside rocks (0.5-0.75 m from the robot's centre, found on a 1 m
 // lattice: tilt at most 20 degrees, on terrain) and 1 m from trunks, five per
-// seed. Measured with the defaults (seeds 1 / 2 / 3): obstacle recall 0.981 /
-// 0.887 / 0.963 (without ledges 0.879 / 0.786 / 0.806), precision 0.776 /
-// 0.872 / 0.736; ground precision 0.941 / 0.975 / 0.971, recall 0.963 / 0.905
-// / 0.949. These stops stand on hillsides (tilts 2-14 degrees): with (2)'s
-// height measured from the plane under the robot alone, ground more than ~7
-// degrees off that plane fell below eps_f (recall 0.841 / 0.527 / 0.780);
-// the reachable ground (reachable_ground.hpp) follows it. Seed 1's false
-// ground is terrain 20-30 degrees steep, where the estimated normals straddle
-// theta. Seed 2's obstacle recall is held down by (28, -25), 0.352: a low
-// rock (0.45 m) 1 m away, below a ledge's reach.
+// seed. They stand on hillsides (tilts 2-14 degrees): with (2)'s height
+// measured from the plane under the robot alone, ground more than ~7 degrees
+// off that plane falls below eps_f, which the reachable ground
+// (reachable_ground.hpp) follows; the test asks it to add at least 0.10
+// ground recall. Two stops hold the thresholds down: seed 1's false ground is
+// terrain 20-30 degrees steep, where the estimated normals straddle theta
+// (precision >= 0.94), and seed 2's (28, -25) has a low rock (0.45 m) 1 m
+// away, below a ledge's reach (obstacle recall >= 0.80 for that seed).
 TEST(SimLabels, StopsBesideRocksAndTrunks) {
   const std::initializer_list<std::pair<std::uint64_t, std::vector<Stop>>> seeds = {
       {1, {{-10, -21, 0}, {-3, -11, 0}, {8, -12, 0}, {-11.55, -16.76, 0}, {6.75, 11.09, 0}}},
@@ -214,11 +206,9 @@ TEST(SimLabels, StopsBesideRocksAndTrunks) {
       total.ground_plane_only += s.ground_plane_only;
       for (int v = 0; v < kVariants; ++v) total.obstacle[v] += s.obstacle[v];
     }
-    std::printf("beside rocks and trunks, seed %llu\n  ground   %s\n  obstacle %s\n",
-                static_cast<unsigned long long>(world_seed), total.ground.str().c_str(),
-                total.obstacle[kDefault].str().c_str());
-    // The issue's recall, and precision a little under its 0.95 (seed 1:
-    // 0.941); seed 2's recall 0.905 and seed 1's precision sit close to them.
+    test::measuredf("beside rocks and trunks, seed %llu\n  ground   %s\n  obstacle %s\n",
+                    static_cast<unsigned long long>(world_seed), total.ground.str().c_str(),
+                    total.obstacle[kDefault].str().c_str());
     EXPECT_GE(total.ground.recall(), 0.90) << world_seed;
     EXPECT_GE(total.ground.precision(), 0.94) << world_seed;
     EXPECT_GT(total.ground.recall(), total.ground_plane_only.recall() + 0.10) << world_seed;

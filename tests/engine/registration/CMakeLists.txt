@@ -1,1 +1,2 @@
-vantage_test(NAME engine_registration DEPS vantage::engine_registration vantage::drivers_sim)
+# Scenario tests: registration of simulated stops against their true poses (acceptance).
+vantage_test(NAME engine_registration LABELS acceptance DEPS vantage::engine_registration vantage::drivers_sim)

@@ -12,8 +12,8 @@ namespace {
 
 // Two stops 2 m apart on `simple`; the second prior is 0.5 m off the truth but
 // claims the given 1-sigma x/y uncertainty. Returns the second scan's report
-// and its position error relative to the first scan (the edge's own error:
-// the relaxation moves both scans by their fixes together).
+// and its position error relative to the first scan: the edge's own error,
+// whether or not a relaxation then moves both scans by their fixes.
 std::pair<RegistrationReport, double> second_stop(double claimed_sigma_xy_m, double max_prior_sigmas) {
   const sim::World world = sim::make_builtin_world("simple", 1);
   sim::SimBase base(world, sim::BaseParams{}, 7);

@@ -12,6 +12,7 @@
 #include "drivers/sim/sim_base.hpp"
 #include "drivers/sim/sim_laser.hpp"
 #include "engine/registration/scan_registration.hpp"
+#include "tests/support/measured.hpp"
 
 namespace vantage {
 namespace {
@@ -148,9 +149,9 @@ GapRun run_with_gap(bool absolute_priors) {
 TEST(RegistrarFailures, ScansWithoutReturnsArePlacedByThePriorAndLaterScansRegister) {
   const GapRun with = run_with_gap(true);
   const GapRun without = run_with_gap(false);
-  std::cout << "3-scan ICP gap in a 12-stop loop: gap RMS " << with.gap_error_m * 100 << " cm with absolute priors, "
-            << without.gap_error_m * 100 << " cm without; registered scans " << with.after_error_m * 100 << " / "
-            << without.after_error_m * 100 << " cm\n";
+  test::measured() << "3-scan ICP gap in a 12-stop loop: gap RMS " << with.gap_error_m * 100
+                   << " cm with absolute priors, " << without.gap_error_m * 100 << " cm without; registered scans "
+                   << with.after_error_m * 100 << " / " << without.after_error_m * 100 << " cm\n";
   for (std::size_t i = 3; i <= 5; ++i) EXPECT_FALSE(with.reports[i].registered) << "scan " << i;
   for (std::size_t i = 7; i < with.reports.size(); ++i) EXPECT_TRUE(with.reports[i].registered) << "scan " << i;
   EXPECT_EQ(with.priors, 12u);

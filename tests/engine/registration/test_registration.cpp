@@ -15,6 +15,7 @@
 #include "drivers/sim/sim_base.hpp"
 #include "drivers/sim/sim_laser.hpp"
 #include "engine/registration/scan_registration.hpp"
+#include "tests/support/measured.hpp"
 #include "tests/support/pose_errors.hpp"
 
 namespace vantage {
@@ -70,9 +71,9 @@ TEST(ScanRegistration, TwentyScanLoopInSimpleWorldClosesTheLoop) {
   for (const auto& s : d.scans) est.push_back(s.T_world_scan);
   const Errors e_prior = relative_errors(d.prior, d.truth);
   const Errors e_slam = relative_errors(est, d.truth);
-  std::cout << "20-scan loop: prior RMS " << e_prior.rms_m * 100 << " cm / " << e_prior.rms_deg << " deg; after SLAM "
-            << e_slam.rms_m * 100 << " cm / " << e_slam.rms_deg << " deg; " << d.loops << " loop closures, " << d.edges
-            << " edges\n";
+  test::measured() << "20-scan loop: prior RMS " << e_prior.rms_m * 100 << " cm / " << e_prior.rms_deg
+                   << " deg; after SLAM " << e_slam.rms_m * 100 << " cm / " << e_slam.rms_deg << " deg; " << d.loops
+                   << " loop closures, " << d.edges << " edges\n";
   EXPECT_GE(d.loops, 1);
   EXPECT_GE(e_prior.rms_m, 0.30);
   EXPECT_LE(e_slam.rms_m, 0.05);
@@ -127,24 +128,19 @@ WorldErrors exploration_stops(const RegistrationParams& params) {
 
 TEST(ScanRegistration, StopsTwelveMetresApartArePlacedByAllFixesTogether) {
   // Every scan overlaps the one before (fitness 0.3-0.65), so ICP makes the
-  // stops one rigid map and all seven DGPS fixes together place it. Before,
-  // the map kept the first fix's error (and the graph was relaxed only on a
-  // loop closure), and edges were lost to a non-converging ICP and to the
-  // 0.4 fitness gate.
-  RegistrationParams params;  // as the session sets it from the default [slam]
-  params.icp.source_voxel.voxel_m = params.icp.target_voxel.voxel_m = 0.2;
-  params.icp.max_iterations = 40;
-  params.neighbour_radius_m = 10.0;
+  // stops one rigid map; relaxed after every scan, all seven DGPS fixes
+  // together place it, far closer to the truth than any one fix.
+  RegistrationParams params;  // the engine's defaults
   params.relax_every_scan = true;
   const WorldErrors e = exploration_stops(params);
-  std::cout << "7 stops 11-14 m apart: prior RMS " << e.prior_rms_m * 100 << " cm; at their scan "
-            << e.at_scan_rms_m * 100 << " cm; final " << e.final_rms_m * 100 << " cm / " << e.final_rms_deg << " deg; "
-            << e.registered << "/6 registered\n";
-  EXPECT_GE(e.registered, 5u);  // measured 6 (before: 4)
-  EXPECT_GE(e.prior_rms_m, 0.3);
-  EXPECT_LE(e.final_rms_m, 0.20);    // measured 14.8 cm (before: 41.7 cm)
-  EXPECT_LE(e.at_scan_rms_m, 0.30);  // 22.2 cm (before: 40.3 cm)
-  EXPECT_LE(e.final_rms_deg, 1.0);   // 0.47 deg (before: 1.28 deg)
+  test::measured() << "7 stops 11-14 m apart: prior RMS " << e.prior_rms_m * 100 << " cm; at their scan "
+                   << e.at_scan_rms_m * 100 << " cm; final " << e.final_rms_m * 100 << " cm / " << e.final_rms_deg
+                   << " deg; " << e.registered << "/6 registered";
+  EXPECT_GE(e.registered, 5u);       // stops 12 m apart still register
+  EXPECT_GE(e.prior_rms_m, 0.3);     // the case: the fixes alone are 0.3 m off
+  EXPECT_LE(e.final_rms_m, 0.20);    // all fixes together beat any one of them
+  EXPECT_LE(e.at_scan_rms_m, 0.30);  // and already at each scan, for the plan made there
+  EXPECT_LE(e.final_rms_deg, 1.0);
 }
 
 TEST(ScanRegistration, BitIdenticalPosesAtOneAndTwoThreads) {

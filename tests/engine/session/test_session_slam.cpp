@@ -17,6 +17,7 @@
 #include "engine/session/session.hpp"
 #include "kernels/slam/se3.hpp"
 #include "tests/support/grid_compare.hpp"
+#include "tests/support/measured.hpp"
 #include "tests/support/pose_errors.hpp"
 
 namespace vantage {
@@ -92,9 +93,9 @@ TEST(SessionSlam, TwentyStopLoopMatchesTheTruePoses) {
   }
   const Errors prior = relative_errors(d.prior, d.truth);
   const Errors slam = relative_errors(st.poses, d.truth);
-  std::cout << "Session, 20-stop loop: prior RMS " << prior.rms_m * 100 << " cm / " << prior.rms_deg
-            << " deg; final poses " << slam.rms_m * 100 << " cm / " << slam.rms_deg << " deg; " << loops
-            << " loop-closure edges, " << relaxed << " relaxations, " << reprojected << " scans re-projected\n";
+  test::measured() << "Session, 20-stop loop: prior RMS " << prior.rms_m * 100 << " cm / " << prior.rms_deg
+                   << " deg; final poses " << slam.rms_m * 100 << " cm / " << slam.rms_deg << " deg; " << loops
+                   << " loop-closure edges, " << relaxed << " relaxations, " << reprojected << " scans re-projected\n";
   EXPECT_GE(loops, 1u);
   EXPECT_GE(reprojected, 1u);
   EXPECT_GE(prior.rms_m, 0.30);

@@ -15,6 +15,7 @@
 #include "kernels/core/random.hpp"
 #include "tests/support/data.hpp"
 #include "tests/support/files.hpp"
+#include "tests/support/measured.hpp"
 
 namespace vantage::io {
 namespace {
@@ -140,8 +141,8 @@ TEST(UosRead, RealScansAreOrganizedProfilesOfBeams) {
     // The nodding step itself, seen by the middle beam (perpendicular to the
     // nodding axis; beams nearer the axis sweep less, like our turret's poles).
     EXPECT_NEAR(0.517, s.scan.profile_step_rad / kDeg, 0.01);
-    std::printf("[ uos ] scan%03u: %zu valid, %zu too close, %zu no echo; profile step %.3f deg\n", index, valid, close,
-                none, s.scan.profile_step_rad / kDeg);
+    test::measuredf("[ uos ] scan%03u: %zu valid, %zu too close, %zu no echo; profile step %.3f deg\n", index, valid,
+                    close, none, s.scan.profile_step_rad / kDeg);
   }
 }
 
@@ -271,7 +272,7 @@ TEST(UosRead, FramesRegisterOverlappingScansBetterThanOdometry) {
     ASSERT_GT(reg.size(), 3000u) << "scans " << a << " and " << a + 1 << " overlap";
     const double med_reg = median(reg);
     const double med_odo = median(odo);
-    std::printf(
+    test::measuredf(
         "[ uos ] scan%03u on scan%03u, %zu overlap points: median point-to-plane %.4f m with "
         ".frames, %.4f m with .pose\n",
         a + 1, a, reg.size(), med_reg, med_odo);

@@ -84,7 +84,7 @@ AnalysisParams reading_only(ObstacleReading reading) {
   return c;
 }
 
-// (5) read as upright and as DESIGN's literal upright_facing: a wall seen
+// (5) read as upright and as the literal upright_facing: a wall seen
 // obliquely is an obstacle however it is seen under B_l = |N_xy|; the literal
 // B_l = |N_xy| |P^.N| scores it about cos(incidence), below eps_o = 0.83 past
 // ~34 degrees.
@@ -378,7 +378,7 @@ TEST(Obstacle, TrunkUnderACrownIsMeasuredFromTheGroundAroundIt) {
     EXPECT_NEAR(p.obstacle[i], 1.0f, 1e-4) << "trunk point " << i << " at h " << h;
   }
   EXPECT_GT(in_band, 20);
-  EXPECT_GT(out_before, 5);  // measured from the crown, the trunk lay below the band
+  EXPECT_GT(out_before, 5);  // measured from the crown the trunk lies below the band: the rule matters here
 }
 
 // A rock's flat top beside the robot: a plate H above the ground from x = 1.2

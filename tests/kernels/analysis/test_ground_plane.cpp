@@ -11,6 +11,7 @@
 
 #include "engine/analysis/analyse_scan.hpp"
 #include "scene.hpp"
+#include "tests/support/measured.hpp"
 
 namespace vantage::analysis {
 namespace {
@@ -90,9 +91,9 @@ TEST(GroundPlane, FollowsTheGroundUnderTheRobotWhereTheGroundBends) {
   wide.rings = 7;
   const auto wide_plane = estimate_ground_plane(scan.points.view(), scan.points.normals(), wide);
   ASSERT_TRUE(wide_plane.has_value());
-  std::printf("near field 0.5-2 m: %.2f deg, %.3f m; 1-8 m: %.2f deg, %.3f m\n", error_deg(*plane),
-              plane->sensor_height_m, error_deg(*wide_plane), wide_plane->sensor_height_m);
-  EXPECT_LT(error_deg(*plane), 0.1);  // measured 0.02; 1-8 m: 0.17
+  test::measuredf("near field 0.5-2 m: %.2f deg, %.3f m; 1-8 m: %.2f deg, %.3f m\n", error_deg(*plane),
+                  plane->sensor_height_m, error_deg(*wide_plane), wide_plane->sensor_height_m);
+  EXPECT_LT(error_deg(*plane), 0.1);  // the near field holds the mount to a tenth of a degree
   EXPECT_NEAR(plane->sensor_height_m, h, 0.003);
 }
 

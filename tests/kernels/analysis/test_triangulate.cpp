@@ -246,7 +246,7 @@ TEST(Triangulate, FullTurnHasNoSeam) {
   EXPECT_GT(ground, 50);
   // Across the seam the neighbours of (3) and (6) are on the other profile,
   // inside the scan: point (719, c) has (0, c) and (0, c - 1), and (0, c) has
-  // (719, c) and (719, c + 1). (Profile 720 was once read past the end.)
+  // (719, c) and (719, c + 1): no neighbour lies past the last profile.
   const GridMeshView mesh{scan.points.rows, cols, ws.slot_triangle};
   int seam = 0;
   for (std::uint32_t c = 1; c + 1 < cols; ++c) {

@@ -13,7 +13,7 @@ namespace {
 
 constexpr double deg = std::numbers::pi / 180.0;
 
-// (23), DESIGN.md reading, by hand.
+// (23) as read in docs/decisions.md, by hand.
 TEST(StepCost, HandComputed) {
   const PathCostParams p;                                            // theta_max 20 deg, turn_gain 0.5
   EXPECT_NEAR(step_cost(0.5, 0.0, 0.0, 1.0f, p), 0.5, 1e-12);        // flat straight: its length
@@ -127,7 +127,7 @@ TEST(TrajectoryCost, DetoursAroundObstaclesAndUnknownFootprintIsDriven) {
   for (const std::uint32_t c : path) EXPECT_TRUE(g.nav[c] > 0.6f || c == path.front()) << c;
 }
 
-// Issue 6: the base stops a little off its target, on a cell whose few points
+// The base stops a little off its target, on a cell whose few points
 // (the blind cone under the sensor) read as an obstacle with a stray low
 // return. The robot stands there, so it must still be able to drive off.
 TEST(TrajectoryCost, RobotCanLeaveAPoorlyScannedCellItStandsOn) {

@@ -11,7 +11,7 @@
 namespace vantage::planning {
 namespace {
 
-// (12)-(15), DESIGN.md reading: means over phi and alpha.
+// (12)-(15) as read in docs/decisions.md: means over phi and alpha.
 TEST(Navigability, HandComputedMixedCell) {
   // 3 ground points with mean F 0.8, 1 obstacle point with B 0.9:
   // r_fo = 3/4 (12); C_nc = 0.5 + 0.75*0.8/2 - 0.25*0.9/2 = 0.6875 (15).

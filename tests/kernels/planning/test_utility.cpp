@@ -27,7 +27,7 @@ TEST(Normalise, AffineIntoFloorAndOneOverReachable) {
   EXPECT_DOUBLE_EQ(z[0], 0.01);  // an empty term is neutral, never zero
 }
 
-// (1), DESIGN.md reading, by hand with Table II Exp. II weights.
+// (1) as read in docs/decisions.md, by hand with Table II Exp. II weights.
 TEST(Utility, GeometricAndAdditiveByHand) {
   UtilityParams p;  // 0.65 0.25 0.10 0.09
   // 1^0.65 * 0.5^0.25 * 0.25^0.1 / 4^0.09 = 0.646176
@@ -109,7 +109,7 @@ TEST(Frontier, IgnoresSmallHolesFindsTheEdgeOfUnknownSpace) {
 }
 
 TEST(Frontier, TheRobotsOwnBlindDiskIsNoFrontier) {
-  // Issue 6: a robot parked on the frontier leaves the disk under its sensor
+  // A robot parked on the frontier leaves the disk under its sensor
   // unknown (the fan is blind within ~1 m), joined to the unknown space it
   // faces. Without the blind disk, the cells around the robot are the nearest
   // frontier, so it creeps 1 m per scan along its own shadow.

@@ -87,8 +87,8 @@ TEST(InformationGain, BeamSpacingCountsTheShareOfACellTheBeamsReach) {
 
 // An unknown cell outside A's mask (outside the area, or a walled-in roof)
 // that holds an interest zone is evaluated for O only: its points add
-// nothing to C_se, n_il or the beam share (they once did, so a roof cell
-// holding a wall's zone kept A above zero; docs/planner.md).
+// nothing to C_se, n_il or the beam share (else a roof cell holding a wall's
+// zone would keep A above zero; docs/planner.md).
 TEST(InformationGain, AZoneOutsideTheMaskCountsForOOnly) {
   test::HandGrid h(-0.25, -0.25, 41, 1);  // cell centres x = 0, 0.5, ..., 20 on y = 0
   h.zone(h.at(10.0, 0.0), WorldZone{10.0f, 0.0f, 0.5f, -1.0f, 0.0f, 0.0f});  // unknown cell, facing the sensor
@@ -192,7 +192,7 @@ TEST(InterestZones, HandComputed) {
 }
 
 // A wall of tall cells occludes what lies behind it from a candidate on one
-// side and not from one on the other (Embree, rtcOccluded16).
+// side and not from one on the other (Embree, rtcOccluded1M).
 TEST(Occlusion, WallHidesTheFarSideOnly) {
   test::HandGrid h(0.0, 0.0, 80, 40);  // 40 m x 20 m
   for (std::uint32_t c = 0; c < h.geo.size(); ++c) {

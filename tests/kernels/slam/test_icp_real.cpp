@@ -10,6 +10,7 @@
 #include "io/vtk/csv_cloud.hpp"
 #include "kernels/slam/icp.hpp"
 #include "tests/support/data.hpp"
+#include "tests/support/measured.hpp"
 
 namespace vantage::slam {
 namespace {
@@ -38,8 +39,8 @@ TEST(IcpReal, VelodynePairMatchesReferenceFromIdentityAndPerturbedStarts) {
   ASSERT_TRUE(r.success) << r.message;
   const double dt = translation_error_m(r.T_target_source, T_ref);
   const double dr = rotation_error_rad(r.T_target_source, T_ref) / deg;
-  std::cout << "velodyne: " << dt * 100 << " cm, " << dr << " deg from relative.txt, " << r.iterations
-            << " iterations, fitness " << r.fitness << "\n";
+  test::measured() << "velodyne: " << dt * 100 << " cm, " << dr << " deg from relative.txt, " << r.iterations
+                   << " iterations, fitness " << r.fitness << "\n";
   EXPECT_LT(dt, 0.03);
   EXPECT_LT(dr, 0.5);
   // The source re-posed by up to 1 m and 10 degrees: the same answer.
@@ -68,8 +69,8 @@ TEST(IcpReal, LibpointmatcherCarCloudsFromIdentity) {
   ASSERT_TRUE(r.success) << r.message;
   const double dt = translation_error_m(r.T_target_source, T_ref);
   const double dr = rotation_error_rad(r.T_target_source, T_ref) / deg;
-  std::cout << "car clouds: " << dt * 100 << " cm, " << dr << " deg from carCloudList.csv, " << r.iterations
-            << " iterations, fitness " << r.fitness << "\n";
+  test::measured() << "car clouds: " << dt * 100 << " cm, " << dr << " deg from carCloudList.csv, " << r.iterations
+                   << " iterations, fitness " << r.fitness << "\n";
   EXPECT_LT(dt, 0.05);
   EXPECT_LT(dr, 0.5);
 }
@@ -88,9 +89,9 @@ TEST(IcpReal, ThreeDtkScan001ToScan000FromOdometryPrior) {
   const IcpResult r = align(CloudView{b.x, b.y, b.z}, tgt, T_prior, p);
   const double dt = translation_error_m(r.T_target_source, T_ref);
   const double dr = rotation_error_rad(r.T_target_source, T_ref) / deg;
-  std::cout << "3dtk: prior " << translation_error_m(T_prior, T_ref) * 100 << " cm, "
-            << rotation_error_rad(T_prior, T_ref) / deg << " deg; ICP " << dt * 100 << " cm, " << dr
-            << " deg from .frames, " << r.iterations << " iterations, fitness " << r.fitness << "\n";
+  test::measured() << "3dtk: prior " << translation_error_m(T_prior, T_ref) * 100 << " cm, "
+                   << rotation_error_rad(T_prior, T_ref) / deg << " deg; ICP " << dt * 100 << " cm, " << dr
+                   << " deg from .frames, " << r.iterations << " iterations, fitness " << r.fitness << "\n";
   EXPECT_TRUE(r.success) << r.message;
   EXPECT_LT(dt, 0.05);
   EXPECT_LT(dr, 1.0);

@@ -11,6 +11,7 @@
 #include "kernels/core/random.hpp"
 #include "kernels/slam/pose_graph.hpp"
 #include "tests/support/data.hpp"
+#include "tests/support/measured.hpp"
 
 namespace vantage::slam {
 namespace {
@@ -224,9 +225,9 @@ TEST(PoseGraphOptimise, ParkingGarageReachesCeresMinimumDeterministically) {
   const auto t0 = std::chrono::steady_clock::now();
   const GarageRun a = run_garage(file, 2);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << "parking garage: chi2/2 " << a.result.chi2_initial / 2 << " -> " << a.result.chi2_final / 2 << " in "
-            << a.result.iterations << " iterations (" << a.result.accepted << " accepted, " << a.result.termination
-            << "), " << ms << " ms with reading\n";
+  test::measured() << "parking garage: chi2/2 " << a.result.chi2_initial / 2 << " -> " << a.result.chi2_final / 2
+                   << " in " << a.result.iterations << " iterations (" << a.result.accepted << " accepted, "
+                   << a.result.termination << "), " << ms << " ms with reading\n";
   // Ceres 2.1 from the same start: 1/2 chi2 8362.7 -> 0.6342.
   EXPECT_NEAR(a.result.chi2_initial / 2, 8362.7, 0.1);
   EXPECT_TRUE(a.result.converged) << a.result.termination;
