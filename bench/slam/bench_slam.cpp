@@ -1,5 +1,5 @@
 // 6D SLAM benchmarks on 2 threads: ICP of two simulated full-turn scans
-// (about 390k points each, 0.25 m voxels as the engine registers them) and of
+// (about 390k points each, with the engine's registration parameters) and of
 // the three real pairs with the real-data parameters (5 cm voxels), each with
 // its error against the pair's reference; with Open3D installed, Open3D's
 // point-to-plane ICP on the same pairs right after ours; and the

@@ -17,6 +17,7 @@
 #include "drivers/sim/sim_base.hpp"
 #include "drivers/sim/sim_laser.hpp"
 #include "drivers/sim/sim_robot.hpp"
+#include "drivers/sim/world_args.hpp"
 #include "engine/cli/command.hpp"
 #include "engine/cli/explore_run.hpp"
 #include "engine/explore/explore.hpp"
@@ -196,7 +197,7 @@ void catch_up(SimRig& rig, const std::vector<LoggedStop>& stops, const std::stri
 // One simulated run into o.out; `replay` holds the stops of a crashed run
 // whose log in o.out is continued.
 RunRecord run_in_sim(const RunConfig& config, const ExploreOptions& o, const std::vector<LoggedStop>& replay) {
-  const sim::World world = sim::make_world(o.world, config.engine.seed);
+  const sim::World world = sim::open_world(o.world, config.engine.seed, "", "");
   SimRig rig(world, config);
   Session session(config.engine, world.area(), now_s);
   const std::string config_toml = to_toml(config);

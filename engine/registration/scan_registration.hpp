@@ -77,7 +77,7 @@ struct RegistrationReport {
   std::size_t attempts = 0;             // ICP runs
   bool registered = false;              // at least one edge; else the prior placed the scan
   bool loop_closed = false;
-  slam::PoseGraphResult relaxation;  // when loop_closed
+  slam::PoseGraphResult relaxation;  // when the graph was relaxed (a loop, an unregistered scan, relax_every_scan)
 };
 
 // Owns the pose graph and the prepared ICP targets of registered scans.

@@ -38,7 +38,7 @@ struct IngestReport {
 struct SessionState {
   std::size_t scans = 0;
   std::size_t plans = 0;
-  double coverage = 0.0;  // DESIGN.md: explored cells of the area / cells of the area
+  double coverage = 0.0;  // explored cells of the area / cells of the area (docs/decisions.md)
   double quality = 0.0;   // mean over explored area cells of the cell's mean AP (4.2.1)
   Eigen::Isometry3d T_world_sensor = Eigen::Isometry3d::Identity();  // latest scan
   std::vector<Eigen::Isometry3d> poses;                              // T_world_scan of every scan, by id

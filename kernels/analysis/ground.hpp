@@ -1,6 +1,6 @@
 // Step 4b (paper 3.2.1): probability F(p) that a point lies on drivable ground.
 //   (2) F_pl = |N_z| * (1 - |h| / (d_p sin theta)), clamped to [0, 1], with h the
-//       height above the ground under the robot (DESIGN "Reading the equations"):
+//       height above the ground under the robot (docs/decisions.md, the reading of (2)):
 //       rises and drops steeper than the climbable angle theta both give 0.
 //       Where the robot can reach ground that bends away from the plane under
 //       it, h is the smaller of the heights above that plane and above the

@@ -57,8 +57,8 @@ inline void horizontal_basis(const GroundFrame& f, float e1[3], float e2[3]) {
   e2[2] = u[0] * e1[1] - u[1] * e1[0];
 }
 
-// |P.N| / |P| of (5) and (9): cosine of the ray's incidence, absolute (DESIGN
-// "Reading the equations"); 0 when the point has no normal or sits at the origin.
+// |P.N| / |P| of (5) and (9): cosine of the ray's incidence, absolute (the
+// readings in docs/decisions.md); 0 when the point has no normal or sits at the origin.
 inline float incidence_cosine(const PointsView& p, const NormalsView& n, std::size_t i) {
   const float len = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i] + p.z[i] * p.z[i]);
   if (!(len > 0.0f)) return 0.0f;

@@ -2,7 +2,7 @@
 //   (5) B_l from the normal's horizontal part |N_xy| under one of three
 //       readings (ObstacleReading): by default a surface steeper than the
 //       climbable angle theta is an obstacle for this robot (too_steep);
-//       |N_xy| alone (upright) and DESIGN's literal |N_xy| |P^.N|
+//       |N_xy| alone (upright) and the literal |N_xy| |P^.N|
 //       (upright_facing) stay selectable. At a crease (the foot of a rock,
 //       trunk or wall) too_steep also reads the point's steep faces, whose
 //       slope the mean normal averages away with the ground's. A point higher
@@ -12,7 +12,7 @@
 //   (7) B = w_bl B_l + w_bg B_g.
 // Only points between the local ground and the robot's height (plus a margin
 // for the local-ground estimate) above it can be
-// obstacles (DESIGN "Reading the equations"): a bridge deck or a crown above the
+// obstacles (docs/decisions.md, the reading of (5)): a bridge deck or a crown above the
 // robot is not one, the robot drives under it. The local ground is the lowest
 // flat point (normal within the climbable angle of up) in the point's horizontal
 // cell, else (none there, or one higher than climbable ground rises across the
@@ -37,7 +37,7 @@ enum class ObstacleReading {
   // B_l = |N_xy|: how upright the surface stands, however it is seen (the
   // paper: "valid for objects at different heights and with different sizes").
   upright,
-  // B_l = |N_xy| |P^.N|: DESIGN's literal (5). A wall seen at incidence a
+  // B_l = |N_xy| |P^.N|: the literal (5). A wall seen at incidence a
   // scores cos(a): past ~34 degrees a building falls below eps_o.
   upright_facing,
   // B_l = (|N_xy| - sin theta) / (sin steep - sin theta) in [0, 1]: a surface
@@ -56,7 +56,7 @@ struct ObstacleParams {
   double flat_angle_rad = deg_to_rad(20.0);  // "flat": theta (Table I)
   double ground_cell_m = 0.5;                // local-ground cell size
   double ground_extent_m = 100.0;            // cells beyond: no local ground
-  // The local term B_l of (5); docs/analysis.md has the numbers of each.
+  // The local term B_l of (5); docs/decisions.md gives the reason for each.
   ObstacleReading reading = ObstacleReading::too_steep;
   // too_steep: B_l is 0 at flat_angle_rad (theta) and reaches 1 at this slope.
   double steep_angle_rad = deg_to_rad(30.0);
@@ -91,8 +91,8 @@ struct ObstacleParams {
   // A ledge: a point higher than the base can reach from the flat points
   // around it, by climbable ground (rising tan theta per metre) plus one step
   // (max_step_m), is out of reach however flat or round it is (a rock's top
-  // beside the robot). With q the lowest flat point of each of the 3 x 3 cells
-  // around the point p, ledge = max_q (h_p - h_q - tan theta |p - q|_xy), and
+  // beside the robot). With q the lowest flat point of each of the (2
+  // ledge_cells + 1)^2 cells around the point p, ledge = max_q (h_p - h_q - tan theta |p - q|_xy), and
   // B_l is at least (ledge - ledge_step_m) / ledge_ramp_m, clamped to [0, 1].
   bool read_ledges = true;
   double ledge_step_m = 0.25;  // the base's max_step_m

@@ -1,6 +1,6 @@
 // Step 4d (paper 3.2.2): quality score AP(p) of each point.
 //   (8)  AA = A_max / P_Ar when P_Ar > A_max, else 1 (P_Ar from normals_area.hpp)
-//   (9)  AI = |P/|P| . N|, the absolute cosine of the ray's incidence (DESIGN)
+//   (9)  AI = |P/|P| . N|, the absolute cosine of the ray's incidence
 //   (10) AP = sqrt((w_a AA)^2 + (w_n AI)^2) / sqrt(w_a^2 + w_n^2)
 // A point without a kept triangle has no surface to judge: AP = 0.
 #pragma once

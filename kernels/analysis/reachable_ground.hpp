@@ -13,7 +13,7 @@
 // ground reached before it (a wall, a rock's top, a roof stand above it).
 // More than gap_m past the last ground reached (behind a rock, beyond a
 // wall) the walk stops: farther rings of the sector have no reference, and
-// (2) measures h from the plane under the robot there, as DESIGN reads it.
+// (2) measures h from the plane under the robot there (docs/decisions.md).
 // The gap counts from the first ground reached, not from the wheels: the
 // sensor's blind disk and a rock right beside the robot do not end a sector.
 #pragma once

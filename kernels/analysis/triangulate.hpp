@@ -23,7 +23,7 @@
 namespace vantage::analysis {
 
 struct TriangulateParams {
-  // Chosen from simulated and real scans; docs/analysis.md gives the numbers.
+  // Chosen from simulated and real scans (docs/analysis.md, the gamma defaults).
   double gamma_min = 0.5;
   double gamma_max = 30.0;
   // dtheta: the larger of the beam step and the profile step (0.5 deg, Table I).

@@ -30,7 +30,7 @@ double step_cost(double d_ec, double turn_rad, double dh, float nav_next, const 
   const double rise = std::abs(dh);
   if (std::atan2(rise, d_ec) > p.theta_max_rad) return inf;  // steeper than theta_max
   return d_ec * turn_factor(turn_rad, p) * (1.0 + rise / (d_ec * std::sin(p.theta_max_rad))) /
-         nav_next;  // (23), DESIGN.md reading
+         nav_next;  // (23), as read in docs/decisions.md
 }
 
 double CostField::cell_cost(std::uint32_t cell) const {

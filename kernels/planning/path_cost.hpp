@@ -2,7 +2,7 @@
 // navigation grid, with the heading in the state so the curvature factor f_ga
 // applies. One search serves every candidate.
 //
-// DESIGN.md reading of (23): a flat straight step costs its length,
+// The reading of (23) (docs/decisions.md): a flat straight step costs its length,
 //   step = d_ec * f_ga(turn) * (1 + |dh_min| / (d_ec * sin theta_max)) / C_nc(next),
 // infinite when the slope atan(|dh_min| / d_ec) exceeds theta_max or
 // C_nc(next) <= 0.6.

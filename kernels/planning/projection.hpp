@@ -47,7 +47,7 @@ struct ScanCells {
 void summarise_scan(const ScanInput& scan, const Eigen::Isometry3d& T_world_scan, const GridGeometry& grid,
                     const ProjectionParams& params, ScanCells& out);
 
-// (12)-(15) as DESIGN.md reads them: r_fo = n_pf / (n_pf + n_po) (12),
+// (12)-(15) as docs/decisions.md reads them: r_fo = n_pf / (n_pf + n_po) (12),
 // C_nc = 0.5 + r_fo * mean_phi(F) / 2 - (1 - r_fo) * mean_alpha(B) / 2, in
 // [0, 1]. An unknown cell (no points) is 0: not traversable, not a candidate;
 // a cell with points but none in phi or alpha is 0.5.

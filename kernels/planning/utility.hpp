@@ -1,6 +1,6 @@
 // Step 8, last part: the utility u(t) of (1) and the choice of the winner.
 //
-// DESIGN.md reading of (1): the literal product lets the weights factor out,
+// The reading of (1) (docs/decisions.md): the literal product lets the weights factor out,
 // so the default is the weighted geometric form
 //   u = A^w_A * Q^w_Q * O^w_O / C^w_C,
 // with A, Q, O normalised over the candidate set into [eps, 1] and C the path

@@ -115,8 +115,8 @@ void fill_unknown_ground(const CellsView& g, double robot_x, double robot_y, dou
 namespace {
 
 // Cells around a sensor in order of bearing (then distance), the same for
-// every candidate: consecutive rays leave in nearly the same direction, so a
-// packet of 16 stays coherent.
+// every candidate: consecutive rays of a sensor's stream leave in nearly the
+// same direction, which Embree's regrouping of the stream exploits.
 struct Offset {
   int dc, dr;
 };
@@ -321,7 +321,7 @@ struct Walk {
         }
         if (it.n > 0) items.push_back(it);
       } else {
-        // A scan adds points, it never lowers quality (DESIGN.md reading of (22)).
+        // A scan adds points, it never lowers quality (the reading of (22), docs/decisions.md).
         double q = 0.0;
         if (p.want_Q) {
           const double dx = cx - s.x, dy = cy - s.y, dz = ci.mean_z - s.z;

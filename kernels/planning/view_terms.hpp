@@ -57,7 +57,9 @@ struct SensorAt {
 };
 
 struct ViewTerms {
-  double A = 0;                  // (18), DESIGN.md: (A_c C_se - n_il A_c / 3) / (pi r_e^2), floored at 0
+  // (18) as read in docs/decisions.md: (A_c C_se - n_il A_c / 3) / (pi r_e^2),
+  // floored at 0; with beam_spacing A_c sum(share * seen / 3) / (pi r_e^2).
+  double A = 0;
   double Q = 0;                  // (22) over explored visible cells, positive gains only
   double O = 0;                  // (11) over visible cells
   std::uint32_t unexplored = 0;  // C_se of (16)
@@ -75,7 +77,7 @@ double expected_point_area(double r_e, double cos_incidence, const ViewParams& p
 double expected_area_quality(double r_e, const ViewParams& p);
 // (21) EL_c for a cell with normal second moment nn (xx xy xz yy yz zz) over
 // n_normal points, seen along unit direction (dx, dy, dz): the root mean
-// square of |R.N| (DESIGN.md: absolute cosine), which needs no points.
+// square of |R.N| (the absolute cosine), which needs no points.
 double expected_incidence_quality(const float nn[6], std::uint32_t n_normal, double dx, double dy, double dz);
 // The per-cell summand of (22) before flooring: expected AP minus current mean AP.
 double cell_quality_gain(const CellsView& grid, std::uint32_t cell, const SensorAt& s, const ViewParams& p);

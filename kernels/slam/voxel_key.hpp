@@ -1,5 +1,5 @@
-// One packed key per voxel, and the mixer that spreads keys over a hash table;
-// shared by voxel downsampling and the voxel hash map.
+// One packed key per voxel, and the mixer that spreads keys over a hash table,
+// for voxel downsampling.
 #pragma once
 
 #include <cstdint>
