@@ -3,7 +3,7 @@ vantage_bench(NAME planning SOURCES bench_planning.cpp
 
 # gain_diagnosis: a whole simulated exploration with the winner's A(t) split by
 # what the world holds over each cell, against what the next scan explored
-# (docs/planner.md, "Why structured stalls").
+# (docs/planner.md, "Roofs").
 add_executable(gain_diagnosis gain_diagnosis.cpp)
 target_link_libraries(gain_diagnosis PRIVATE vantage::engine_explore vantage::engine_session vantage::simulation
   TBB::tbb embree)

@@ -1,5 +1,5 @@
-// Unknown cells no scan from the ground can look into (planner.md, "Why
-// structured stalls"): a cell walled in on every side by explored columns
+// Unknown cells no scan from the ground can look into (docs/planner.md, "Roofs"):
+// a cell walled in on every side by explored columns
 // taller than the sensor is seen from outside only along rays that rise over
 // those walls, so only a surface above the walls could return there, and a
 // flat roof above the sensor faces away from it. A(t) (16)-(18) predicts such
