@@ -28,11 +28,12 @@ function(vantage_add_components folder)
   endforeach()
 endfunction()
 
-# vantage_library(NAME n PART_OF kernels|engine|io|drivers [SOURCES ...] [DEPS ...])
+# vantage_library(NAME n PART_OF kernels|engine|io|drivers [SOURCES ...] [DEPS ...] [PRIVATE_DEPS ...])
 # Builds vantage_<n> (alias vantage::<n>); without SOURCES it takes the folder's *.cpp;
-# with no .cpp at all it is header-only (INTERFACE).
+# with no .cpp at all it is header-only (INTERFACE). DEPS are public (their
+# headers reach the component's users), PRIVATE_DEPS are linked only.
 function(vantage_library)
-  cmake_parse_arguments(ARG "" "NAME;PART_OF" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME;PART_OF" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   if(NOT ARG_SOURCES)
     file(GLOB ARG_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
   endif()
@@ -41,7 +42,7 @@ function(vantage_library)
     add_library(${_t} STATIC ${ARG_SOURCES})
     target_include_directories(${_t} PUBLIC
       $<BUILD_INTERFACE:${VANTAGE_SOURCE_ROOT}> $<INSTALL_INTERFACE:include/vantage>)
-    target_link_libraries(${_t} PUBLIC ${ARG_DEPS})
+    target_link_libraries(${_t} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
     vantage_warnings(${_t})
   else()
     add_library(${_t} INTERFACE)
@@ -54,7 +55,7 @@ function(vantage_library)
   # The component manifest the layering test reads: name, folder, vantage deps.
   file(RELATIVE_PATH _folder "${VANTAGE_SOURCE_ROOT}" "${CMAKE_CURRENT_SOURCE_DIR}")
   set(_entry "${ARG_NAME} ${_folder}")
-  foreach(_dep IN LISTS ARG_DEPS)
+  foreach(_dep IN LISTS ARG_DEPS ARG_PRIVATE_DEPS)
     if(_dep MATCHES "^vantage::(.+)$")
       string(APPEND _entry " ${CMAKE_MATCH_1}")
     endif()

@@ -25,13 +25,14 @@
 #include <vector>
 
 #include "drivers/sim/mesh_world.hpp"
+#include "engine/api/engine_detail.hpp"
+#include "engine/api/simulated_robot_detail.hpp"
 #include "engine/explore/explore.hpp"
 #include "engine/grid/grid_window.hpp"
 #include "engine/grid/planner.hpp"
 #include "engine/model/point_buffer.hpp"
 #include "engine/model/surface_label.hpp"
 #include "engine/session/session.hpp"
-#include "engine/simulation/sim_rig.hpp"
 #include "kernels/planning/view_terms.hpp"
 #include "kernels/planning/walled_in.hpp"
 
@@ -97,10 +98,12 @@ int run(const Options& o) {
   config.engine.seed = o.seed;
   if (!o.weights.empty()) set_weights(config.engine, o.weights, "--weights");
   if (o.max_scans > 0) config.engine.stop.max_scans = o.max_scans;
-  const sim::World world = sim::make_world(o.world, config.engine.seed);
-  SimRig rig(world, config);
+  const Settings settings(config);
+  SimulatedRobot robot(o.world, settings);
+  const sim::World& world = robot.detail().world;
   const ExplorationArea& area = world.area();
-  Session session(config.engine, area);
+  Engine engine(settings, area);
+  const Session& session = engine.detail().session();
 
   const GridGeometry& geo = session.grid().geometry();
   const std::vector<std::uint8_t> in_area = area_mask(geo, area);
@@ -126,7 +129,7 @@ int run(const Options& o) {
   const double disk_cells = std::numbers::pi * session.config().planner.view.range_m *
                             session.config().planner.view.range_m / geo.cell_area();
   ExploreHooks hooks;
-  hooks.after_scan = [&](const ScanRecord& r, const SessionState&) {
+  hooks.after_scan = [&](const ScanRecord& r) {
     const planning::CellsView g = session.grid().view();
     if (!rows.empty())  // what this scan added, for the plan that led here
       for (std::uint32_t c = 0; c < geo.size(); ++c)
@@ -190,7 +193,8 @@ int run(const Options& o) {
     }
     rows.push_back(row);
   };
-  const RunRecord run = explore(session, Robot{rig.laser, rig.turret, rig.base}, hooks);
+  explore(engine, Robot{robot.laser(), robot.turret(), robot.base()}, hooks);
+  const RunRecord run = engine.record(o.world);
 
   // Coverage as it grew.
   std::printf("world %s seed %llu weights %s: %zu scans, coverage %.4f, quality %.4f, %.0f m, stopped by %s\n",

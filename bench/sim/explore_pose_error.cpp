@@ -30,10 +30,11 @@
 #include <vector>
 
 #include "drivers/sim/mesh_world.hpp"
+#include "engine/api/engine_detail.hpp"
+#include "engine/api/simulated_robot_detail.hpp"
 #include "engine/config/config.hpp"
 #include "engine/explore/explore.hpp"
 #include "engine/session/session.hpp"
-#include "engine/simulation/sim_rig.hpp"
 
 namespace {
 
@@ -158,9 +159,11 @@ int main(int argc, char** argv) try {
   if (o.max_scans > 0) config.engine.stop.max_scans = o.max_scans;
   validate(config, "explore_pose_error");
 
-  const sim::World world = sim::make_world(o.world, config.engine.seed);
-  SimRig rig(world, config);
-  Session session(config.engine, world.area());
+  const Settings settings(config);
+  SimulatedRobot robot(o.world, settings);
+  const SimRig& rig = robot.detail().rig;
+  Engine engine(settings, robot.area());
+  const Session& session = engine.detail().session();
 
   std::vector<Eigen::Isometry3d> truth, prior;
   ExploreHooks hooks;
@@ -168,7 +171,8 @@ int main(int argc, char** argv) try {
     truth.push_back(rig.base.T_world_sensor());
     prior.push_back(p.T_world_sensor);
   };
-  const RunRecord run = explore(session, Robot{rig.laser, rig.turret, rig.base}, hooks);
+  explore(engine, Robot{robot.laser(), robot.turret(), robot.base()}, hooks);
+  const RunRecord run = engine.record(o.world);
 
   const std::vector<Scan>& scans = session.scans();
   // The first scan's registered error, taken out: T_err0 = est0 * truth0^-1.

@@ -1,4 +1,3 @@
-find_package(OpenMP REQUIRED COMPONENTS CXX)
 vantage_bench(NAME slam SOURCES bench_slam.cpp icp_pairs.cpp
   DEPS vantage::kernels_slam vantage::engine_registration vantage::io_pcd vantage::io_vtk vantage::io_uos
        vantage::io_g2o vantage::drivers_sim TBB::tbb OpenMP::OpenMP_CXX)

@@ -12,8 +12,8 @@
 //   RMSE below 1e-6, at most 30 iterations per gate);
 // - kernel: Geman-McClure with our scale (gate * kernel_ratio), or Open3D's
 //   default L2.
-// Open3D runs on OpenMP: 2 threads inside the benchmark, and the program's
-// serial-OpenMP policy is restored after it. On a shared machine run with
+// Open3D runs on OpenMP: 2 threads inside the benchmark, the thread's own
+// OpenMP settings restored after it. On a shared machine run with
 // OMP_WAIT_POLICY=PASSIVE (read by libgomp at start-up), or its spinning
 // threads inflate both of Open3D's times.
 #include "bench/slam/open3d_icp.hpp"

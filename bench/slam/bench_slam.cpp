@@ -6,7 +6,6 @@
 // parking-garage pose graph. Times are wall clock (UseRealTime) and the
 // process CPU time is recorded beside them.
 #include <benchmark/benchmark.h>
-#include <omp.h>
 #include <tbb/global_control.h>
 
 #include <filesystem>
@@ -148,9 +147,7 @@ BENCHMARK(BM_ParkingGarage)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseR
 }  // namespace
 
 int main(int argc, char** argv) {
-  // The program owns the thread policy: 2 TBB threads, and CHOLMOD's internal
-  // OpenMP regions run serially so they do not fight TBB for the 2 cores.
-  omp_set_max_active_levels(0);
+  // 2 TBB threads; the pose graph keeps CHOLMOD's OpenMP regions serial itself.
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -113,7 +113,7 @@ Eigen::Isometry3d start_at_origin(double z) {
 
 }  // namespace
 
-World make_simple_world(std::uint64_t seed) {
+World make_simple_world(std::uint64_t seed, RTCDevice device) {
   Draw draw{seed, 0x51};
   std::vector<Hill> hills;
   for (int k = 0; k < 3; ++k)
@@ -140,10 +140,10 @@ World make_simple_world(std::uint64_t seed) {
   add_tree(mesh, h, {t_dist * std::cos(t_angle), t_dist * std::sin(t_angle)}, 2.5, 2.5, seed, 0x53);
 
   return World("simple", std::move(mesh), ExplorationArea::rectangle(-28, -28, 28, 28), start_at_origin(0.0),
-               builtin_label_names());
+               builtin_label_names(), device);
 }
 
-World make_structured_world(std::uint64_t seed) {
+World make_structured_world(std::uint64_t seed, RTCDevice device) {
   Draw draw{seed, 0x61};
   const std::function<double(double, double)> h = [=](double x, double y) {
     return 0.05 * value_noise(seed, 0x62, x, y, 5.0) - 0.05 * value_noise(seed, 0x62, 0, 0, 5.0);
@@ -182,10 +182,10 @@ World make_structured_world(std::uint64_t seed) {
     }
   }
   return World("structured", std::move(mesh), ExplorationArea::rectangle(-38, -38, 38, 38), start_at_origin(0.0),
-               builtin_label_names());
+               builtin_label_names(), device);
 }
 
-World make_cluttered_world(std::uint64_t seed) {
+World make_cluttered_world(std::uint64_t seed, RTCDevice device) {
   Draw draw{seed, 0x71};
   std::vector<Hill> hills;
   for (int k = 0; k < 4; ++k)
@@ -278,7 +278,7 @@ World make_cluttered_world(std::uint64_t seed) {
     if (auto at = keep.place(draw, 33, r + 0.5)) add_rock(mesh, h, *at, r, seed, 0x90 + static_cast<std::uint64_t>(k));
   }
   return World("cluttered", std::move(mesh), ExplorationArea::rectangle(-33, -33, 33, 33), start_at_origin(0.0),
-               builtin_label_names());
+               builtin_label_names(), device);
 }
 
 const std::vector<std::string>& builtin_world_names() {
@@ -286,10 +286,10 @@ const std::vector<std::string>& builtin_world_names() {
   return names;
 }
 
-World make_builtin_world(std::string_view name, std::uint64_t seed) {
-  if (name == "simple") return make_simple_world(seed);
-  if (name == "structured") return make_structured_world(seed);
-  if (name == "cluttered") return make_cluttered_world(seed);
+World make_builtin_world(std::string_view name, std::uint64_t seed, RTCDevice device) {
+  if (name == "simple") return make_simple_world(seed, device);
+  if (name == "structured") return make_structured_world(seed, device);
+  if (name == "cluttered") return make_cluttered_world(seed, device);
   throw std::invalid_argument("unknown world '" + std::string(name) +
                               "' (expected simple, structured, cluttered or a .obj/.ply file)");
 }

@@ -16,12 +16,12 @@
 
 namespace vantage::sim {
 
-World make_simple_world(std::uint64_t seed);
-World make_structured_world(std::uint64_t seed);
-World make_cluttered_world(std::uint64_t seed);
+World make_simple_world(std::uint64_t seed, RTCDevice device = nullptr);
+World make_structured_world(std::uint64_t seed, RTCDevice device = nullptr);
+World make_cluttered_world(std::uint64_t seed, RTCDevice device = nullptr);
 
 // "simple", "structured" or "cluttered"; throws std::invalid_argument otherwise.
-World make_builtin_world(std::string_view name, std::uint64_t seed);
+World make_builtin_world(std::string_view name, std::uint64_t seed, RTCDevice device = nullptr);
 const std::vector<std::string>& builtin_world_names();
 
 }  // namespace vantage::sim

@@ -97,7 +97,7 @@ Eigen::Isometry3d start_pose_at(const World& world, double x, double y, double y
   return T;
 }
 
-World load_mesh_world(const std::filesystem::path& path) {
+World load_mesh_world(const std::filesystem::path& path, RTCDevice device) {
   const std::string ext = lower_extension(path);
   std::vector<std::string> names = builtin_label_names();
   TriangleMesh mesh;
@@ -117,7 +117,7 @@ World load_mesh_world(const std::filesystem::path& path) {
   if (!(hi.x() > lo.x()) || !(hi.y() > lo.y()))
     throw std::invalid_argument(path.string() + ": the mesh is flat in x or y, no area to explore");
   const ExplorationArea area = ExplorationArea::rectangle(lo.x(), lo.y(), hi.x(), hi.y());
-  World world(path.filename().string(), std::move(mesh), area, Eigen::Isometry3d::Identity(), names);
+  World world(path.filename().string(), std::move(mesh), area, Eigen::Isometry3d::Identity(), names, device);
 
   // Start: the drivable ground point nearest the centre with room for the robot,
   // on a grid of ~200 x 200.
@@ -142,16 +142,16 @@ World load_mesh_world(const std::filesystem::path& path) {
   throw std::invalid_argument(path.string() + ": no drivable ground (slope <= 20 degrees) anywhere");
 }
 
-World make_world(std::string_view name_or_file, std::uint64_t seed) {
+World make_world(std::string_view name_or_file, std::uint64_t seed, RTCDevice device) {
   for (const auto& n : builtin_world_names())
-    if (name_or_file == n) return make_builtin_world(n, seed);
+    if (name_or_file == n) return make_builtin_world(n, seed, device);
   const std::filesystem::path path{std::string(name_or_file)};
   const std::string ext = lower_extension(path);
   if (ext != ".obj" && ext != ".ply")
     throw std::invalid_argument("unknown world '" + std::string(name_or_file) +
                                 "' (expected simple, structured, cluttered or a .obj/.ply file)");
   if (!std::filesystem::exists(path)) throw std::invalid_argument(path.string() + ": no such file");
-  return load_mesh_world(path);
+  return load_mesh_world(path, device);
 }
 
 }  // namespace vantage::sim

@@ -14,10 +14,10 @@
 
 namespace vantage::sim {
 
-World load_mesh_world(const std::filesystem::path& path);
+World load_mesh_world(const std::filesystem::path& path, RTCDevice device = nullptr);
 
 // "simple" | "structured" | "cluttered" (built from seed) or a .obj / .ply path.
-World make_world(std::string_view name_or_file, std::uint64_t seed);
+World make_world(std::string_view name_or_file, std::uint64_t seed, RTCDevice device = nullptr);
 
 // Start pose on the ground at (x, y) facing yaw; throws std::invalid_argument
 // naming the world and position if there is no ground there.

@@ -29,7 +29,7 @@ void check(RTCDevice device, const std::string& what) {
 }  // namespace
 
 World::World(std::string name, TriangleMesh mesh, ExplorationArea area, Eigen::Isometry3d T_world_start,
-             std::vector<std::string> label_names)
+             std::vector<std::string> label_names, RTCDevice device)
     : name_(std::move(name)),
       mesh_(std::move(mesh)),
       area_(std::move(area)),
@@ -54,7 +54,8 @@ World::World(std::string name, TriangleMesh mesh, ExplorationArea area, Eigen::I
         throw std::invalid_argument("world " + name_ + ": triangle " + std::to_string(f) + " uses vertex " +
                                     std::to_string(i) + " of " + std::to_string(mesh_.vertices.size()));
 
-  rt_->device = rtcNewDevice("verbose=0");
+  if (device != nullptr) rtcRetainDevice(device);
+  rt_->device = device != nullptr ? device : rtcNewDevice("verbose=0");
   if (!rt_->device) throw std::runtime_error("world " + name_ + ": Embree device creation failed");
   RTCGeometry geom = rtcNewGeometry(rt_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
   // Embree allocates (and pads) both buffers, so its 16-byte loads stay in bounds.

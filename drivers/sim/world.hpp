@@ -27,9 +27,10 @@ struct SurfaceHit {
 
 class World {
  public:
-  // `label_names[k]` names surface label k where known (mesh groups, built-in classes).
+  // `label_names[k]` names surface label k where known (mesh groups, built-in
+  // classes). The scene lives on `device` (retained), else on a device of its own.
   World(std::string name, TriangleMesh mesh, ExplorationArea area, Eigen::Isometry3d T_world_start,
-        std::vector<std::string> label_names = {});
+        std::vector<std::string> label_names = {}, RTCDevice device = nullptr);
   ~World();
   World(World&&) noexcept;
   World& operator=(World&&) noexcept;

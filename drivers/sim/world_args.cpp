@@ -71,9 +71,10 @@ void apply_overrides(World& world, std::string_view area, std::string_view start
   }
 }
 
-World open_world(std::string_view name_or_file, std::uint64_t seed, std::string_view area, std::string_view start) {
+World open_world(std::string_view name_or_file, std::uint64_t seed, std::string_view area, std::string_view start,
+                 RTCDevice device) {
   try {
-    World w = make_world(name_or_file, seed);
+    World w = make_world(name_or_file, seed, device);
     apply_overrides(w, area, start);
     return w;
   } catch (const io::ObjError& e) {

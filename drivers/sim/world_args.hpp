@@ -27,7 +27,8 @@ void apply_overrides(World& world, std::string_view area, std::string_view start
 
 // make_world + apply_overrides; any bad input (name, option text, unreadable
 // or malformed mesh file) comes out as std::invalid_argument with its message.
-World open_world(std::string_view name_or_file, std::uint64_t seed, std::string_view area, std::string_view start);
+World open_world(std::string_view name_or_file, std::uint64_t seed, std::string_view area, std::string_view start,
+                 RTCDevice device = nullptr);
 
 // "x,y;x,y;..." as written into file comments.
 std::string format_area(const ExplorationArea& area);

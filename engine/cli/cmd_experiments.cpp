@@ -1,8 +1,6 @@
 // vantage experiments: the paper's simulated experiments (4.2) on our three
 // worlds, written as Markdown in the layout of Tables III, V and VII with the
 // paper's numbers beside ours, plus the stage times in the layout of Table X.
-#include <tbb/global_control.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -113,7 +111,7 @@ const RegisterCommand experiments_command{
       cmd->add_option("--world", *only, "run only this world's experiments");
       cmd->add_option("--config", *config_file, "TOML configuration for every run");
       return [=]() -> int {
-        std::vector<std::pair<ExploreOptions, RunConfig>> plans;
+        std::vector<std::pair<ExploreOptions, Settings>> plans;
         std::vector<const Experiment*> chosen;
         try {
           for (const Experiment& e : kExperiments) {
@@ -131,7 +129,7 @@ const RegisterCommand experiments_command{
             std::replace(dir.begin(), dir.end(), ' ', '_');
             dir.erase(std::remove(dir.begin(), dir.end(), '.'), dir.end());
             o.out = *out / dir;
-            plans.emplace_back(o, build_config(o));
+            plans.emplace_back(o, build_settings(o));
             chosen.push_back(&e);
           }
         } catch (const std::exception& e) {
@@ -142,10 +140,10 @@ const RegisterCommand experiments_command{
           std::cerr << "vantage experiments: no experiment for --world " << *only << "\n";
           return exit_bad_input;
         }
-        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::max(1, *threads));
         std::vector<std::pair<const Experiment*, RunRecord>> runs;
         for (std::size_t i = 0; i < plans.size(); ++i) {
-          const RunRecord run = run_simulated(plans[i].second, plans[i].first);
+          const RunRecord run =
+              in_arena(std::max(1, *threads), [&] { return run_simulated(plans[i].second, plans[i].first); });
           std::cout << chosen[i]->world << " " << chosen[i]->label << ": " << run.scans.size() << " scans, coverage "
                     << fixed(100.0 * run.coverage, 1) << " %, quality " << fixed(run.quality, 4) << ", distance "
                     << fixed(run.distance_m, 0) << " m, " << fixed(run.wall_s, 0) << " s" << std::endl;

@@ -1,57 +1,35 @@
-// vantage explore: the main job. Builds the configuration (defaults, then
-// --config FILE.toml, then the flags), a simulated robot in --world, and runs
-// the exploration loop; writes the model, maps and reports into --out.
-#include <tbb/global_control.h>
+// vantage explore: the main job. Builds the settings (defaults, then --config
+// FILE.toml, then the flags), a simulated robot in --world, and runs the
+// exploration loop over the public engine interface; writes the model, maps
+// and reports into --out through the outputs library, as a controller would.
+#include <tbb/task_arena.h>
 
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <limits>
 #include <optional>
 #include <sstream>
 
-#include "drivers/sim/builtin_worlds.hpp"
-#include "drivers/sim/mesh_world.hpp"
-#include "drivers/sim/sim_base.hpp"
-#include "drivers/sim/sim_laser.hpp"
-#include "drivers/sim/sim_robot.hpp"
-#include "drivers/sim/world_args.hpp"
+#include "engine/api/outputs.hpp"
+#include "engine/api/simulated_robot.hpp"
+#include "engine/api/simulated_robot_detail.hpp"
 #include "engine/cli/command.hpp"
 #include "engine/cli/explore_run.hpp"
 #include "engine/explore/explore.hpp"
-#include "engine/simulation/sim_rig.hpp"
-#include "io/core/files.hpp"
-#include "io/maps/map_figure.hpp"
-#include "io/maps/png.hpp"
-#include "io/maps/ros_map.hpp"
-#include "io/ply/ply.hpp"
-#include "io/report/report.hpp"
 #include "io/session_log/session_log.hpp"
-#include "kernels/core/random.hpp"
 
 namespace vantage::cli {
 
 namespace fs = std::filesystem;
 
-RunConfig build_config(const ExploreOptions& o) {
-  RunConfig c;
-  derive(c);
-  if (!o.config_file.empty()) c = parse_run_config(io::read_text_file(o.config_file), o.config_file);
-  KeyTable keys = run_config_keys(c);
-  if (!o.planner.empty()) {
-    const std::string problem = keys.find("planner", "kind")->set(o.planner);
-    if (!problem.empty()) throw ConfigError("--planner: key planner.kind" + problem);
-  }
-  if (!o.weights.empty()) set_weights(c.engine, o.weights, "--weights");
-  if (o.seed) c.engine.seed = *o.seed;
-  if (o.max_scans) {
-    c.engine.stop.max_scans = *o.max_scans;
-    validate(c, "--max-scans");
-  }
-  derive(c);
-  return c;
+Settings build_settings(const ExploreOptions& o) {
+  Settings s = o.config_file.empty() ? Settings() : Settings::from_file(o.config_file);
+  if (!o.planner.empty()) s.set("planner.kind", o.planner, "--planner");
+  if (!o.weights.empty()) s.set_weights(o.weights, "--weights");
+  if (o.seed) s.set("run.seed", static_cast<std::int64_t>(*o.seed), "--seed");
+  if (o.max_scans) s.set("stop.max_scans", *o.max_scans, "--max-scans");
+  return s;
 }
 
 namespace {
@@ -67,77 +45,6 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
-// The merged, registered mesh: every valid point that a kept triangle uses,
-// in the world frame, with its normal, quality AP and scan id.
-io::PlyMesh merged_model(const Session& session) {
-  constexpr std::uint32_t unused = std::numeric_limits<std::uint32_t>::max();
-  std::vector<float> x, y, z, nx, ny, nz, quality;
-  std::vector<std::uint32_t> scan_id;
-  io::PlyMesh mesh;
-  std::vector<std::uint32_t> remap;
-  for (const Scan& s : session.scans()) {
-    const PointBuffer& p = s.points;
-    remap.assign(p.size(), unused);
-    const auto& t = s.triangles;
-    const Eigen::Matrix3f R = s.T_world_scan.rotation().cast<float>();
-    const Eigen::Vector3f o = s.T_world_scan.translation().cast<float>();
-    auto vertex = [&](std::uint32_t i) {
-      if (remap[i] == unused) {
-        remap[i] = static_cast<std::uint32_t>(x.size());
-        const Eigen::Vector3f w = R * Eigen::Vector3f(p.x[i], p.y[i], p.z[i]) + o;
-        const Eigen::Vector3f n = R * Eigen::Vector3f(p.nx[i], p.ny[i], p.nz[i]);
-        x.push_back(w.x()), y.push_back(w.y()), z.push_back(w.z());
-        nx.push_back(n.x()), ny.push_back(n.y()), nz.push_back(n.z());
-        quality.push_back(p.quality[i]);
-        scan_id.push_back(s.id);
-      }
-      return remap[i];
-    };
-    for (std::size_t k = 0; k < t.size(); ++k) {
-      if (!t.kept[k]) continue;
-      mesh.faces.push_back({vertex(t.a[k]), vertex(t.b[k]), vertex(t.c[k])});
-    }
-  }
-  mesh.comments.push_back("vantage merged model: world frame (x east, y north, z up), metres");
-  mesh.vertex = {{"x", x},         {"y", y}, {"z", z}, {"nx", nx}, {"ny", ny}, {"nz", nz}, {"quality", quality},
-                 {"scan", scan_id}};
-  return mesh;
-}
-
-// navmap.pgm + navmap.yaml (ROS map_server; occupancy = 1 - C_nc, unknown
-// cells unknown), navmap.png and quality.png (mean AP per cell, colder =
-// better) with the driven path and the numbered scan positions.
-void write_maps(const fs::path& out, const Session& session, const RunRecord& run) {
-  const planning::CellsView g = session.grid().view();
-  const GridGeometry& geo = g.geometry;
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  io::OccupancyGrid occ;
-  occ.geometry = geo;
-  occ.occupancy.assign(geo.size(), nan);
-  std::vector<float> nav(geo.size(), nan), quality(geo.size(), nan);
-  for (std::uint32_t c = 0; c < geo.size(); ++c) {
-    if (!g.explored(c)) continue;
-    nav[c] = g.nav[c];
-    occ.occupancy[c] = 1.0f - g.nav[c];
-    quality[c] = g.mean_quality(c);
-  }
-  io::write_ros_map(out / "navmap", occ);
-  std::vector<std::array<double, 2>> path, scans;
-  for (const auto& r : run.scans) {
-    const Eigen::Vector3d t = r.T_world_scan.translation();
-    scans.push_back({t.x(), t.y()});
-    path.insert(path.end(), r.plan.path.begin(), r.plan.path.end());
-  }
-  if (!run.scans.empty() && run.scans.back().plan.found) {
-    // the last plan was never driven
-    path.resize(path.size() - run.scans.back().plan.path.size());
-  }
-  io::MapFigureStyle style;
-  style.first_number = 0;  // scan numbers as in the reports
-  io::write_png(out / "navmap.png", io::map_figure(nav, geo, path, scans, style));
-  io::write_png(out / "quality.png", io::map_figure(quality, geo, path, scans, style));
-}
-
 std::string progress_line(const ScanRecord& r) {
   std::ostringstream o;
   const StageTimes& t = r.time;
@@ -151,14 +58,10 @@ std::string progress_line(const ScanRecord& r) {
   return o.str();
 }
 
-}  // namespace
-
-namespace {
-
 // The stops of a crashed run, read back from its session log, with the
-// configuration it ran with.
+// settings it ran with.
 struct ResumeLog {
-  RunConfig config;
+  Settings settings;
   std::vector<LoggedStop> stops;
 };
 
@@ -166,7 +69,7 @@ ResumeLog read_resume_log(const fs::path& log_path) {
   if (!fs::exists(log_path)) throw std::invalid_argument("--resume: " + log_path.string() + ": no such file");
   ResumeLog r;
   io::replay_session_log(
-      log_path, [&](const std::string& toml) { r.config = parse_run_config(toml, log_path.string()); },
+      log_path, [&](const std::string& toml) { r.settings = Settings(toml, log_path.string()); },
       [&](const RawScan& raw, const PosePrior& prior) {
         r.stops.push_back(LoggedStop{raw, prior, {}});
       },
@@ -178,8 +81,9 @@ ResumeLog read_resume_log(const fs::path& log_path) {
 // deterministic, so it is brought back by driving the logged paths again.
 // Its first scan from the start must be the logged one: otherwise the log
 // was made in another world (the log does not name it).
-void catch_up(SimRig& rig, const std::vector<LoggedStop>& stops, const std::string& world, std::uint64_t seed,
+void catch_up(SimulatedRobot& robot, const std::vector<LoggedStop>& stops, const std::string& world, std::uint64_t seed,
               const fs::path& log) {
+  SimRig& rig = robot.detail().rig;
   sim::SimTurret turret = rig.turret;
   if (!stops.empty() && rig.laser.acquire_sweep(turret, 0).range_m != stops.front().raw.range_m)
     throw std::invalid_argument("--resume: " + log.string() + " was not recorded in world " + world + " with seed " +
@@ -196,20 +100,19 @@ void catch_up(SimRig& rig, const std::vector<LoggedStop>& stops, const std::stri
 
 // One simulated run into o.out; `replay` holds the stops of a crashed run
 // whose log in o.out is continued.
-RunRecord run_in_sim(const RunConfig& config, const ExploreOptions& o, const std::vector<LoggedStop>& replay) {
-  const sim::World world = sim::open_world(o.world, config.engine.seed, "", "");
-  SimRig rig(world, config);
-  Session session(config.engine, world.area(), now_s);
-  const std::string config_toml = to_toml(config);
+RunRecord run_in_sim(const Settings& settings, const ExploreOptions& o, const std::vector<LoggedStop>& replay) {
+  const EmbreeDevice device;  // one for the world and the engine
+  SimulatedRobot robot(o.world, settings, &device);
+  Engine engine(settings, robot.area(), now_s, &device);
 
   const fs::path log_path = o.out / "session.vlog";
   std::optional<io::SessionLogWriter> log;
   if (o.resume.empty()) {
     fs::create_directories(o.out);
     if (fs::exists(log_path)) fs::remove(log_path);  // a new run replaces the old one's log
-    log.emplace(io::SessionLogWriter::create(log_path, config_toml));
+    log.emplace(io::SessionLogWriter::create(log_path, settings.toml()));
   } else {
-    catch_up(rig, replay, o.world, config.engine.seed, log_path);
+    catch_up(robot, replay, o.world, settings.seed(), log_path);
     log.emplace(io::SessionLogWriter::resume(log_path));  // cuts a torn last record off
   }
 
@@ -219,34 +122,34 @@ RunRecord run_in_sim(const RunConfig& config, const ExploreOptions& o, const std
   hooks.after_drive = [&](std::uint32_t scan, const DrivenPath& drive) {
     log->append_drive(io::LoggedDrive{scan, drive});
   };
-  hooks.after_scan = [&](const ScanRecord& r, const SessionState&) {
+  hooks.after_scan = [&](const ScanRecord& r) {
     if (o.progress) std::cout << progress_line(r) << std::endl;
   };
-  RunRecord run = explore(session, Robot{rig.laser, rig.turret, rig.base}, hooks, replay);
-  run.world = o.world;
-  run.config_toml = config_toml;
-
-  if (o.write_model) io::write_ply(o.out / "model.ply", merged_model(session));
-  write_maps(o.out, session, run);
-  io::write_reports(o.out, run);
-  return run;
+  explore(engine, Robot{robot.laser(), robot.turret(), robot.base()}, hooks, replay);
+  write_outputs(o.out, engine, OutputOptions{o.world, o.write_model});
+  return engine.record(o.world);
 }
 
 }  // namespace
 
-// One simulated exploration with outputs in `out` (created if missing).
-// Throws ConfigError / std::invalid_argument for bad input before anything is written.
-RunRecord run_simulated(const RunConfig& config, const ExploreOptions& o) {
+RunRecord run_simulated(const Settings& settings, const ExploreOptions& o) {
   ExploreOptions fresh = o;
   fresh.resume.clear();
-  return run_in_sim(config, fresh, {});
+  return run_in_sim(settings, fresh, {});
 }
 
 RunRecord resume_simulated(const ExploreOptions& o) {
   const ResumeLog r = read_resume_log(o.resume / "session.vlog");
   ExploreOptions here = o;
   here.out = o.resume;
-  return run_in_sim(r.config, here, r.stops);
+  return run_in_sim(r.settings, here, r.stops);
+}
+
+RunRecord in_arena(int threads, const std::function<RunRecord()>& run) {
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  RunRecord out;
+  arena.execute([&] { out = run(); });
+  return out;
 }
 
 namespace {
@@ -282,25 +185,26 @@ const RegisterCommand explore_command{
                  "give only --world, --threads, --quiet, --no-model with it\n";
           return exit_bad_input;
         }
-        RunConfig config;
+        Settings settings;
         try {
-          config = build_config(*o);
+          settings = build_settings(*o);
         } catch (const std::exception& e) {
           std::cerr << "vantage explore: " << e.what() << "\n";
           return exit_bad_input;
         }
         if (*print_config) {
-          std::cout << to_toml(config);
+          std::cout << settings.toml();
           return exit_ok;
         }
         if (o->out.empty() && o->resume.empty()) {
           std::cerr << "vantage explore: --out DIR is required\n";
           return exit_bad_input;
         }
-        std::optional<tbb::global_control> threads;
-        if (o->threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, o->threads);
         try {
-          const RunRecord run = o->resume.empty() ? run_simulated(config, *o) : resume_simulated(*o);
+          // The program's parallel work runs in an arena of --threads, as an
+          // embedding controller would run the engine (no process-wide setting).
+          const RunRecord run = in_arena(
+              o->threads, [&] { return o->resume.empty() ? run_simulated(settings, *o) : resume_simulated(*o); });
           std::cout << "explore: " << run.scans.size() << " scans, coverage " << fixed(100.0 * run.coverage, 1)
                     << " %, quality " << fixed(run.quality, 4) << ", distance " << fixed(run.distance_m, 1)
                     << " m, stopped by " << to_string(run.stop_reason) << "; outputs in "

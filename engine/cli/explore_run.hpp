@@ -7,8 +7,10 @@
 #include <optional>
 #include <string>
 
+#include <functional>
+
+#include "engine/api/vantage.hpp"
 #include "engine/model/run_record.hpp"
-#include "engine/simulation/run_config.hpp"
 
 namespace vantage::cli {
 
@@ -26,14 +28,17 @@ struct ExploreOptions {
   bool write_model = true;
 };
 
-// Defaults, then the file, then the flags; throws ConfigError / io::FileError.
-RunConfig build_config(const ExploreOptions& o);
+// Defaults, then the file, then the flags; throws ConfigError.
+Settings build_settings(const ExploreOptions& o);
 
 // One simulated exploration with its outputs in o.out.
-RunRecord run_simulated(const RunConfig& config, const ExploreOptions& o);
+RunRecord run_simulated(const Settings& settings, const ExploreOptions& o);
 
 // Continues the crashed run in o.resume (its session log: replay, then the
 // simulated robot carries on) and writes the outputs there.
 RunRecord resume_simulated(const ExploreOptions& o);
+
+// `run` inside a tbb::task_arena of `threads` (0: all cores).
+RunRecord in_arena(int threads, const std::function<RunRecord()>& run);
 
 }  // namespace vantage::cli

@@ -5,8 +5,6 @@
 #include <iostream>
 #include <map>
 
-#include <omp.h>
-
 #include "engine/cli/command.hpp"
 
 namespace vantage::cli {
@@ -18,10 +16,6 @@ std::vector<Command>& commands() {
 
 int main(int argc, char** argv) {
   using namespace vantage::cli;
-  // The program owns the thread policy: parallel work goes through TBB, and
-  // CHOLMOD's internal OpenMP regions run serially so they do not fight TBB
-  // for the cores (this halves the supernodal factorisation time, docs/slam.md).
-  omp_set_max_active_levels(0);
   CLI::App app{"vantage: next-best-view 3D reconstruction for a robot with a spinning 2D laser"};
   app.require_subcommand(1);
   auto& all = commands();

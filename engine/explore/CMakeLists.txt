@@ -1,3 +1,3 @@
-# The exploration loop over the driver interfaces (Laser, Turret, Base).
+# The exploration loop over the driver interfaces and the public Engine.
 vantage_library(NAME engine_explore PART_OF engine
-  DEPS vantage::engine_session vantage::drivers_core)
+  DEPS vantage::api vantage::drivers_core)

@@ -48,7 +48,8 @@ planning::ScanInput scan_input(const Scan& scan) {
   return in;
 }
 
-InformationGrid::InformationGrid(const GridGeometry& geometry, const planning::ProjectionParams& params)
+InformationGrid::InformationGrid(const GridGeometry& geometry, const planning::ProjectionParams& params,
+                                 RTCDevice device)
     : geometry_(geometry), params_(params) {
   if (geometry_.size() == 0 || !(geometry_.cell_m > 0.0))
     throw std::invalid_argument("information grid: no cells (" + std::to_string(geometry_.cols) + " x " +
@@ -60,7 +61,7 @@ InformationGrid::InformationGrid(const GridGeometry& geometry, const planning::P
   h_min_.assign(n, CellSums{}.h_min);
   h_max_.assign(n, CellSums{}.h_max);
   zone_begin_.assign(n + 1, 0);
-  scene_ = std::make_unique<OccluderScene>(geometry_);
+  scene_ = std::make_unique<OccluderScene>(geometry_, device);
 }
 
 planning::CellsRef InformationGrid::ref() {

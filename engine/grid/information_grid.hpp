@@ -36,7 +36,10 @@ planning::ScanInput scan_input(const Scan& scan);
 
 class InformationGrid {
  public:
-  explicit InformationGrid(const GridGeometry& geometry, const planning::ProjectionParams& params = {});
+  // The occluder scene lives on `device` (an Embree device the grid retains);
+  // on a device of its own when null.
+  explicit InformationGrid(const GridGeometry& geometry, const planning::ProjectionParams& params = {},
+                           RTCDevice device = nullptr);
 
   // Projects a registered scan at scan.T_world_scan (step 5) and updates C_nc
   // for the cells it touched (step 6). Returns those cells. Throws

@@ -18,11 +18,16 @@ void check(RTCDevice device, const char* what) {
 
 }  // namespace
 
-OccluderScene::OccluderScene(const GridGeometry& grid, std::uint32_t tile_cells)
+OccluderScene::OccluderScene(const GridGeometry& grid, RTCDevice device, std::uint32_t tile_cells)
     : grid_(grid), tile_cells_(std::max<std::uint32_t>(tile_cells, 1)) {
   tiles_x_ = (grid_.cols + tile_cells_ - 1) / tile_cells_;
   tiles_y_ = (grid_.rows + tile_cells_ - 1) / tile_cells_;
-  device_ = rtcNewDevice(nullptr);
+  if (device != nullptr) {
+    rtcRetainDevice(device);
+    device_ = device;
+  } else {
+    device_ = rtcNewDevice(nullptr);
+  }
   if (device_ == nullptr) throw std::runtime_error("occluder scene: cannot create an Embree device");
   top_ = rtcNewScene(device_);
   // Rebuilt once per scan but traversed by every plan: a high-quality BVH (spatial splits).

@@ -16,7 +16,8 @@ namespace vantage {
 
 class OccluderScene {
  public:
-  explicit OccluderScene(const GridGeometry& grid, std::uint32_t tile_cells = 32);
+  // On `device` (retained while the scene lives); a device of its own when null.
+  explicit OccluderScene(const GridGeometry& grid, RTCDevice device = nullptr, std::uint32_t tile_cells = 32);
   ~OccluderScene();
   OccluderScene(const OccluderScene&) = delete;
   OccluderScene& operator=(const OccluderScene&) = delete;

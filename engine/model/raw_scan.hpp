@@ -9,7 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "engine/model/aligned.hpp"
-#include "kernels/core/fan_geometry.hpp"
+#include "engine/model/fan_geometry.hpp"
 
 namespace vantage {
 

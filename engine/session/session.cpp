@@ -95,11 +95,11 @@ Config validated_and_derived(const Config& c) {
 
 }  // namespace
 
-Session::Session(const Config& config, ExplorationArea area, Clock clock)
+Session::Session(const Config& config, ExplorationArea area, Clock clock, RTCDevice device)
     : config_(validated_and_derived(config)),
       area_(std::move(area)),
       clock_(std::move(clock)),
-      grid_(grid_for(area_, config_.grid), config_.grid.projection),
+      grid_(grid_for(area_, config_.grid), config_.grid.projection, device),
       explorable_(area_mask(grid_.geometry(), area_)),
       registrar_(config_.slam) {}
 

@@ -49,8 +49,9 @@ class Session {
  public:
   // `area` is the part of the world to cover; the grid spans its bounding
   // box plus grid.margin_m. Throws ConfigError on a bad configuration. The
-  // Session keeps its own derived copy of `config` (derive()).
-  Session(const Config& config, ExplorationArea area, Clock clock = {});
+  // Session keeps its own derived copy of `config` (derive()). Its occluder
+  // scene lives on `device` (retained), else on an Embree device of its own.
+  Session(const Config& config, ExplorationArea area, Clock clock = {}, RTCDevice device = nullptr);
 
   // Steps 1-6: points, registration against the previous scans (with loop
   // closure: earlier scans may move and are re-projected), analysis,

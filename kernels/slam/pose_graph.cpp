@@ -6,12 +6,34 @@
 #include <stdexcept>
 
 #include <amd.h>
+#include <omp.h>
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCore>
 
 #include "kernels/core/parallel.hpp"
 
 namespace vantage::slam {
+namespace {
+
+// CHOLMOD's supernodal factorisation opens OpenMP regions (a team of four per
+// large supernode update). Beside TBB's threads they cost more than they give
+// (bench_slam BM_ParkingGarage, supernodal: about 90 ms with them, 50 ms
+// without). max-active-levels is an ICV of the calling thread's data
+// environment (OpenMP 5.0, as libgomp implements it): set to 0 for the call,
+// it makes CHOLMOD's regions serial on this thread only, nowhere else in the
+// process, and the thread's own value comes back on return.
+class SerialOpenMpScope {
+ public:
+  SerialOpenMpScope() : saved_(omp_get_max_active_levels()) { omp_set_max_active_levels(0); }
+  ~SerialOpenMpScope() { omp_set_max_active_levels(saved_); }
+  SerialOpenMpScope(const SerialOpenMpScope&) = delete;
+  SerialOpenMpScope& operator=(const SerialOpenMpScope&) = delete;
+
+ private:
+  int saved_;
+};
+
+}  // namespace
 
 EdgeLinearisation edge_residual(const Eigen::Isometry3d& T_world_from, const Eigen::Isometry3d& T_world_to,
                                 const PoseEdge& e) {
@@ -248,6 +270,7 @@ double chi2(const PoseGraph& g) {
 
 PoseGraphResult optimise(PoseGraph& g, const PoseGraphParams& p) {
   validate(g);
+  const SerialOpenMpScope serial_openmp;
   PoseGraphResult res;
   const std::size_t grain = std::max<std::size_t>(p.grain, 1);
   res.chi2_initial = chi2_of(g.T_world_node, g.edges, g.priors, grain);

@@ -48,10 +48,13 @@ const std::vector<Rule>& rules() {
        {"kernels/", "engine/model/", "engine/analysis/", "engine/grid/", "engine/registration/", "engine/config/",
         "engine/session/"}},
       // The loop over the driver interfaces: drivers/*.hpp, not a backend.
-      {"engine/explore/",
-       {"kernels/core/", "engine/model/", "engine/session/", "engine/explore/", "drivers/base.hpp", "drivers/laser.hpp",
-        "drivers/turret.hpp"}},
       {"engine/simulation/", {"kernels/core/", "engine/model/", "engine/config/", "engine/simulation/", "drivers/"}},
+      // The public interface and what it is built on; the outputs library.
+      {"engine/api/", {"kernels/", "engine/", "io/", "drivers/"}},
+      // The loop over the driver interfaces (drivers/*.hpp, not a backend) and the public Engine.
+      {"engine/explore/",
+       {"engine/model/", "engine/api/vantage.hpp", "engine/explore/", "drivers/base.hpp", "drivers/laser.hpp",
+        "drivers/turret.hpp"}},
   };
   return r;
 }

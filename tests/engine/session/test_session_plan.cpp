@@ -11,6 +11,7 @@
 #include "drivers/sim/sim_base.hpp"
 #include "drivers/sim/sim_laser.hpp"
 #include "drivers/sim/sim_robot.hpp"
+#include "engine/api/engine_detail.hpp"
 #include "engine/explore/explore.hpp"
 #include "engine/session/session.hpp"
 
@@ -100,7 +101,8 @@ RunRecord refused_once(double refused_radius_m, double refused_step_m = 1.0,
   RefusingBase base(sim_base);
   sim::SimTurret turret;
   sim::MountedLaser laser(world, sim::LaserParams{}, 32, sim_base);
-  Config c;
+  RunConfig rc;
+  Config& c = rc.engine;
   c.planner.candidates.count = 100;
   c.stop.max_scans = 3;
   // The case is built so that without feedback the same place wins twice;
@@ -108,8 +110,10 @@ RunRecord refused_once(double refused_radius_m, double refused_step_m = 1.0,
   c.planner.view.quality_incidence = false;
   c.session.refused_radius_m = refused_radius_m;
   c.session.refused_step_m = refused_step_m;
-  Session session(c, world.area());
-  RunRecord run = explore(session, Robot{laser, turret, base});
+  Engine engine{Settings(rc), world.area()};
+  explore(engine, Robot{laser, turret, base});
+  const RunRecord run = engine.record();
+  const Session& session = engine.detail().session();
   const GridGeometry& geo = session.grid().geometry();
   if (steps != nullptr)
     for (const std::uint32_t cell : session.refused_step_cells())

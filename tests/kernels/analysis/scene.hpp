@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/model/scan.hpp"
+#include "kernels/core/points_from_ranges.hpp"
 
 namespace vantage::test {
 

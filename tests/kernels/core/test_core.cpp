@@ -6,6 +6,7 @@
 #include <numbers>
 #include <vector>
 
+#include "engine/model/fan_geometry.hpp"
 #include "kernels/core/parallel.hpp"
 #include "kernels/core/points_from_ranges.hpp"
 #include "kernels/core/random.hpp"

@@ -3,7 +3,8 @@
 // Beam c of profile r leaves at fan angle beta_c = first_beam + c * beam_step,
 // measured from straight up (+z) towards +x of the fan plane, and the turret
 // has turned the fan plane by psi_r about +z:
-//   d = (cos psi sin beta, sin psi sin beta, cos beta).
+//   d = (cos psi sin beta, sin psi sin beta, cos beta)
+// (kernels/core/points_from_ranges.hpp turns ranges into points this way).
 #pragma once
 
 #include <cstdint>
@@ -18,8 +19,5 @@ struct FanGeometry {
   double min_range_m = 0.5;
   double max_range_m = 20.0;
 };
-
-// Unit direction of beam (psi, beta) in the sensor frame.
-void beam_direction(double turret_rad, double beam_rad, double out[3]);
 
 }  // namespace vantage
