@@ -17,6 +17,21 @@ option(VANTAGE_WERROR "Treat warnings in vantage's own code as errors" ON)
 option(VANTAGE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VANTAGE_BUILD_BENCH "Build the Google Benchmark suites" ON)
 option(VANTAGE_BUILD_CLI "Build the vantage command-line program" ON)
+option(VANTAGE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+set(VANTAGE_SANITIZE "" CACHE STRING
+    "Sanitizers for every target, as -fsanitize takes them (address,undefined or thread); empty: none")
+
+# A sanitized build instruments our code and stops at the first report.
+if(VANTAGE_SANITIZE)
+  add_compile_options(-fsanitize=${VANTAGE_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${VANTAGE_SANITIZE})
+endif()
+if(VANTAGE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VANTAGE_FUZZ needs clang (libFuzzer): configure with CMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Every dependency comes from a Debian package (scripts/setup installs them).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -51,6 +51,10 @@ function(vantage_library)
     target_link_libraries(${_t} INTERFACE ${ARG_DEPS})
   endif()
   set_target_properties(${_t} PROPERTIES EXPORT_NAME ${ARG_NAME})
+  if(VANTAGE_SANITIZE AND ARG_SOURCES)
+    # An installed sanitized library needs its runtime in the consumer's link.
+    target_link_options(${_t} INTERFACE $<INSTALL_INTERFACE:-fsanitize=${VANTAGE_SANITIZE}>)
+  endif()
   add_library(vantage::${ARG_NAME} ALIAS ${_t})
   # The component manifest the layering test reads: name, folder, vantage deps.
   file(RELATIVE_PATH _folder "${VANTAGE_SOURCE_ROOT}" "${CMAKE_CURRENT_SOURCE_DIR}")

@@ -95,7 +95,8 @@ struct KeepOut {
   }
   std::optional<Vector2d> place(Draw& draw, double half_m, double radius_m) {
     for (int attempt = 0; attempt < 200; ++attempt) {
-      const Vector2d p(draw.uniform(-half_m, half_m), draw.uniform(-half_m, half_m));
+      const double y = draw.uniform(-half_m, half_m);  // y first: the draw order is part of the world
+      const Vector2d p(draw.uniform(-half_m, half_m), y);
       if (free(p, radius_m)) {
         discs.emplace_back(p, radius_m);
         return p;
@@ -165,9 +166,12 @@ World make_structured_world(std::uint64_t seed, RTCDevice device) {
     const int k = static_cast<int>(b);
     if (k < parks) {  // parks first (their position varies with the seed through the trees)
       const Vector2d spots[3] = {{-4, -4}, {4, -3}, {0, 4}};
-      for (int t = 0; t < 3; ++t)
-        add_tree(mesh, h, c + spots[t] + Vector2d(draw.uniform(-1.5, 1.5), draw.uniform(-1.5, 1.5)), draw.uniform(2, 3),
-                 draw.uniform(1.8, 2.6), seed, 0x63 + static_cast<std::uint64_t>(t));
+      for (int t = 0; t < 3; ++t) {
+        const double crown_radius = draw.uniform(1.8, 2.6), trunk_height = draw.uniform(2, 3);
+        const double dy = draw.uniform(-1.5, 1.5), dx = draw.uniform(-1.5, 1.5);
+        add_tree(mesh, h, c + spots[t] + Vector2d(dx, dy), trunk_height, crown_radius, seed,
+                 0x63 + static_cast<std::uint64_t>(t));
+      }
       continue;
     }
     const double setback = draw.uniform(1.0, 2.0);
@@ -194,8 +198,10 @@ World make_cluttered_world(std::uint64_t seed, RTCDevice device) {
   std::vector<Hill> mounds;
   for (int k = 0; k < 3; ++k) {
     Vector2d c;
-    do c = Vector2d(draw.uniform(-30, 30), draw.uniform(-30, 30));
-    while (c.norm() < 12.0 || std::abs(c.y()) < 9.0);
+    do {
+      const double y = draw.uniform(-30, 30);
+      c = Vector2d(draw.uniform(-30, 30), y);
+    } while (c.norm() < 12.0 || std::abs(c.y()) < 9.0);
     mounds.push_back({c, draw.uniform(5.0, 7.0), draw.uniform(2.5, 3.5)});
   }
   // A ravine along y, 3.5 m deep with 65-degree walls; the one crossing is a bridge.
@@ -271,8 +277,10 @@ World make_cluttered_world(std::uint64_t seed, RTCDevice device) {
     add_gable_roof(mesh, f, hi + 3.5, 1.5, label::building);
   }
   for (int k = 0; k < 6; ++k)
-    if (auto at = keep.place(draw, 32, 3.0))
-      add_tree(mesh, h, *at, draw.uniform(2, 3.5), draw.uniform(1.8, 2.8), seed, 0x80 + static_cast<std::uint64_t>(k));
+    if (auto at = keep.place(draw, 32, 3.0)) {
+      const double crown_radius = draw.uniform(1.8, 2.8), trunk_height = draw.uniform(2, 3.5);
+      add_tree(mesh, h, *at, trunk_height, crown_radius, seed, 0x80 + static_cast<std::uint64_t>(k));
+    }
   for (int k = 0; k < 14; ++k) {
     const double r = draw.uniform(0.4, 1.5);
     if (auto at = keep.place(draw, 33, r + 0.5)) add_rock(mesh, h, *at, r, seed, 0x90 + static_cast<std::uint64_t>(k));

@@ -1,10 +1,17 @@
 # cmake -DCXX=... -DINCLUDES="a|b|c" -DWORK=dir -P check_public_header.cmake
 # Fails when the include closure of a file that includes only
 # <vantage/vantage.hpp> holds an Embree, TBB, CHOLMOD, OpenMP, nanoflann,
-# toml++ or kernels/ header (what g++ -M lists).
+# toml++ or kernels/ header (what g++ -M lists). clang's -M also lists the
+# headers libstdc++ only probes with __has_include (<tbb/tbb.h> among them),
+# so with clang the check reads the include tree of -H instead.
 file(MAKE_DIRECTORY "${WORK}")
 file(WRITE "${WORK}/only_vantage.cpp" "#include <vantage/vantage.hpp>\nint main() { return 0; }\n")
-set(flags -std=c++20 -M)
+execute_process(COMMAND "${CXX}" --version OUTPUT_VARIABLE version)
+if(version MATCHES "clang")
+  set(flags -std=c++20 -H -fsyntax-only)
+else()
+  set(flags -std=c++20 -M)
+endif()
 string(REPLACE "|" ";" INCLUDES "${INCLUDES}")
 foreach(dir IN LISTS INCLUDES)
   list(APPEND flags "-I${dir}")
@@ -13,6 +20,10 @@ execute_process(COMMAND "${CXX}" ${flags} "${WORK}/only_vantage.cpp" RESULT_VARI
                 ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "the public header does not compile on its own:\n${err}")
+endif()
+if(version MATCHES "clang")
+  set(deps "${err}")  # -H prints one header a line, after dots for its depth
+  string(REGEX REPLACE "(^|\n)\\.+ " "\\1" deps "${deps}")
 endif()
 string(REGEX REPLACE "[ \\\\\n]+" ";" deps "${deps}")
 set(bad "")

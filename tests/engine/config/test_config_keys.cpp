@@ -192,8 +192,8 @@ TEST(ConfigKeys, ShippedDefaultsFileIsTheGeneratedOne) {
   const std::string text = read_file(std::string(VANTAGE_SOURCE_DIR) + "/engine/config/defaults.toml");
   RunConfig defaults;
   EXPECT_EQ(text, to_toml(defaults)) << "regenerate it: vantage config > engine/config/defaults.toml";
-  const RunConfig back = parse_run_config(text, "defaults.toml");
-  EXPECT_EQ(std::memcmp(&back, &defaults, sizeof back), 0);
+  // Read back, every key holds its default again (the texts print each value exactly).
+  EXPECT_EQ(to_toml(parse_run_config(text, "defaults.toml")), text);
 }
 
 TEST(ConfigKeys, ConfigurationReferenceIsTheGeneratedOne) {
