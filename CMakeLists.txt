@@ -43,6 +43,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(nanoflann REQUIRED)
+find_package(liblzf REQUIRED)           # PCD binary_compressed
 find_package(OpenMP REQUIRED COMPONENTS CXX)  # CHOLMOD's runtime, linked by kernels/slam
 if(VANTAGE_BUILD_CLI)
   find_package(CLI11 REQUIRED)

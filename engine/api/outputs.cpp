@@ -14,4 +14,6 @@ void write_outputs(const std::filesystem::path& dir, const Engine& engine, const
   }
 }
 
+void remove_outputs(const std::filesystem::path& dir) { io::remove_outputs(dir); }
+
 }  // namespace vantage

@@ -11,8 +11,11 @@ template <class Error>
 std::string read_whole_file(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw Error(path.string() + ": is a directory");
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw Error(path.string() + ": not a regular file (a device or pipe)");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw Error(path.string() + ": cannot open for reading (missing?)");
+  if (!in) throw Error(path.string() + ": cannot open for reading (missing or unreadable)");
   const std::streamoff size = in.tellg();
   if (size < 0) throw Error(path.string() + ": cannot determine the file size");
   std::string bytes(static_cast<std::size_t>(size), '\0');

@@ -1,24 +1,34 @@
 #include "io/g2o/g2o.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <system_error>
 #include <unordered_map>
 
+#include <Eigen/Eigenvalues>
+
+#include "io/core/atomic_file.hpp"
+#include "io/core/read_file.hpp"
+
 namespace vantage::io {
 namespace {
 
-[[noreturn]] void fail(const std::filesystem::path& path, std::size_t line, const std::string& what) {
-  throw G2oError(path.string() + ": line " + std::to_string(line) + ": " + what);
+// Poses and information entries beyond these are not a pose graph: the
+// solver's squares of them would overflow.
+constexpr double kMaxCoordinate = 1e6;
+constexpr double kMaxInformation = 1e15;
+
+[[noreturn]] void fail(const std::string& path, std::size_t line, const std::string& what) {
+  throw G2oError(path + ": line " + std::to_string(line) + ": " + what);
 }
 
 const char* const pose_fields[7] = {"x", "y", "z", "qx", "qy", "qz", "qw"};
 
 // Reads the pose fields; quaternion must be non-zero (it is normalised).
-Eigen::Isometry3d read_pose(const std::filesystem::path& path, std::size_t line, const std::string& tag,
+Eigen::Isometry3d read_pose(const std::string& path, std::size_t line, const std::string& tag,
                             const std::vector<std::string>& tok, std::size_t first) {
   double v[7];
   for (std::size_t k = 0; k < 7; ++k) {
@@ -26,17 +36,21 @@ Eigen::Isometry3d read_pose(const std::filesystem::path& path, std::size_t line,
     const auto r = std::from_chars(s.data(), s.data() + s.size(), v[k]);
     if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v[k]))
       fail(path, line, tag + " field " + pose_fields[k] + ": '" + s + "' is not a finite number");
+    if (k < 3 && !(std::fabs(v[k]) <= kMaxCoordinate))
+      fail(path, line, tag + " field " + pose_fields[k] + ": '" + s + "' is beyond ±1e6");
   }
-  const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
-  if (!(q.norm() > 1e-12)) fail(path, line, tag + ": zero quaternion");
+  // Scaled first, so a huge but finite quaternion normalises without overflow.
+  const double largest = std::max({std::fabs(v[3]), std::fabs(v[4]), std::fabs(v[5]), std::fabs(v[6])});
+  const Eigen::Quaterniond q(v[6] / largest, v[3] / largest, v[4] / largest, v[5] / largest);
+  if (!(largest > 0.0) || !(q.norm() > 1e-12)) fail(path, line, tag + ": zero quaternion");
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = q.normalized().toRotationMatrix();
   T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
   return T;
 }
 
-std::int64_t read_id(const std::filesystem::path& path, std::size_t line, const std::string& tag,
-                     const std::string& field, const std::string& s) {
+std::int64_t read_id(const std::string& path, std::size_t line, const std::string& tag, const std::string& field,
+                     const std::string& s) {
   std::int64_t id = 0;
   const auto r = std::from_chars(s.data(), s.data() + s.size(), id);
   if (r.ec != std::errc() || r.ptr != s.data() + s.size())
@@ -46,9 +60,7 @@ std::int64_t read_id(const std::filesystem::path& path, std::size_t line, const 
 
 }  // namespace
 
-G2oGraph read_g2o(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw G2oError(path.string() + ": cannot read the file");
+G2oGraph parse_g2o(std::string_view text, const std::string& path) {
   G2oGraph out;
   std::unordered_map<std::int64_t, std::uint32_t> index;
   struct PendingEdge {
@@ -59,7 +71,11 @@ G2oGraph read_g2o(const std::filesystem::path& path) {
   std::vector<PendingEdge> edges;
   std::vector<std::pair<std::size_t, std::int64_t>> fixes;
   std::size_t line_no = 0;
-  for (std::string line; std::getline(in, line);) {
+  for (std::size_t pos = 0; pos < text.size();) {
+    std::size_t eol = text.find('\n', pos);
+    if (eol == std::string_view::npos) eol = text.size();
+    const std::string line(text.substr(pos, eol - pos));
+    pos = eol + 1;
     ++line_no;
     std::istringstream ls(line);
     std::vector<std::string> tok;
@@ -84,13 +100,19 @@ G2oGraph read_g2o(const std::filesystem::path& path) {
           double v = 0.0;
           const std::string& s = tok[k];
           const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
-          if (res.ec != std::errc() || res.ptr != s.data() + s.size() || !std::isfinite(v))
+          if (res.ec != std::errc() || res.ptr != s.data() + s.size() || !(std::fabs(v) <= kMaxInformation))
             fail(path, line_no,
                  tag + " information(" + std::to_string(r) + "," + std::to_string(c) + "): '" + s +
-                     "' is not a finite number");
+                     "' is not a finite number within ±1e15");
           e.edge.information(r, c) = v;
           e.edge.information(c, r) = v;
         }
+      // Every error direction weighs >= 0: a negative weight rewards error.
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(e.edge.information);
+      if (!(eig.eigenvalues().minCoeff() >= -1e-9 * eig.eigenvalues().cwiseAbs().maxCoeff()))
+        fail(path, line_no,
+             tag + " information: not positive semi-definite (smallest eigenvalue " +
+                 std::to_string(eig.eigenvalues().minCoeff()) + ")");
       edges.push_back(e);
     } else if (tag == "FIX") {
       for (std::size_t k = 1; k < tok.size(); ++k)
@@ -99,7 +121,7 @@ G2oGraph read_g2o(const std::filesystem::path& path) {
       fail(path, line_no, "unsupported tag '" + tag + "' (VERTEX_SE3:QUAT, EDGE_SE3:QUAT and FIX are read)");
     }
   }
-  if (out.ids.empty()) throw G2oError(path.string() + ": no VERTEX_SE3:QUAT");
+  if (out.ids.empty()) throw G2oError(path + ": no VERTEX_SE3:QUAT");
   auto node = [&](std::size_t line, std::int64_t id, const char* field) {
     const auto it = index.find(id);
     if (it == index.end())
@@ -124,40 +146,41 @@ G2oGraph read_g2o(const std::filesystem::path& path) {
   return out;
 }
 
+G2oGraph read_g2o(const std::filesystem::path& path) {
+  return parse_g2o(read_whole_file<G2oError>(path), path.string());
+}
+
 void write_g2o(const std::filesystem::path& path, const G2oGraph& g) {
   const auto& G = g.graph;
   if (g.ids.size() != G.T_world_node.size())
     throw G2oError(path.string() + ": " + std::to_string(g.ids.size()) + " ids for " +
                    std::to_string(G.T_world_node.size()) + " nodes");
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw G2oError(tmp.string() + ": cannot write");
-    out.precision(17);
-    auto pose = [&](const Eigen::Isometry3d& T) {
-      const Eigen::Quaterniond q(T.linear());
-      out << T.translation().x() << ' ' << T.translation().y() << ' ' << T.translation().z() << ' ' << q.x() << ' '
-          << q.y() << ' ' << q.z() << ' ' << q.w();
-    };
-    for (std::size_t i = 0; i < G.T_world_node.size(); ++i) {
-      out << "VERTEX_SE3:QUAT " << g.ids[i] << ' ';
-      pose(G.T_world_node[i]);
-      out << '\n';
-    }
-    for (const auto& e : G.edges) {
-      out << "EDGE_SE3:QUAT " << g.ids[e.from] << ' ' << g.ids[e.to] << ' ';
-      pose(e.T_from_to);
-      for (int r = 0; r < 6; ++r)
-        for (int c = r; c < 6; ++c) out << ' ' << e.information(r, c);
-      out << '\n';
-    }
-    for (std::size_t i = 0; i < G.fixed.size(); ++i)
-      if (G.fixed[i]) out << "FIX " << g.ids[i] << '\n';
-    out.flush();
-    if (!out) throw G2oError(tmp.string() + ": write failed");
+  std::ostringstream out;
+  out.precision(17);
+  auto pose = [&](const Eigen::Isometry3d& T) {
+    const Eigen::Quaterniond q(T.linear());
+    out << T.translation().x() << ' ' << T.translation().y() << ' ' << T.translation().z() << ' ' << q.x() << ' '
+        << q.y() << ' ' << q.z() << ' ' << q.w();
+  };
+  for (std::size_t i = 0; i < G.T_world_node.size(); ++i) {
+    if (!G.T_world_node[i].matrix().allFinite())
+      throw G2oError(path.string() + ": vertex " + std::to_string(g.ids[i]) + " has a non-finite pose");
+    out << "VERTEX_SE3:QUAT " << g.ids[i] << ' ';
+    pose(G.T_world_node[i]);
+    out << '\n';
   }
-  std::filesystem::rename(tmp, path);
+  for (const auto& e : G.edges) {
+    out << "EDGE_SE3:QUAT " << g.ids[e.from] << ' ' << g.ids[e.to] << ' ';
+    pose(e.T_from_to);
+    for (int r = 0; r < 6; ++r)
+      for (int c = r; c < 6; ++c) out << ' ' << e.information(r, c);
+    out << '\n';
+  }
+  for (std::size_t i = 0; i < G.fixed.size(); ++i)
+    if (G.fixed[i]) out << "FIX " << g.ids[i] << '\n';
+  AtomicFile<G2oError> file(path);
+  file.write(out.str());
+  file.commit();
 }
 
 }  // namespace vantage::io

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "kernels/core/pose_graph_types.hpp"
@@ -25,9 +27,13 @@ struct G2oGraph {
 };
 
 // Unknown tags are an error (not skipped), so a graph is never half read.
+// Poses beyond ±1e6, information entries beyond ±1e15 and information
+// matrices that are not positive semi-definite are refused.
 G2oGraph read_g2o(const std::filesystem::path& path);
+// The same from text in memory; `name` stands for the file in messages.
+G2oGraph parse_g2o(std::string_view text, const std::string& name);
 
-// Same tags; through a temporary file beside `path`, then renamed.
+// Same tags; written whole or not at all (io/core/atomic_file.hpp).
 void write_g2o(const std::filesystem::path& path, const G2oGraph& g);
 
 }  // namespace vantage::io

@@ -140,15 +140,17 @@ void write_ros_map(const std::filesystem::path& base, const OccupancyGrid& grid,
 }
 
 RosMapInfo read_ros_map_yaml(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  const std::string bytes = read_whole_file<MapError>(path);
+  return parse_ros_map_yaml(read_whole_file<MapError>(path), path.string());
+}
+
+RosMapInfo parse_ros_map_yaml(std::string_view bytes, const std::string& file) {
   RosMapInfo info;
   std::set<std::string> seen;
   std::size_t pos = 0;
   std::size_t line_no = 0;
   while (pos < bytes.size()) {
     std::size_t eol = bytes.find('\n', pos);
-    if (eol == std::string::npos) eol = bytes.size();
+    if (eol == std::string_view::npos) eol = bytes.size();
     std::string_view raw(bytes.data() + pos, eol - pos);
     pos = eol + 1;
     ++line_no;

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "io/maps/image.hpp"
@@ -57,5 +58,7 @@ void write_ros_map(const std::filesystem::path& base, const OccupancyGrid& grid,
 
 // Parses the flat YAML map_server reads; errors name the file, line and key.
 RosMapInfo read_ros_map_yaml(const std::filesystem::path& path);
+// The same from text in memory; `name` stands for the file in messages.
+RosMapInfo parse_ros_map_yaml(std::string_view text, const std::string& name);
 
 }  // namespace vantage::io

@@ -1,8 +1,11 @@
 #include "io/outputs/outputs.hpp"
 
 #include <array>
+#include <string>
+#include <system_error>
 #include <vector>
 
+#include "io/core/files.hpp"
 #include "io/maps/map_figure.hpp"
 #include "io/maps/png.hpp"
 #include "io/maps/ros_map.hpp"
@@ -56,9 +59,27 @@ void write_maps(const std::filesystem::path& dir, const GridMap& navigation, con
   write_png(dir / "quality.png", map_figure(quality.value, geometry_of(quality), path, scans, style));
 }
 
+const std::vector<std::string>& output_files() {
+  // report.json first: removing a set starts with its mark of completion.
+  static const std::vector<std::string> names = {"report.json", "report.md",   "trajectory.csv", "model.ply",
+                                                 "navmap.pgm",  "navmap.yaml", "navmap.png",     "quality.png"};
+  return names;
+}
+
+void remove_outputs(const std::filesystem::path& dir) {
+  for (const std::string& name : output_files()) {
+    std::error_code ec;
+    std::filesystem::remove(dir / name, ec);
+    if (ec) throw FileError((dir / name).string() + ": cannot remove the previous run's output: " + ec.message());
+  }
+}
+
 void write_outputs(const std::filesystem::path& dir, const RunRecord& run, const GridMap& navigation,
                    const GridMap& quality, const ModelMesh* model) {
-  std::filesystem::create_directories(dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw FileError(dir.string() + ": cannot create the output folder" + (ec ? ": " + ec.message() : std::string()));
   if (model != nullptr) write_model(dir / "model.ply", *model);
   write_maps(dir, navigation, quality, run);
   write_reports(dir, run);

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "engine/model/exports.hpp"
 #include "engine/model/run_record.hpp"
@@ -22,9 +24,16 @@ void write_maps(const std::filesystem::path& dir, const GridMap& navigation, con
                 const RunRecord& run);
 
 // Everything above into `dir` (created if missing): the model when given,
-// the maps, trajectory.csv, report.json and report.md. Each file is written
-// whole or not at all.
+// the maps, trajectory.csv, report.md and, last, report.json. Each file is
+// written whole or not at all, so a folder with report.json holds the whole
+// set of one run.
 void write_outputs(const std::filesystem::path& dir, const RunRecord& run, const GridMap& navigation,
                    const GridMap& quality, const ModelMesh* model = nullptr);
+
+// The names write_outputs writes, report.json first.
+const std::vector<std::string>& output_files();
+// Removes a previous run's outputs from `dir` (report.json first), so a new
+// run never leaves its files beside another's; FileError when one cannot go.
+void remove_outputs(const std::filesystem::path& dir);
 
 }  // namespace vantage::io

@@ -1,17 +1,28 @@
 #include "io/pcd/pcd.hpp"
 
+#include <lzf.h>
+
 #include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <fstream>
+#include <limits>
 #include <sstream>
 #include <system_error>
+
+#include "io/core/atomic_file.hpp"
+#include "io/core/bounded.hpp"
+#include "io/core/read_file.hpp"
 
 namespace vantage::io {
 namespace {
 
 static_assert(std::endian::native == std::endian::little, "PCD binary is read as little-endian");
+
+// A point of more bytes or values than this is not a point cloud.
+constexpr std::uint64_t kMaxPointBytes = 1u << 16;
+// LZF turns at most 3 bytes into 264 (a back-reference of its longest length).
+constexpr std::uint64_t kMaxLzfRatio = 88;
 
 struct Field {
   std::string name;
@@ -21,116 +32,73 @@ struct Field {
   std::size_t offset = 0;  // bytes from the start of a point (binary) or token index (ascii)
 };
 
-[[noreturn]] void fail(const std::filesystem::path& path, const std::string& where, const std::string& what) {
-  throw PcdError(path.string() + ": " + where + ": " + what);
-}
+enum class Data { ascii, binary, binary_compressed };
 
-std::vector<std::string> split(const std::string& line) {
-  std::istringstream in(line);
+struct Header {
+  std::vector<Field> fields;
+  std::uint32_t width = 0, height = 1;
+  std::uint64_t points = 0;
+  Data data = Data::ascii;
+  std::size_t stride = 0, tokens = 0;  // bytes and values of one point
+  std::size_t x = 0, y = 0, z = 0;     // field indices
+  std::size_t body = 0, line = 0;      // where the points start
+  Eigen::Isometry3d T_world_sensor = Eigen::Isometry3d::Identity();
+};
+
+struct Reader {
+  std::string_view bytes;
+  const std::string& name;
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw PcdError(name + ": " + where + ": " + what);
+  }
+
+  std::uint64_t count(const std::string& where, const std::string& token) const {
+    std::uint64_t v = 0;
+    const auto* end = token.data() + token.size();
+    const auto r = std::from_chars(token.data(), end, v);
+    if (r.ec != std::errc() || r.ptr != end) fail(where, "'" + token + "' is not a count");
+    return v;
+  }
+
+  double number(const std::string& where, std::string_view token) const {
+    double v = 0.0;
+    const auto* end = token.data() + token.size();
+    const auto r = std::from_chars(token.data(), end, v);
+    if (r.ec != std::errc() || r.ptr != end) fail(where, "'" + std::string(token) + "' is not a number");
+    return v;
+  }
+
+  Header header() const;
+  void points(const Header& h, PcdCloud& cloud) const;
+};
+
+std::vector<std::string> split(std::string_view line) {
   std::vector<std::string> out;
-  for (std::string t; in >> t;) out.push_back(t);
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    const std::size_t b = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
+    if (i > b) out.emplace_back(line.substr(b, i - b));
+  }
   return out;
 }
 
-std::size_t to_size(const std::filesystem::path& path, const std::string& where, const std::string& token) {
-  std::size_t v = 0;
-  const auto* end = token.data() + token.size();
-  const auto r = std::from_chars(token.data(), end, v);
-  if (r.ec != std::errc() || r.ptr != end) fail(path, where, "'" + token + "' is not a count");
-  return v;
-}
-
-double to_double(const std::filesystem::path& path, const std::string& where, const std::string& token) {
-  double v = 0.0;
-  const auto* end = token.data() + token.size();
-  const auto r = std::from_chars(token.data(), end, v);
-  if (r.ec != std::errc() || r.ptr != end) fail(path, where, "'" + token + "' is not a number");
-  return v;
-}
-
-// One scalar of a binary point, as double.
-double read_scalar(const char* p, const Field& f) {
-  switch (f.type) {
-    case 'F':
-      if (f.size == 4) {
-        float v;
-        std::memcpy(&v, p, 4);
-        return v;
-      }
-      {
-        double v;
-        std::memcpy(&v, p, 8);
-        return v;
-      }
-    case 'I':
-      if (f.size == 1) {
-        std::int8_t v;
-        std::memcpy(&v, p, 1);
-        return v;
-      }
-      if (f.size == 2) {
-        std::int16_t v;
-        std::memcpy(&v, p, 2);
-        return v;
-      }
-      if (f.size == 4) {
-        std::int32_t v;
-        std::memcpy(&v, p, 4);
-        return v;
-      }
-      {
-        std::int64_t v;
-        std::memcpy(&v, p, 8);
-        return static_cast<double>(v);
-      }
-    default:
-      if (f.size == 1) {
-        std::uint8_t v;
-        std::memcpy(&v, p, 1);
-        return v;
-      }
-      if (f.size == 2) {
-        std::uint16_t v;
-        std::memcpy(&v, p, 2);
-        return v;
-      }
-      if (f.size == 4) {
-        std::uint32_t v;
-        std::memcpy(&v, p, 4);
-        return v;
-      }
-      {
-        std::uint64_t v;
-        std::memcpy(&v, p, 8);
-        return static_cast<double>(v);
-      }
-  }
-}
-
-}  // namespace
-
-PcdCloud read_pcd(const std::filesystem::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) fail(path, "open", "cannot read the file");
-  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-
-  PcdCloud cloud;
-  std::vector<Field> fields;
-  std::vector<std::size_t> sizes, counts;
+Header Reader::header() const {
+  Header h;
+  std::vector<std::uint64_t> sizes, counts;
   std::vector<char> types;
-  std::size_t points = 0;
-  bool have_points = false, have_width = false, have_height = false;
-  std::string data;
-  std::size_t pos = 0, line_no = 0;
-  while (data.empty()) {
-    if (pos >= bytes.size()) fail(path, "header", "ends before a DATA line");
+  bool have_points = false, have_width = false, have_data = false;
+  std::size_t pos = 0;
+  while (!have_data) {
+    if (pos >= bytes.size()) fail("header", "ends before a DATA line");
     std::size_t eol = bytes.find('\n', pos);
-    if (eol == std::string::npos) eol = bytes.size();
-    std::string line = bytes.substr(pos, eol - pos);
+    if (eol == std::string_view::npos) eol = bytes.size();
+    const std::string_view line = bytes.substr(pos, eol - pos);
     pos = eol + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::string where = "line " + std::to_string(line_no);
+    ++h.line;
+    const std::string where = "line " + std::to_string(h.line);
     if (line.empty() || line[0] == '#') continue;
     const auto tok = split(line);
     if (tok.empty()) continue;
@@ -138,155 +106,237 @@ PcdCloud read_pcd(const std::filesystem::path& path) {
     const std::vector<std::string> args(tok.begin() + 1, tok.end());
     if (key == "VERSION") {
     } else if (key == "FIELDS") {
-      for (const auto& a : args) fields.push_back(Field{a});
+      for (const auto& a : args) h.fields.push_back(Field{a});
     } else if (key == "SIZE") {
       for (const auto& a : args) {
-        const std::size_t s = to_size(path, where + " SIZE", a);
-        if (s != 1 && s != 2 && s != 4 && s != 8) fail(path, where + " SIZE", "size " + a + " is not 1, 2, 4 or 8");
+        const std::uint64_t s = count(where + " SIZE", a);
+        if (s != 1 && s != 2 && s != 4 && s != 8) fail(where + " SIZE", "size " + a + " is not 1, 2, 4 or 8");
         sizes.push_back(s);
       }
     } else if (key == "TYPE") {
       for (const auto& a : args) {
         if (a.size() != 1 || (a[0] != 'F' && a[0] != 'I' && a[0] != 'U'))
-          fail(path, where + " TYPE", "type '" + a + "' is not F, I or U");
+          fail(where + " TYPE", "type '" + a + "' is not F, I or U");
         types.push_back(a[0]);
       }
     } else if (key == "COUNT") {
-      for (const auto& a : args) counts.push_back(to_size(path, where + " COUNT", a));
+      for (const auto& a : args) {
+        const std::uint64_t c = count(where + " COUNT", a);
+        if (c == 0 || c > kMaxPointBytes) fail(where + " COUNT", "count " + a + " is not 1 to 65536");
+        counts.push_back(c);
+      }
     } else if (key == "WIDTH" && args.size() == 1) {
-      cloud.width = static_cast<std::uint32_t>(to_size(path, where + " WIDTH", args[0]));
+      const std::uint64_t w = count(where + " WIDTH", args[0]);
+      if (w > std::numeric_limits<std::uint32_t>::max()) fail(where + " WIDTH", args[0] + " exceeds 32 bits");
+      h.width = static_cast<std::uint32_t>(w);
       have_width = true;
     } else if (key == "HEIGHT" && args.size() == 1) {
-      cloud.height = static_cast<std::uint32_t>(to_size(path, where + " HEIGHT", args[0]));
-      have_height = true;
+      const std::uint64_t v = count(where + " HEIGHT", args[0]);
+      if (v > std::numeric_limits<std::uint32_t>::max()) fail(where + " HEIGHT", args[0] + " exceeds 32 bits");
+      h.height = static_cast<std::uint32_t>(v);
     } else if (key == "POINTS" && args.size() == 1) {
-      points = to_size(path, where + " POINTS", args[0]);
+      h.points = count(where + " POINTS", args[0]);
       have_points = true;
     } else if (key == "VIEWPOINT") {
-      if (args.size() != 7) fail(path, where + " VIEWPOINT", "expected 7 numbers, got " + std::to_string(args.size()));
+      if (args.size() != 7) fail(where + " VIEWPOINT", "expected 7 numbers, got " + std::to_string(args.size()));
       double v[7];
-      for (int i = 0; i < 7; ++i) v[i] = to_double(path, where + " VIEWPOINT", args[static_cast<std::size_t>(i)]);
-      const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
-      if (!(q.norm() > 0.0)) fail(path, where + " VIEWPOINT", "zero quaternion");
-      cloud.T_world_sensor.linear() = q.normalized().toRotationMatrix();
-      cloud.T_world_sensor.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
-    } else if (key == "DATA" && args.size() == 1) {
-      data = args[0];
-      if (data != "ascii" && data != "binary") {
-        if (data == "binary_compressed") fail(path, where + " DATA", "binary_compressed is not supported");
-        fail(path, where + " DATA", "unknown data kind '" + data + "'");
+      for (int i = 0; i < 7; ++i) {
+        v[i] = number(where + " VIEWPOINT", args[static_cast<std::size_t>(i)]);
+        if (!(std::fabs(v[i]) <= 1e6)) fail(where + " VIEWPOINT", "'" + args[i] + "' is not finite (or beyond 1e6)");
       }
+      const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+      if (!(q.norm() > 1e-9)) fail(where + " VIEWPOINT", "zero quaternion");
+      h.T_world_sensor.linear() = q.normalized().toRotationMatrix();
+      h.T_world_sensor.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+    } else if (key == "DATA" && args.size() == 1) {
+      if (args[0] == "ascii") {
+        h.data = Data::ascii;
+      } else if (args[0] == "binary") {
+        h.data = Data::binary;
+      } else if (args[0] == "binary_compressed") {
+        h.data = Data::binary_compressed;
+      } else {
+        fail(where + " DATA", "unknown data kind '" + args[0] + "' (ascii, binary or binary_compressed)");
+      }
+      have_data = true;
     } else {
-      fail(path, where, "unknown or malformed header keyword '" + key + "'");
+      fail(where, "unknown or malformed header keyword '" + key + "'");
     }
   }
-  if (fields.empty()) fail(path, "header", "no FIELDS");
-  if (counts.empty()) counts.assign(fields.size(), 1);
-  if (sizes.size() != fields.size())
-    fail(path, "header SIZE", std::to_string(sizes.size()) + " sizes for " + std::to_string(fields.size()) + " fields");
-  if (types.size() != fields.size())
-    fail(path, "header TYPE", std::to_string(types.size()) + " types for " + std::to_string(fields.size()) + " fields");
-  if (counts.size() != fields.size())
-    fail(path, "header COUNT",
-         std::to_string(counts.size()) + " counts for " + std::to_string(fields.size()) + " fields");
-  if (!have_width) fail(path, "header", "no WIDTH");
-  if (!have_height) cloud.height = 1;
-  const std::size_t grid = static_cast<std::size_t>(cloud.width) * cloud.height;
-  if (!have_points) points = grid;
-  if (points != grid) fail(path, "header POINTS", std::to_string(points) + " != WIDTH*HEIGHT " + std::to_string(grid));
-
-  std::size_t stride = 0, tokens = 0;
-  int ix = -1, iy = -1, iz = -1;
-  for (std::size_t i = 0; i < fields.size(); ++i) {
-    Field& f = fields[i];
-    f.size = sizes[i];
+  h.body = pos;
+  const std::size_t n = h.fields.size();
+  if (n == 0) fail("header", "no FIELDS");
+  if (counts.empty()) counts.assign(n, 1);
+  if (sizes.size() != n)
+    fail("header SIZE", std::to_string(sizes.size()) + " sizes for " + std::to_string(n) + " fields");
+  if (types.size() != n)
+    fail("header TYPE", std::to_string(types.size()) + " types for " + std::to_string(n) + " fields");
+  if (counts.size() != n)
+    fail("header COUNT", std::to_string(counts.size()) + " counts for " + std::to_string(n) + " fields");
+  if (!have_width) fail("header", "no WIDTH");
+  const std::uint64_t grid = static_cast<std::uint64_t>(h.width) * h.height;
+  if (!have_points) h.points = grid;
+  if (h.points != grid) fail("header POINTS", std::to_string(h.points) + " != WIDTH*HEIGHT " + std::to_string(grid));
+  bool have[3] = {false, false, false};
+  for (std::size_t i = 0; i < n; ++i) {
+    Field& f = h.fields[i];
+    f.size = static_cast<std::size_t>(sizes[i]);
     f.type = types[i];
-    f.count = counts[i];
+    f.count = static_cast<std::size_t>(counts[i]);
     if (f.type == 'F' && f.size != 4 && f.size != 8)
-      fail(path, "header field " + f.name, "float of size " + std::to_string(f.size));
-    f.offset = data == "binary" ? stride : tokens;
-    stride += f.size * f.count;
-    tokens += f.count;
-    cloud.fields.push_back(f.name);
-    if (f.name == "x") ix = static_cast<int>(i);
-    if (f.name == "y") iy = static_cast<int>(i);
-    if (f.name == "z") iz = static_cast<int>(i);
+      fail("header field " + f.name, "float of size " + std::to_string(f.size));
+    f.offset = h.data == Data::ascii ? h.tokens : h.stride;
+    h.stride += f.size * f.count;  // each term <= 8 * 65536: no overflow below the check
+    h.tokens += f.count;
+    if (h.stride > kMaxPointBytes) fail("header", "a point of more than 65536 bytes");
+    for (int a = 0; a < 3; ++a)
+      if (f.name == std::string(1, static_cast<char>('x' + a)) && !have[a]) {
+        (a == 0 ? h.x : a == 1 ? h.y : h.z) = i;
+        have[a] = true;
+      }
   }
-  if (ix < 0 || iy < 0 || iz < 0) fail(path, "header FIELDS", "needs fields x, y and z");
-  const Field& fx = fields[static_cast<std::size_t>(ix)];
-  const Field& fy = fields[static_cast<std::size_t>(iy)];
-  const Field& fz = fields[static_cast<std::size_t>(iz)];
+  if (!have[0] || !have[1] || !have[2]) fail("header FIELDS", "needs fields x, y and z");
+  return h;
+}
 
-  cloud.points.reserve(points);
-  auto keep = [&](double x, double y, double z) {
-    if (std::isfinite(x) && std::isfinite(y) && std::isfinite(z))
-      cloud.points.push_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
+// One scalar of a binary point, as double.
+double read_scalar(const char* p, const Field& f) {
+  auto load = [p](auto v) {
+    std::memcpy(&v, p, sizeof(v));
+    return static_cast<double>(v);
   };
-  if (data == "binary") {
-    const std::size_t need = points * stride;
-    if (bytes.size() < pos || bytes.size() - pos < need) {
-      const std::size_t have = bytes.size() > pos ? bytes.size() - pos : 0;
-      fail(path, "byte " + std::to_string(pos + (have / stride) * stride),
-           "truncated at point " + std::to_string(have / stride) + " of " + std::to_string(points) + " (" +
-               std::to_string(need) + " bytes of point data expected, " + std::to_string(have) + " present)");
+  switch (f.type) {
+    case 'F': return f.size == 4 ? load(float{}) : load(double{});
+    case 'I':
+      return f.size == 1   ? load(std::int8_t{})
+             : f.size == 2 ? load(std::int16_t{})
+             : f.size == 4 ? load(std::int32_t{})
+                           : load(std::int64_t{});
+    default:
+      return f.size == 1   ? load(std::uint8_t{})
+             : f.size == 2 ? load(std::uint16_t{})
+             : f.size == 4 ? load(std::uint32_t{})
+                           : load(std::uint64_t{});
+  }
+}
+
+void Reader::points(const Header& h, PcdCloud& cloud) const {
+  const std::uint64_t left = bytes.size() - std::min(h.body, bytes.size());
+  // Non-finite points (an organized cloud's placeholders) are dropped, and so
+  // are values a float cannot hold.
+  auto keep = [&](double x, double y, double z) {
+    const float fx = static_cast<float>(x), fy = static_cast<float>(y), fz = static_cast<float>(z);
+    if (std::isfinite(fx) && std::isfinite(fy) && std::isfinite(fz)) cloud.points.push_back(fx, fy, fz);
+  };
+  const Field& X = h.fields[h.x];
+  const Field& Y = h.fields[h.y];
+  const Field& Z = h.fields[h.z];
+  if (h.data == Data::binary) {
+    if (!fits(h.points, h.stride, left)) {
+      const std::uint64_t whole = left / h.stride;
+      fail("byte " + std::to_string(h.body + whole * h.stride),
+           "truncated at point " + std::to_string(whole) + " of " + std::to_string(h.points) + " (" +
+               std::to_string(h.stride) + " bytes each, " + std::to_string(left) + " present)");
     }
-    for (std::size_t i = 0; i < points; ++i) {
-      const char* p = bytes.data() + pos + i * stride;
-      keep(read_scalar(p + fx.offset, fx), read_scalar(p + fy.offset, fy), read_scalar(p + fz.offset, fz));
+    cloud.points.reserve(static_cast<std::size_t>(h.points));
+    for (std::uint64_t i = 0; i < h.points; ++i) {
+      const char* p = bytes.data() + h.body + i * h.stride;
+      keep(read_scalar(p + X.offset, X), read_scalar(p + Y.offset, Y), read_scalar(p + Z.offset, Z));
+    }
+  } else if (h.data == Data::binary_compressed) {
+    // u32 compressed size, u32 uncompressed size, then LZF data holding the
+    // fields one after the other (all x, then all y, ...), as PCL writes it.
+    std::uint32_t packed = 0, unpacked = 0;
+    if (left < 8) fail("byte " + std::to_string(h.body), "binary_compressed: no size words after DATA");
+    std::memcpy(&packed, bytes.data() + h.body, 4);
+    std::memcpy(&unpacked, bytes.data() + h.body + 4, 4);
+    const auto need = checked_mul(h.points, h.stride);
+    if (!need || *need != unpacked)
+      fail("byte " + std::to_string(h.body + 4), "binary_compressed: uncompressed size " + std::to_string(unpacked) +
+                                                     " is not POINTS * point size " +
+                                                     (need ? std::to_string(*need) : std::string("(overflow)")));
+    if (packed > left - 8)
+      fail("byte " + std::to_string(h.body), "binary_compressed: " + std::to_string(packed) + " compressed bytes, " +
+                                                 std::to_string(left - 8) + " present");
+    if (unpacked > kMaxLzfRatio * packed + 64)
+      fail("byte " + std::to_string(h.body + 4), "binary_compressed: " + std::to_string(unpacked) + " bytes from " +
+                                                     std::to_string(packed) + " is more than LZF can expand");
+    std::string plain(unpacked, '\0');
+    if (unpacked > 0 && lzf_decompress(bytes.data() + h.body + 8, packed, plain.data(), unpacked) != unpacked)
+      fail("byte " + std::to_string(h.body + 8),
+           "binary_compressed: the LZF data does not decompress to " + std::to_string(unpacked) + " bytes");
+    // Field k starts at points * (bytes of the fields before it).
+    auto start = [&](const Field& f) { return h.points * f.offset; };
+    cloud.points.reserve(static_cast<std::size_t>(h.points));
+    for (std::uint64_t i = 0; i < h.points; ++i) {
+      auto at = [&](const Field& f) { return plain.data() + start(f) + i * f.size * f.count; };
+      keep(read_scalar(at(X), X), read_scalar(at(Y), Y), read_scalar(at(Z), Z));
     }
   } else {
-    std::size_t read = 0;
-    while (read < points) {
+    // Every value takes at least two bytes ("0 ").
+    cloud.points.reserve(reservation(h.points, 2 * h.tokens, left));
+    std::size_t pos = h.body, line = h.line;
+    for (std::uint64_t read = 0; read < h.points;) {
       if (pos >= bytes.size())
-        fail(path, "line " + std::to_string(line_no + 1),
-             "file ends after " + std::to_string(read) + " of " + std::to_string(points) + " points");
+        fail("line " + std::to_string(line + 1),
+             "file ends after " + std::to_string(read) + " of " + std::to_string(h.points) + " points");
       std::size_t eol = bytes.find('\n', pos);
-      if (eol == std::string::npos) eol = bytes.size();
+      if (eol == std::string_view::npos) eol = bytes.size();
       const auto tok = split(bytes.substr(pos, eol - pos));
       pos = eol + 1;
-      ++line_no;
+      ++line;
       if (tok.empty()) continue;
-      const std::string where = "line " + std::to_string(line_no);
-      if (tok.size() != tokens)
-        fail(path, where,
-             "point " + std::to_string(read) + " has " + std::to_string(tok.size()) + " values, expected " +
-                 std::to_string(tokens));
-      keep(to_double(path, where + " field x", tok[fx.offset]), to_double(path, where + " field y", tok[fy.offset]),
-           to_double(path, where + " field z", tok[fz.offset]));
+      const std::string where = "line " + std::to_string(line);
+      if (tok.size() != h.tokens)
+        fail(where, "point " + std::to_string(read) + " has " + std::to_string(tok.size()) + " values, expected " +
+                        std::to_string(h.tokens));
+      keep(number(where + " field x", tok[X.offset]), number(where + " field y", tok[Y.offset]),
+           number(where + " field z", tok[Z.offset]));
       ++read;
     }
   }
+}
+
+}  // namespace
+
+PcdCloud parse_pcd(std::string_view bytes, const std::string& name) {
+  const Reader reader{bytes, name};
+  const Header h = reader.header();
+  PcdCloud cloud;
+  for (const Field& f : h.fields) cloud.fields.push_back(f.name);
+  cloud.width = h.width;
+  cloud.height = h.height;
+  cloud.T_world_sensor = h.T_world_sensor;
+  reader.points(h, cloud);
   return cloud;
+}
+
+PcdCloud read_pcd(const std::filesystem::path& path) {
+  return parse_pcd(read_whole_file<PcdError>(path), path.string());
 }
 
 void write_pcd(const std::filesystem::path& path, const PointCloud& cloud, PcdData data) {
   const std::size_t n = cloud.size();
   if (cloud.y.size() != n || cloud.z.size() != n) throw PcdError(path.string() + ": x, y, z of different lengths");
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw PcdError(tmp.string() + ": cannot write");
-    out << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\n"
-           "TYPE F F F\nCOUNT 1 1 1\nWIDTH "
-        << n << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA "
-        << (data == PcdData::binary ? "binary" : "ascii") << "\n";
-    if (data == PcdData::binary) {
-      std::vector<float> buf(3 * n);
-      for (std::size_t i = 0; i < n; ++i) {
-        buf[3 * i] = cloud.x[i];
-        buf[3 * i + 1] = cloud.y[i];
-        buf[3 * i + 2] = cloud.z[i];
-      }
-      out.write(reinterpret_cast<const char*>(buf.data()), static_cast<std::streamsize>(buf.size() * sizeof(float)));
-    } else {
-      out.precision(9);
-      for (std::size_t i = 0; i < n; ++i) out << cloud.x[i] << ' ' << cloud.y[i] << ' ' << cloud.z[i] << '\n';
+  std::ostringstream head;
+  head << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\n"
+          "TYPE F F F\nCOUNT 1 1 1\nWIDTH "
+       << n << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA "
+       << (data == PcdData::binary ? "binary" : "ascii") << "\n";
+  AtomicFile<PcdError> out(path);
+  out.write(head.str());
+  if (data == PcdData::binary) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const float xyz[3] = {cloud.x[i], cloud.y[i], cloud.z[i]};
+      out.write(xyz, sizeof(xyz));
     }
-    out.flush();
-    if (!out) throw PcdError(tmp.string() + ": write failed");
+  } else {
+    std::ostringstream text;
+    text.precision(9);
+    for (std::size_t i = 0; i < n; ++i) text << cloud.x[i] << ' ' << cloud.y[i] << ' ' << cloud.z[i] << '\n';
+    out.write(text.str());
   }
-  std::filesystem::rename(tmp, path);
+  out.commit();
 }
 
 }  // namespace vantage::io

@@ -1,13 +1,16 @@
 // Point Cloud Library PCD files, version 0.7 (and the 0.6 header without
-// VERSION): `DATA ascii` and `DATA binary`, fields of any type and count;
+// VERSION): `DATA ascii`, `binary` and `binary_compressed` (LZF, fields one
+// after the other, as PCL writes it), fields of any type and count 1-65536;
 // x, y, z are read (as float or double), every other field is skipped.
-// `binary_compressed` is refused with a clear error.
+// Header counts are checked against the bytes present before anything is
+// allocated.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -31,6 +34,8 @@ struct PcdCloud {
 };
 
 PcdCloud read_pcd(const std::filesystem::path& path);
+// The same from bytes in memory; `name` stands for the file in messages.
+PcdCloud parse_pcd(std::string_view bytes, const std::string& name);
 
 enum class PcdData { ascii, binary };
 

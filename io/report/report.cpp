@@ -189,9 +189,9 @@ std::string trajectory_csv(const RunRecord& run) {
 }
 
 void write_reports(const std::filesystem::path& dir, const RunRecord& run) {
-  write_file_atomic(dir / "report.json", report_json(run).dump(2) + "\n");
-  write_file_atomic(dir / "report.md", report_markdown(run));
   write_file_atomic(dir / "trajectory.csv", trajectory_csv(run));
+  write_file_atomic(dir / "report.md", report_markdown(run));
+  write_file_atomic(dir / "report.json", report_json(run).dump(2) + "\n");  // last: the set is complete
 }
 
 }  // namespace vantage::io

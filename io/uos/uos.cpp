@@ -11,6 +11,7 @@
 #include "io/core/read_file.hpp"
 #include "io/uos/uos_frame.hpp"
 #include "kernels/core/units.hpp"
+#include "kernels/core/world_extent.hpp"
 
 namespace vantage::io {
 namespace {
@@ -204,25 +205,30 @@ PointBuffer parse_uos_points(std::string_view text, const std::string& name, con
   return points;
 }
 
-Eigen::Isometry3d read_uos_pose(const std::filesystem::path& path) {
-  const std::string text = read_whole_file<UosError>(path);
-  Lines lines(text, path.string());
-  if (!lines.next()) throw UosError(path.string() + ": line 1: empty pose file, expected 'x y z' (cm)");
+Eigen::Isometry3d parse_uos_pose(std::string_view text, const std::string& name) {
+  Lines lines(text, name);
+  if (!lines.next()) throw UosError(name + ": line 1: empty pose file, expected 'x y z' (cm)");
   lines.expect_words(3, "x y z in cm");
   const Eigen::Vector3d position(lines.number(0, "x"), lines.number(1, "y"), lines.number(2, "z"));
+  if (!within_world_extent(Eigen::Vector3d(position / 100.0)))
+    lines.fail("position beyond the world extent of ±" + std::to_string(static_cast<int>(kWorldExtentM)) + " m");
   if (!lines.next()) {
-    throw UosError(path.string() + ": line " + std::to_string(lines.line() + 1) +
+    throw UosError(name + ": line " + std::to_string(lines.line() + 1) +
                    ": missing the angle line 'rx ry rz' (degrees)");
   }
   lines.expect_words(3, "rx ry rz in degrees");
   const Eigen::Vector3d angles(lines.number(0, "rx"), lines.number(1, "ry"), lines.number(2, "rz"));
+  if (!(angles.cwiseAbs().maxCoeff() <= 3600.0)) lines.fail("an angle beyond ±3600 degrees");
   if (lines.next()) lines.fail("unexpected data after the two pose lines");
   return uos::pose_to_T_world_scan(position, angles);
 }
 
-std::vector<UosFrame> read_uos_frames(const std::filesystem::path& path) {
-  const std::string text = read_whole_file<UosError>(path);
-  Lines lines(text, path.string());
+Eigen::Isometry3d read_uos_pose(const std::filesystem::path& path) {
+  return parse_uos_pose(read_whole_file<UosError>(path), path.string());
+}
+
+std::vector<UosFrame> parse_uos_frames(std::string_view text, const std::string& name) {
+  Lines lines(text, name);
   std::vector<UosFrame> frames;
   while (lines.next()) {
     lines.expect_words(17, "a column-major 4x4 matrix and an algorithm flag");
@@ -242,14 +248,20 @@ std::vector<UosFrame> read_uos_frames(const std::filesystem::path& path) {
     if (err > 1e-3 || r.determinant() < 0) {
       lines.fail("not a rotation: |R^T R - I| = " + std::to_string(err) + ", det = " + std::to_string(r.determinant()));
     }
+    if (!within_world_extent(Eigen::Vector3d(t.topRightCorner<3, 1>() / 100.0)))
+      lines.fail("translation beyond the world extent of ±" + std::to_string(static_cast<int>(kWorldExtentM)) + " m");
     UosFrame f;
     // Printed with ~6 digits: snap to the nearest exact rotation.
     f.T_world_scan = uos::transform_to_ours(nearest_rotation(r), t.topRightCorner<3, 1>());
     f.algorithm = static_cast<int>(flag);
     frames.push_back(f);
   }
-  if (frames.empty()) throw UosError(path.string() + ": line 1: no frames in the file");
+  if (frames.empty()) throw UosError(name + ": line 1: no frames in the file");
   return frames;
+}
+
+std::vector<UosFrame> read_uos_frames(const std::filesystem::path& path) {
+  return parse_uos_frames(read_whole_file<UosError>(path), path.string());
 }
 
 UosScan read_uos_scan(const std::filesystem::path& path, const UosOptions& options) {

@@ -73,7 +73,10 @@ std::filesystem::path uos_scan_path(const std::filesystem::path& dir, unsigned i
 PointBuffer read_uos_points(const std::filesystem::path& path, const UosOptions& options = {});
 // The same from text in memory; `name` stands for the file in messages.
 PointBuffer parse_uos_points(std::string_view text, const std::string& name, const UosOptions& options = {});
+// Poses and frames beyond the world extent (kernels/core/world_extent.hpp) are refused.
 Eigen::Isometry3d read_uos_pose(const std::filesystem::path& path);
 std::vector<UosFrame> read_uos_frames(const std::filesystem::path& path);
+Eigen::Isometry3d parse_uos_pose(std::string_view text, const std::string& name);
+std::vector<UosFrame> parse_uos_frames(std::string_view text, const std::string& name);
 
 }  // namespace vantage::io

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <string_view>
 
 #include <Eigen/Geometry>
 
@@ -17,10 +18,13 @@
 
 namespace vantage::io {
 
+// A point with a coordinate a float cannot hold is dropped.
 PointCloud read_csv_cloud(const std::filesystem::path& path);
+PointCloud parse_csv_cloud(std::string_view text, const std::string& name);
 
 // name (first column, trimmed) -> transform; rows must be rigid (orthonormal
 // rotation, last row 0 0 0 1) within 1e-3, then re-orthonormalised.
 std::map<std::string, Eigen::Isometry3d> read_csv_transforms(const std::filesystem::path& path);
+std::map<std::string, Eigen::Isometry3d> parse_csv_transforms(std::string_view text, const std::string& name);
 
 }  // namespace vantage::io

@@ -4,19 +4,22 @@
 #include <array>
 #include <bit>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <system_error>
 #include <vector>
 
+#include "io/core/bounded.hpp"
+#include "io/core/read_file.hpp"
+
 namespace vantage::io {
 namespace {
 
-[[noreturn]] void fail(const std::filesystem::path& path, const std::string& where, const std::string& what) {
-  throw VtkError(path.string() + ": " + where + ": " + what);
+[[noreturn]] void fail(const std::string& path, const std::string& where, const std::string& what) {
+  throw VtkError(path + ": " + where + ": " + what);
 }
 
 template <class T>
@@ -31,16 +34,13 @@ T big_endian(const char* p) {
 
 }  // namespace
 
-PointCloud read_vtk_points(const std::filesystem::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) fail(path, "open", "cannot read the file");
-  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+PointCloud parse_vtk_points(std::string_view bytes, const std::string& path) {
   std::size_t pos = 0, line_no = 0;
   auto next_line = [&](std::string& line) {
     if (pos >= bytes.size()) return false;
     std::size_t eol = bytes.find('\n', pos);
-    if (eol == std::string::npos) eol = bytes.size();
-    line = bytes.substr(pos, eol - pos);
+    if (eol == std::string_view::npos) eol = bytes.size();
+    line = std::string(bytes.substr(pos, eol - pos));
     if (!line.empty() && line.back() == '\r') line.pop_back();
     pos = eol + 1;
     ++line_no;
@@ -76,32 +76,39 @@ PointCloud read_vtk_points(const std::filesystem::path& path) {
     if (type != "float" && type != "double")
       fail(path, where + " POINTS", "type '" + type + "' is not float or double");
     PointCloud cloud;
-    cloud.reserve(n);
+    const std::uint64_t left = bytes.size() - std::min(pos, bytes.size());
+    // Points with a coordinate a float cannot hold (NaN, inf, beyond 3.4e38) are dropped.
+    auto keep = [&](double x, double y, double z) {
+      const float fx = static_cast<float>(x), fy = static_cast<float>(y), fz = static_cast<float>(z);
+      if (std::isfinite(fx) && std::isfinite(fy) && std::isfinite(fz)) cloud.push_back(fx, fy, fz);
+    };
     if (binary) {
       const std::size_t size = type == "float" ? 4 : 8;
-      if (bytes.size() - std::min(pos, bytes.size()) < 3 * n * size)
+      if (!fits(n, 3 * size, left))
         fail(path, "byte " + std::to_string(pos),
-             "truncated: " + std::to_string(n) + " points need " + std::to_string(3 * n * size) + " bytes");
+             "truncated: " + std::to_string(n) + " points of " + std::to_string(3 * size) + " bytes, " +
+                 std::to_string(left) + " bytes present");
+      cloud.reserve(n);
       for (std::size_t i = 0; i < n; ++i) {
         const char* p = bytes.data() + pos + 3 * i * size;
         if (size == 4)
-          cloud.push_back(big_endian<float>(p), big_endian<float>(p + 4), big_endian<float>(p + 8));
+          keep(big_endian<float>(p), big_endian<float>(p + 4), big_endian<float>(p + 8));
         else
-          cloud.push_back(static_cast<float>(big_endian<double>(p)), static_cast<float>(big_endian<double>(p + 8)),
-                          static_cast<float>(big_endian<double>(p + 16)));
+          keep(big_endian<double>(p), big_endian<double>(p + 8), big_endian<double>(p + 16));
       }
       return cloud;
     }
-    // ASCII: 3n numbers over any number of lines.
-    std::vector<double> v;
-    v.reserve(3 * n);
-    while (v.size() < 3 * n) {
+    // ASCII: 3n numbers over any number of lines; each takes two bytes at least.
+    cloud.reserve(reservation(n, 6, left));  // "0 0 0\n": six bytes at least
+    double xyz[3];
+    std::size_t values = 0;
+    while (values < 3 * n) {
       if (!next_line(line))
         fail(path, "line " + std::to_string(line_no + 1),
-             "file ends after " + std::to_string(v.size() / 3) + " of " + std::to_string(n) + " points");
+             "file ends after " + std::to_string(values / 3) + " of " + std::to_string(n) + " points");
       const char* p = line.data();
       const char* end = p + line.size();
-      while (p < end && v.size() < 3 * n) {
+      while (p < end && values < 3 * n) {
         while (p < end && (*p == ' ' || *p == '\t')) ++p;
         if (p == end) break;
         double d = 0.0;
@@ -110,18 +117,21 @@ PointCloud read_vtk_points(const std::filesystem::path& path) {
           const char* q = p;
           while (q < end && *q != ' ' && *q != '\t') ++q;
           fail(path, "line " + std::to_string(line_no),
-               "point " + std::to_string(v.size() / 3) + " coordinate " + "xyz"[v.size() % 3] + ": '" +
-                   std::string(p, q) + "' is not a number");
+               "point " + std::to_string(values / 3) + " coordinate " + "xyz"[values % 3] + ": '" + std::string(p, q) +
+                   "' is not a number");
         }
-        v.push_back(d);
+        xyz[values % 3] = d;
+        if (++values % 3 == 0) keep(xyz[0], xyz[1], xyz[2]);
         p = rr.ptr;
       }
     }
-    for (std::size_t i = 0; i < n; ++i)
-      cloud.push_back(static_cast<float>(v[3 * i]), static_cast<float>(v[3 * i + 1]), static_cast<float>(v[3 * i + 2]));
     return cloud;
   }
   fail(path, "line " + std::to_string(line_no), "no POINTS section");
+}
+
+PointCloud read_vtk_points(const std::filesystem::path& path) {
+  return parse_vtk_points(read_whole_file<VtkError>(path), path.string());
 }
 
 }  // namespace vantage::io

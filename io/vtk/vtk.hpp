@@ -5,6 +5,8 @@
 
 #include <filesystem>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 
 #include "kernels/core/point_cloud.hpp"
 
@@ -17,6 +19,9 @@ class VtkError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Points with a coordinate a float cannot hold are dropped.
 PointCloud read_vtk_points(const std::filesystem::path& path);
+// The same from bytes in memory; `name` stands for the file in messages.
+PointCloud parse_vtk_points(std::string_view bytes, const std::string& name);
 
 }  // namespace vantage::io

@@ -73,7 +73,7 @@ TEST(Pcd, ErrorsNameFileLineAndField) {
   EXPECT_NE(error_of(p).find("binary_compressed"), std::string::npos);
   write_text(p, "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nPOINTS 3\nDATA ascii\n");
   EXPECT_NE(error_of(p).find("POINTS"), std::string::npos);
-  EXPECT_NE(error_of(temp("does_not_exist.pcd")).find("cannot read"), std::string::npos);
+  EXPECT_NE(error_of(temp("does_not_exist.pcd")).find("cannot open for reading"), std::string::npos);
 }
 
 // Every prefix of a valid file either reads or throws PcdError: never a crash
