@@ -4,14 +4,18 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <iterator>
 #include <string>
 #include <vector>
 
 #include "io/session_log/session_log.hpp"
+#include "tests/support/files.hpp"
+#include "tests/support/log_bytes.hpp"
 
 namespace vantage::io {
 namespace {
@@ -204,6 +208,162 @@ TEST(SessionLog, DriveRecordsRoundTripAndMustFollowTheirScan) {
     w.append_drive(drive);  // names scan 0, but scan 1 is the latest
   }
   expect_read_error(t.path, {"record 4 (drive), field scan", "drive after scan 0 does not follow scan 1"});
+}
+
+fs::path three_scan_log(const TempLog& t) {
+  auto w = SessionLogWriter::create(t.path, "cfg");
+  for (std::uint64_t k = 0; k < 3; ++k) w.append_scan(make_scan(k), make_prior(k));
+  return t.path;
+}
+
+// What a crash in the last append can leave: the start of a record (even of
+// its header), perhaps followed by zeros, or zeros alone. Each is dropped,
+// said, and cut by resume; the log is whole again.
+TEST(SessionLog, EveryKindOfTornTailIsDroppedAndSaid) {
+  TempLog t;
+  three_scan_log(t);
+  const std::string whole = test::read_bytes(t.path);
+  const std::size_t last = test::record_offsets(whole).back();
+  const struct {
+    const char* name;
+    std::string bytes;
+    const char* said;
+  } cases[] = {
+      {"five header bytes", whole.substr(0, last + 5), "bytes of a record header"},
+      {"a cut payload", whole.substr(0, last + 40), "scan record cut short"},
+      {"a cut payload and zeros", whole.substr(0, last + 40) + std::string(300, '\0'), "scan record cut short"},
+      {"zeros alone", whole.substr(0, last) + std::string(64, '\0'), "zero bytes"},
+      {"its end never written", whole.substr(0, whole.size() - 30) + std::string(30, '\0'), "never written"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    test::write_bytes(t.path, c.bytes);
+    SessionLogSummary s;
+    EXPECT_EQ(read_all(t.path, &s).size(), 2u);
+    EXPECT_EQ(s.valid_bytes, last);
+    EXPECT_EQ(s.torn_tail_bytes, c.bytes.size() - last);
+    EXPECT_NE(s.torn_tail.find(c.said), std::string::npos) << s.torn_tail;
+    {
+      auto w = SessionLogWriter::resume(t.path);
+      EXPECT_EQ(w.resumed().torn_tail, s.torn_tail);
+      EXPECT_EQ(w.scans(), 2u);
+    }
+    EXPECT_EQ(test::read_bytes(t.path), whole.substr(0, last));
+  }
+}
+
+// A record that does not check out with data after it, or whose length field
+// disagrees with its own counts, is corruption: an error, and resume leaves
+// the file as it is.
+TEST(SessionLog, CorruptRecordsAreNeverTakenForATornTail) {
+  TempLog t;
+  three_scan_log(t);
+  const std::string whole = test::read_bytes(t.path);
+  const auto at = test::record_offsets(whole);
+  struct Case {
+    const char* name;
+    std::string bytes;
+    std::initializer_list<const char*> parts;
+  };
+  std::string long_middle = whole;
+  long_middle[at[2] + 4 + 5] = 1;  // bit 40 of a middle record's length: past the end of the file
+  auto lengthen = [](std::string log, std::size_t record_at, std::uint64_t more) {
+    std::uint64_t length = 0;
+    std::memcpy(&length, log.data() + record_at + 4, 8);
+    length += more;
+    std::memcpy(log.data() + record_at + 4, &length, 8);
+    return log;
+  };
+  const std::string a_bit_longer = lengthen(whole, at[2], 200);  // now it ends inside the next record
+  const std::string last_longer = lengthen(whole, at[3], 8);     // the last: runs 8 past the end
+  std::string last_flipped = whole;
+  last_flipped[whole.size() - 9] ^= 0x10;
+  std::string garbage = whole + "this is not a record at all";
+  const Case cases[] = {
+      {"a middle length past the end", long_middle, {"record 2 at byte", "exceeds any record", "corrupt"}},
+      {"a middle length a little long", a_bit_longer, {"record 2 at byte", "more data follows", "corrupt"}},
+      {"the last length a little long", last_longer, {"record 3 at byte", "its counts make"}},
+      {"a whole last record that fails its checksum", last_flipped, {"record 3", "checksum", "all its bytes"}},
+      {"garbage after the last record", garbage, {"record 4", "not a record type"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    test::write_bytes(t.path, c.bytes);
+    expect_read_error(t.path, c.parts);
+    EXPECT_THROW(SessionLogWriter::resume(t.path), SessionLogError);
+    EXPECT_EQ(test::read_bytes(t.path), c.bytes) << "the file was changed";
+  }
+}
+
+// The decoded values are checked as the engine checks them at ingest, and a
+// drive's waypoints against the world extent: a record that checks out but
+// holds nonsense names its record and field.
+TEST(SessionLog, RecordValuesAreCheckedLikeTheEngineChecksThem) {
+  TempLog t;
+  {
+    auto w = SessionLogWriter::create(t.path, "cfg");
+    RawScan bad = make_scan(0);
+    bad.fan.max_range_m = std::nan("");
+    w.append_scan(bad, make_prior(0));
+  }
+  expect_read_error(t.path, {"record 1 (scan)", "fan.max_range_m"});
+  fs::remove(t.path);
+  {
+    auto w = SessionLogWriter::create(t.path, "cfg");
+    w.append_scan(make_scan(0), make_prior(0));
+    w.append_drive(LoggedDrive{0, {{{1.0, 2.0}, {1e300, 0.0}}, {true, 1.0, ""}}});
+  }
+  expect_read_error(t.path, {"record 2 (drive), field waypoints", "waypoint 1", "world extent"});
+  fs::remove(t.path);
+  EXPECT_THROW(SessionLogWriter::create(t.path, ""), SessionLogError);  // a log always holds its configuration
+}
+
+// Logs of version 1 (no profile step in a scan record) are read, and continued
+// in version 1.
+TEST(SessionLog, AVersionOneLogIsReadAndContinuedAsVersionOne) {
+  TempLog t;
+  three_scan_log(t);
+  std::string v2 = test::read_bytes(t.path);
+  std::string v1 = v2.substr(0, 16);
+  v1[8] = 1;
+  for (const std::size_t at : test::record_offsets(v2)) {
+    std::uint32_t type = 0;
+    std::uint64_t length = 0;
+    std::memcpy(&type, v2.data() + at, 4);
+    std::memcpy(&length, v2.data() + at + 4, 8);
+    if (type == 2) length -= 8;  // the scan record without profile_step_rad
+    std::string rec = v2.substr(at, 4) + std::string(reinterpret_cast<const char*>(&length), 8) +
+                      v2.substr(at + 12, length) + std::string(4, '\0');
+    test::reseal(rec, 0);
+    v1 += rec;
+  }
+  test::write_bytes(t.path, v1);
+  SessionLogSummary s;
+  const auto scans = read_all(t.path, &s);
+  ASSERT_EQ(scans.size(), 3u);
+  EXPECT_EQ(s.version, 1u);
+  for (std::uint64_t k = 0; k < 3; ++k) expect_same(scans[k].first, make_scan(k));
+  {
+    auto w = SessionLogWriter::resume(t.path);
+    w.append_scan(make_scan(3), make_prior(3));
+  }
+  EXPECT_EQ(read_all(t.path, &s).size(), 4u);
+  EXPECT_EQ(s.version, 1u);
+}
+
+TEST(SessionLog, ReplayFromBytesEqualsReplayFromTheFile) {
+  TempLog t;
+  three_scan_log(t);
+  std::size_t n = 0;
+  const SessionLogSummary a = replay_session_log(t.path, [&](const RawScan&, const PosePrior&) { ++n; });
+  const std::string bytes = test::read_bytes(t.path);
+  const SessionLogSummary b = replay_session_log_bytes(
+      bytes, t.path.string(), [](const std::string&) {}, [&](const RawScan&, const PosePrior&) { ++n; },
+      [](const LoggedDrive&) {});
+  EXPECT_EQ(n, 6u);
+  EXPECT_EQ(a.valid_bytes, b.valid_bytes);
+  EXPECT_EQ(a.scans, b.scans);
+  EXPECT_EQ(a.config_toml, b.config_toml);
 }
 
 }  // namespace
