@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "engine/model/surface_label.hpp"
+#include "kernels/core/world_extent.hpp"
 
 namespace vantage::sim {
 
@@ -44,9 +45,14 @@ World::World(std::string name, TriangleMesh mesh, ExplorationArea area, Eigen::I
     throw std::invalid_argument("world " + name_ + ": the exploration area needs >= 3 corners");
   lo_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::max());
   hi_ = -lo_;
-  for (const auto& v : mesh_.vertices) {
-    lo_ = lo_.cwiseMin(v.cast<double>());
-    hi_ = hi_.cwiseMax(v.cast<double>());
+  for (std::size_t i = 0; i < mesh_.vertices.size(); ++i) {
+    const Eigen::Vector3d v = mesh_.vertices[i].cast<double>();
+    if (!within_world_extent(v))
+      throw std::invalid_argument("world " + name_ + ": vertex " + std::to_string(i) + " (" + std::to_string(v.x()) +
+                                  ", " + std::to_string(v.y()) + ", " + std::to_string(v.z()) +
+                                  ") lies beyond the world extent of ±" + std::to_string(int(kWorldExtentM)) + " m");
+    lo_ = lo_.cwiseMin(v);
+    hi_ = hi_.cwiseMax(v);
   }
   for (std::size_t f = 0; f < mesh_.faces.size(); ++f)
     for (auto i : mesh_.faces[f])
@@ -86,6 +92,10 @@ std::optional<SurfaceHit> World::cast(const Eigen::Vector3d& origin, const Eigen
                                       double max_m) const {
   const double len = direction.norm();
   if (!(len > 0.0)) return std::nullopt;
+  if (!within_world_extent(origin))  // Embree refuses such rays; the entry points keep poses inside
+    throw std::invalid_argument("world " + name_ + ": a ray from (" + std::to_string(origin.x()) + ", " +
+                                std::to_string(origin.y()) + ", " + std::to_string(origin.z()) +
+                                ") starts beyond the world extent");
   const Eigen::Vector3d d = direction / len;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
@@ -123,7 +133,7 @@ std::optional<SurfaceHit> World::surface_below(double x, double y, double z_from
 std::vector<SurfaceHit> World::surfaces_at(double x, double y) const {
   std::vector<SurfaceHit> all;
   double z = hi_.z() + 1.0;
-  for (int guard = 0; guard < 1024; ++guard) {
+  for (int layer = 0; layer < kMaxLayers; ++layer) {
     auto h = surface_below(x, y, z);
     if (!h) break;
     all.push_back(*h);
@@ -134,7 +144,8 @@ std::vector<SurfaceHit> World::surfaces_at(double x, double y) const {
 
 std::optional<SurfaceHit> ground_at(const World& world, double x, double y, double headroom_m) {
   const auto layers = world.surfaces_at(x, y);
-  if (layers.empty()) return std::nullopt;
+  // A column cut at kMaxLayers has no known lowest surface: no ground there.
+  if (layers.empty() || layers.size() == static_cast<std::size_t>(World::kMaxLayers)) return std::nullopt;
   for (std::size_t k = layers.size(); k-- > 1;)
     if (layers[k - 1].point.z() - layers[k].point.z() >= headroom_m) return layers[k];
   return layers.front();

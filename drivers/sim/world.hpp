@@ -52,7 +52,9 @@ class World {
   std::optional<SurfaceHit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_m) const;
   // First surface straight down from (x, y, z_from): what a wheel would rest on.
   std::optional<SurfaceHit> surface_below(double x, double y, double z_from) const;
-  // Every surface crossing the vertical at (x, y), top to bottom.
+  // Every surface crossing the vertical at (x, y), top to bottom, up to
+  // kMaxLayers of them (a column holding more is cut there).
+  static constexpr int kMaxLayers = 64;
   std::vector<SurfaceHit> surfaces_at(double x, double y) const;
 
   RTCScene scene() const;
@@ -70,7 +72,8 @@ class World {
 
 // The ground a robot would stand on at (x, y): the lowest surface crossing the
 // vertical there with at least `headroom_m` free above it (so the road under a
-// bridge, not the deck), else the top surface. Nothing if the vertical is empty.
+// bridge, not the deck), else the top surface. Nothing if the vertical is empty
+// or holds World::kMaxLayers surfaces or more.
 std::optional<SurfaceHit> ground_at(const World& world, double x, double y, double headroom_m);
 
 // Names of the built-in surface labels, index = label id (engine/model/point_buffer.hpp).

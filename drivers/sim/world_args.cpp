@@ -10,6 +10,7 @@
 #include "drivers/sim/mesh_world.hpp"
 #include "io/obj/obj.hpp"
 #include "io/ply/ply.hpp"
+#include "kernels/core/world_extent.hpp"
 
 namespace vantage::sim {
 namespace {
@@ -34,6 +35,11 @@ std::vector<double> parse_numbers(std::string_view text, std::string_view option
     const auto [p, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), d);
     if (tok.empty() || ec != std::errc() || p != tok.data() + tok.size() || !std::isfinite(d))
       bad(option, text, std::string(tok).append("' is not a finite number").insert(0, 1, '\''));
+    if (!within_world_extent(d)) {
+      std::ostringstream why;
+      why << "'" << tok << "' lies beyond the world extent of ±" << kWorldExtentM << " m";
+      bad(option, text, why.str());
+    }
     v.push_back(d);
     if (end == text.size()) break;
     start = end + 1;
@@ -60,6 +66,7 @@ PlanarPose parse_planar_pose(std::string_view text, std::string_view option, boo
   const std::vector<double> v = parse_numbers(text, option);
   if (v.size() != 3 && (need_yaw || v.size() != 2))
     bad(option, text, need_yaw ? "expected X,Y,YAW (metres, metres, degrees)" : "expected X,Y[,YAW]");
+  if (v.size() == 3 && std::fabs(v[2]) > 3600.0) bad(option, text, "YAW beyond ±3600 degrees");
   return {v[0], v[1], v.size() == 3 ? v[2] * std::numbers::pi / 180.0 : 0.0};
 }
 

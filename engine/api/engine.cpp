@@ -37,10 +37,12 @@ PlanRecord plan_record(const Plan& p) {
 }
 
 // The stop tests that need no plan: covered (paper 4), the budgets.
-StopReason stop_before_plan(const SessionState& state, const StopParams& stop, double elapsed_s, bool timed) {
+StopReason stop_before_plan(const SessionState& state, const StopParams& stop, double elapsed_s, bool timed,
+                            bool fits_another) {
   if (state.coverage > stop.coverage) return StopReason::coverage;
   if (static_cast<std::int64_t>(state.scans) >= stop.max_scans) return StopReason::scan_budget;
   if (stop.max_time_s > 0.0 && timed && elapsed_s >= stop.max_time_s) return StopReason::time_budget;
+  if (!fits_another) return StopReason::memory_budget;
   return StopReason::none;
 }
 
@@ -156,7 +158,7 @@ NextView Engine::Impl::plan() {
   const StopParams& stop = session_.config().stop;
   const SessionState state = session_.state();
   NextView view;
-  view.stop = stop_before_plan(state, stop, elapsed_s(), static_cast<bool>(clock_));
+  view.stop = stop_before_plan(state, stop, elapsed_s(), static_cast<bool>(clock_), session_.another_scan_fits());
   ScanRecord& rec = run_.scans.back();
   if (view.stop == StopReason::none) {
     const double t0 = clock_ ? clock_() : 0.0;

@@ -11,6 +11,9 @@ namespace {
 
 void bind_run_sensor_robot(KeyTable& t, Config& c) {
   t.integer("run", "seed", c.seed, Range{0, 9.0e18}, "seed of every random draw (sensor noise, candidates)");
+  t.real("run", "memory_budget_mb", c.memory_budget_mb, Range{64.0, 1.0e7},
+         "memory the engine may use, MB: an area, a scan or a configuration that would need more is refused, and "
+         "the exploration stops (memory_budget) before a scan that would pass it");
 
   SensorParams& s = c.sensor;
   t.real("sensor", "res_p_deg", s.res_p_deg, Range{0.05, 2.0}, "Table I res_p: turret step between profiles, degrees");

@@ -20,11 +20,12 @@ GridGeometry grid_covering(double min_x, double min_y, double max_x, double max_
   g.origin_x = min_x;
   g.origin_y = min_y;
   g.cell_m = cell_m;
-  g.cols = static_cast<std::uint32_t>(std::ceil((max_x - min_x) / cell_m));
-  g.rows = static_cast<std::uint32_t>(std::ceil((max_y - min_y) / cell_m));
-  if (static_cast<double>(g.cols) * g.rows > 64.0e6)
-    throw std::invalid_argument("information grid: " + std::to_string(g.cols) + " x " + std::to_string(g.rows) +
+  const double cols = std::ceil((max_x - min_x) / cell_m), rows = std::ceil((max_y - min_y) / cell_m);
+  if (!(cols * rows <= 64.0e6))
+    throw std::invalid_argument("information grid: " + std::to_string(cols) + " x " + std::to_string(rows) +
                                 " cells is more than 64 million");
+  g.cols = static_cast<std::uint32_t>(cols);
+  g.rows = static_cast<std::uint32_t>(rows);
   return g;
 }
 

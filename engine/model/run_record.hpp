@@ -42,12 +42,13 @@ struct PlanRecord {
 // Why an exploration ended (paper 4: covered, or the best utility too low),
 // spelled in reports as to_string gives it.
 enum class StopReason {
-  none,         // still going
-  coverage,     // more than stop.coverage of the area is covered
-  utility,      // the winner's utility fell below stop.min_utility
-  no_target,    // no reachable target is left
-  scan_budget,  // stop.max_scans scans taken
-  time_budget,  // stop.max_time_s spent
+  none,           // still going
+  coverage,       // more than stop.coverage of the area is covered
+  utility,        // the winner's utility fell below stop.min_utility
+  no_target,      // no reachable target is left
+  scan_budget,    // stop.max_scans scans taken
+  time_budget,    // stop.max_time_s spent
+  memory_budget,  // another scan would pass run.memory_budget_mb
 };
 
 inline const char* to_string(StopReason r) {
@@ -57,6 +58,7 @@ inline const char* to_string(StopReason r) {
     case StopReason::utility: return "utility";
     case StopReason::no_target: return "no_target";
     case StopReason::scan_budget: return "scan_budget";
+    case StopReason::memory_budget: return "memory_budget";
     case StopReason::time_budget: return "time_budget";
   }
   return "none";

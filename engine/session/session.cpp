@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
+#include "engine/config/memory_budget.hpp"
 #include "engine/grid/grid_window.hpp"
+#include "engine/model/input_checks.hpp"
 
 namespace vantage {
 namespace {
@@ -14,15 +17,25 @@ namespace {
 // the planner's terms count only cells of the area: unexplored cells beyond
 // the site (where nothing ever returns) would otherwise pull every view to
 // the border (docs/session.md).
-GridGeometry grid_for(const ExplorationArea& area, const GridParams& grid) {
-  if (area.polygon.size() < 3) throw std::invalid_argument("exploration area: needs at least 3 corners");
+GridGeometry grid_for(const ExplorationArea& area, const GridParams& grid, double budget_mb) {
+  check_exploration_area(area);
   Eigen::Vector2d lo = area.polygon.front(), hi = area.polygon.front();
   for (const auto& p : area.polygon) {
-    if (!p.allFinite()) throw std::invalid_argument("exploration area: a corner is not finite");
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
   const double margin = grid.margin_m;
+  // Checked before the grid allocates anything.
+  const double cells = std::ceil((hi.x() - lo.x() + 2 * margin) / grid.cell_size_m) *
+                       std::ceil((hi.y() - lo.y() + 2 * margin) / grid.cell_size_m);
+  const double need = memory::kFixedBytes + memory::kBytesPerCell * cells + memory::held_bytes(0.0);
+  if (!(need <= budget_mb * 1e6)) {
+    std::ostringstream m;
+    m << "grid.cell_size_m = " << grid.cell_size_m << " over the exploration area's " << (hi.x() - lo.x()) << " x "
+      << (hi.y() - lo.y()) << " m with grid.margin_m = " << margin << ": " << cells / 1e6
+      << " million cells need about " << memory::megabytes(need) << ", over run.memory_budget_mb = " << budget_mb;
+    throw ConfigError(m.str());
+  }
   return grid_covering(lo.x() - margin, lo.y() - margin, hi.x() + margin, hi.y() + margin, grid.cell_size_m);
 }
 
@@ -99,9 +112,20 @@ Session::Session(const Config& config, ExplorationArea area, Clock clock, RTCDev
     : config_(validated_and_derived(config)),
       area_(std::move(area)),
       clock_(std::move(clock)),
-      grid_(grid_for(area_, config_.grid), config_.grid.projection, device),
+      grid_(grid_for(area_, config_.grid, config_.memory_budget_mb), config_.grid.projection, device),
       explorable_(area_mask(grid_.geometry(), area_)),
       registrar_(config_.slam) {}
+
+double Session::memory_after(double next_beams) const {
+  const GridGeometry& g = grid_.geometry();
+  return memory::peak_bytes(static_cast<double>(g.cols) * g.rows, held_bytes_, held_beams_, next_beams);
+}
+
+bool Session::another_scan_fits() const {
+  if (scans_.empty()) return true;
+  const FanGeometry& f = scans_.back().fan;
+  return memory_after(static_cast<double>(f.rows) * f.cols) <= config_.memory_budget_mb * 1e6;
+}
 
 void Session::require_usable(const char* what) const {
   if (!failure_.empty())
@@ -114,7 +138,16 @@ IngestReport Session::ingest(const RawScan& raw, const PosePrior& prior) {
   IngestReport report;
   StageTimer timer(clock_);
   const auto id = static_cast<std::uint32_t>(scans_.size());
+  const double beams = static_cast<double>(raw.fan.rows) * raw.fan.cols;
+  const double need = memory_after(beams);
+  if (!(need <= config_.memory_budget_mb * 1e6))
+    throw std::invalid_argument("raw scan " + std::to_string(raw.sequence) + ": " + std::to_string(raw.fan.rows) +
+                                " x " + std::to_string(raw.fan.cols) + " beams would bring the engine to about " +
+                                memory::megabytes(need) +
+                                ", over run.memory_budget_mb = " + std::to_string(config_.memory_budget_mb));
   scans_.push_back(scan_from_raw(raw, id, prior));  // step 1; a bad raw scan throws here, leaving no trace
+  held_bytes_ += memory::held_bytes(beams);
+  held_beams_ += beams;
   report.time.mesh_s = timer.lap();
   try {
     report.registration = register_latest(report);  // step 3

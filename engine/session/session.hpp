@@ -76,6 +76,11 @@ class Session {
   const std::vector<std::uint32_t>& refused_step_cells() const { return refused_steps_; }
 
   SessionState state() const;
+  // Estimated peak memory while a scan of `next_beams` is taken
+  // (engine/config/memory_budget.hpp), and whether another scan like the
+  // latest stays within run.memory_budget_mb.
+  double memory_after(double next_beams) const;
+  bool another_scan_fits() const;
   const Config& config() const { return config_; }  // as derived
   const ExplorationArea& area() const { return area_; }
   const std::vector<Scan>& scans() const { return scans_; }
@@ -99,6 +104,7 @@ class Session {
   std::vector<std::uint32_t> refused_steps_;   // cells the base could not enter from where it stood
   std::string failure_;                        // set when an ingest failed half-way
   std::size_t plans_ = 0;
+  double held_bytes_ = 0.0, held_beams_ = 0.0;  // estimated memory of the scans held
 };
 
 }  // namespace vantage

@@ -7,6 +7,7 @@
 
 #include <amd.h>
 #include <omp.h>
+#include <Eigen/Cholesky>
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCore>
 
@@ -76,6 +77,21 @@ Eigen::Isometry3d apply_increment(const Eigen::Isometry3d& T, const Vector6d& d)
   return out;
 }
 
+namespace {
+
+// An information matrix must weigh every error direction by >= 0: symmetric
+// and positive semi-definite (LDL^T with pivoting has no negative pivot), to
+// rounding. A negative weight would reward error, and chi2 go below zero.
+bool positive_semidefinite(const Matrix6d& information) {
+  const double scale = information.cwiseAbs().maxCoeff();
+  if (!((information - information.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale)) return false;
+  const Eigen::LDLT<Matrix6d> ldlt(information);
+  if (ldlt.info() != Eigen::Success) return false;
+  return (ldlt.vectorD().array() >= -1e-9 * scale).all();
+}
+
+}  // namespace
+
 void validate(const PoseGraph& g) {
   const std::size_t n = g.T_world_node.size();
   if (!g.fixed.empty() && g.fixed.size() != n)
@@ -88,6 +104,9 @@ void validate(const PoseGraph& g) {
                                   " and " + std::to_string(e.to) + " of " + std::to_string(n));
     if (!e.information.allFinite())
       throw std::invalid_argument("pose graph: edge " + std::to_string(i) + " has a non-finite information");
+    if (!positive_semidefinite(e.information))
+      throw std::invalid_argument("pose graph: edge " + std::to_string(i) +
+                                  " has an information matrix that is not symmetric positive semi-definite");
   }
   for (std::size_t i = 0; i < g.priors.size(); ++i) {
     const auto& q = g.priors[i];
@@ -95,6 +114,8 @@ void validate(const PoseGraph& g) {
     if (q.node >= n) throw std::invalid_argument(what + " names a node of " + std::to_string(n));
     if (!q.T_world_node.matrix().allFinite()) throw std::invalid_argument(what + " has a non-finite pose");
     if (!q.information.allFinite()) throw std::invalid_argument(what + " has a non-finite information");
+    if (!positive_semidefinite(q.information))
+      throw std::invalid_argument(what + " has an information matrix that is not symmetric positive semi-definite");
   }
   for (std::size_t i = 0; i < n; ++i)
     if (!g.T_world_node[i].matrix().allFinite())
@@ -352,6 +373,7 @@ PoseGraphResult optimise(PoseGraph& g, const PoseGraphParams& p) {
   // One symbolic analysis (the pattern never changes), then one numeric
   // factorisation per LM step, in the order the layout already has.
   auto run = [&](auto& solver) {
+    solver.cholmod().print = 0;  // a kernel writes nothing: failures come back as solver.info()
     solver.cholmod().nmethods = 1;
     solver.cholmod().method[0].ordering = CHOLMOD_NATURAL;
     solver.cholmod().postorder = 0;

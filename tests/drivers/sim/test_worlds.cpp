@@ -152,5 +152,37 @@ TEST(Worlds, ClutteredHasSteepGroundRocksTreesAHouseAndTwoBridges) {
   EXPECT_TRUE(over);
 }
 
+// A column is read to World::kMaxLayers surfaces at most, so a small mesh of
+// many stacked slabs costs bounded work per query; such a column has no known
+// ground.
+TEST(Worlds, AColumnOfTooManyLayersIsCutAndHasNoGround) {
+  TriangleMesh mesh;
+  for (int k = 0; k < 200; ++k) {  // 200 slabs 1 cm apart
+    const float z = 0.01f * static_cast<float>(k);
+    const auto a = mesh.add_vertex({-5, -5, z}), b = mesh.add_vertex({5, -5, z}), c = mesh.add_vertex({5, 5, z}),
+               d = mesh.add_vertex({-5, 5, z});
+    mesh.add_quad(a, b, c, d, surface_label::terrain);
+  }
+  const World w("slabs", std::move(mesh), ExplorationArea::rectangle(-5, -5, 5, 5), Eigen::Isometry3d::Identity());
+  EXPECT_EQ(w.surfaces_at(0.0, 0.0).size(), static_cast<std::size_t>(World::kMaxLayers));
+  EXPECT_FALSE(ground_at(w, 0.0, 0.0, 1.5).has_value());
+}
+
+// Geometry is checked where it enters: a vertex or a ray origin beyond the
+// world extent is an error, never handed to Embree.
+TEST(Worlds, GeometryBeyondTheWorldExtentIsRefused) {
+  TriangleMesh mesh;
+  const auto a = mesh.add_vertex({0, 0, 0});
+  const auto b = mesh.add_vertex({1, 0, 0});
+  const auto c = mesh.add_vertex({0, 1e9f, 0});
+  mesh.add_triangle(a, b, c, surface_label::terrain);
+  EXPECT_THROW(World("far", mesh, ExplorationArea::rectangle(0, 0, 1, 1), Eigen::Isometry3d::Identity()),
+               std::invalid_argument);
+  mesh.vertices[2] = {0, 1, 0};
+  const World w("near", std::move(mesh), ExplorationArea::rectangle(0, 0, 1, 1), Eigen::Isometry3d::Identity());
+  EXPECT_THROW(w.cast({1e20, 0, 0}, {-1, 0, 0}, 10.0), std::invalid_argument);
+  EXPECT_TRUE(w.cast({0.2, 0.2, 5}, {0, 0, -1}, 10.0).has_value());
+}
+
 }  // namespace
 }  // namespace vantage::sim

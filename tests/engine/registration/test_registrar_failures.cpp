@@ -82,9 +82,10 @@ TEST(RegistrarFailures, ThrowMidIngestLeavesStateUnchangedAndLaterScansRegister)
   // Scan 5 with a NaN in its prior (and another stop's points, so a leaked
   // ICP target would show later): ICP runs from a NaN start and finds
   // nothing, the prior would place the scan, and the graph solve rejects it.
-  PosePrior bad = s.prior[5];
-  bad.T_world_sensor.translation().x() = std::nan("");
-  scans.push_back(scan_from_raw(s.raw[7], 5, bad));
+  // (scan_from_raw refuses such a prior, so it is set on the built scan.)
+  scans.push_back(scan_from_raw(s.raw[7], 5, s.prior[5]));
+  scans.back().prior.T_world_sensor.translation().x() = std::nan("");
+  scans.back().T_world_scan = scans.back().prior.T_world_sensor;
   try {
     registrar.add(scans);
     ADD_FAILURE() << "a NaN prior was accepted";

@@ -206,6 +206,36 @@ TEST(PoseGraphOptimise, RejectsEdgesToMissingNodes) {
   EXPECT_THROW(optimise(g), std::invalid_argument);
 }
 
+// An information matrix weighs every error direction by >= 0; one that does
+// not (indefinite, or not symmetric) would drive chi2 below zero.
+TEST(PoseGraphOptimise, RejectsInformationThatIsNotPositiveSemiDefinite) {
+  PoseGraph g;
+  g.T_world_node.assign(2, Eigen::Isometry3d::Identity());
+  g.edges.push_back(PoseEdge{0, 1, Eigen::Isometry3d::Identity(), Matrix6d::Identity()});
+  g.edges[0].information(2, 2) = -5.0;
+  try {
+    optimise(g);
+    ADD_FAILURE() << "an indefinite information was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("edge 0 has an information matrix that is not symmetric positive semi-definite"),
+        std::string::npos)
+        << e.what();
+  }
+  g.edges[0].information = Matrix6d::Identity();
+  g.edges[0].information(0, 1) = 0.5;  // not symmetric
+  EXPECT_THROW(optimise(g), std::invalid_argument);
+  g.priors.push_back(NodePrior{1, Eigen::Isometry3d::Identity(), -Matrix6d::Identity()});
+  g.edges[0].information = Matrix6d::Identity();
+  EXPECT_THROW(optimise(g), std::invalid_argument);
+  // Semi-definite is fine: an edge that constrains x alone.
+  g.priors.clear();
+  g.edges[0].information = Matrix6d::Zero();
+  g.edges[0].information(0, 0) = 1.0;
+  g.edges.push_back(PoseEdge{0, 1, Eigen::Isometry3d::Identity(), Matrix6d::Identity()});
+  EXPECT_NO_THROW(optimise(g));
+}
+
 struct GarageRun {
   PoseGraphResult result;
   std::vector<Eigen::Isometry3d> poses;
