@@ -104,7 +104,9 @@ static const RegisterCommand register_analyse{
       pose_opt->excludes(scan_opt);
       scan_opt->excludes(pose_opt);
       scan_opt->excludes(world_opt);
-      cmd->add_option("--seed", o->seed, "seed of the world and of the range noise")->capture_default_str();
+      cmd->add_option("--seed", o->seed, "seed of the world and of the range noise")
+          ->capture_default_str()
+          ->check(seed_validator);
       cmd->add_option("--step", o->step, "simulated angular step, degrees: 0.5 or 0.25")->capture_default_str();
       cmd->add_flag("--full-turn", o->full_turn, "turn the simulated turret 360 degrees instead of 180");
       cmd->add_option("--sensor-height", o->sensor_height_m, "sensor height above the ground under the robot, m")

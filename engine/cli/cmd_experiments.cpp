@@ -105,8 +105,8 @@ const RegisterCommand experiments_command{
       auto only = std::make_shared<std::string>();
       auto config_file = std::make_shared<std::string>();
       cmd->add_option("--out", *out, "output folder: experiments.md and one folder per run")->required();
-      cmd->add_option("--seed", *seed, "seed of every run");
-      cmd->add_option("--threads", *threads, "worker threads");
+      cmd->add_option("--seed", *seed, "seed of every run")->check(seed_validator);
+      cmd->add_option("--threads", *threads, "worker threads (0: all cores)")->check(threads_range);
       cmd->add_option("--max-scans", *max_scans, "scan budget per run");
       cmd->add_option("--world", *only, "run only this world's experiments");
       cmd->add_option("--config", *config_file, "TOML configuration for every run");

@@ -107,13 +107,27 @@ RunRecord run_in_sim(const Settings& settings, const ExploreOptions& o, const st
 
   const fs::path log_path = o.out / "session.vlog";
   std::optional<io::SessionLogWriter> log;
+  // Everything is checked by now (settings, world, area); only then does the
+  // folder change: a new run replaces the old one's log and outputs.
   if (o.resume.empty()) {
-    fs::create_directories(o.out);
-    if (fs::exists(log_path)) fs::remove(log_path);  // a new run replaces the old one's log
+    std::error_code ec;
+    fs::create_directories(o.out, ec);
+    if (ec || !fs::is_directory(o.out))
+      throw std::invalid_argument("--out " + o.out.string() + ": cannot create the folder" +
+                                  (ec ? ": " + ec.message() : std::string()));
+    remove_outputs(o.out);
+    if (fs::exists(log_path)) fs::remove(log_path);
     log.emplace(io::SessionLogWriter::create(log_path, settings.toml()));
   } else {
     catch_up(robot, replay, o.world, settings.seed(), log_path);
     log.emplace(io::SessionLogWriter::resume(log_path));  // cuts a torn last record off
+    remove_outputs(o.out);                                // the crashed run's, if it wrote some
+    const io::SessionLogSummary& s = log->resumed();
+    if (s.torn_tail_bytes > 0)
+      std::cerr << "vantage explore: resume: " << log_path.string() << ": cut " << s.torn_tail << " at byte "
+                << s.valid_bytes << " off the end (an interrupted append); " << s.scans << " scans kept\n";
+    else if (o.progress)
+      std::cout << "resume: " << log_path.string() << ": " << s.scans << " scans" << std::endl;
   }
 
   ExploreHooks hooks;
@@ -125,7 +139,12 @@ RunRecord run_in_sim(const Settings& settings, const ExploreOptions& o, const st
   hooks.after_scan = [&](const ScanRecord& r) {
     if (o.progress) std::cout << progress_line(r) << std::endl;
   };
-  explore(engine, Robot{robot.laser(), robot.turret(), robot.base()}, hooks, replay);
+  try {
+    explore(engine, Robot{robot.laser(), robot.turret(), robot.base()}, hooks, replay);
+  } catch (const std::exception& e) {
+    if (replay.empty()) throw;
+    throw std::invalid_argument(log_path.string() + ": " + e.what());  // name the log that was replayed
+  }
   write_outputs(o.out, engine, OutputOptions{o.world, o.write_model});
   return engine.record(o.world);
 }
@@ -165,10 +184,10 @@ const RegisterCommand explore_command{
       cmd->add_option("--weights", o->weights, "w_A,w_Q,w_O,w_C of (1), e.g. 0.65,0.25,0.10,0.09");
       cmd->add_option("--config", o->config_file,
                       "TOML configuration (see engine/config/defaults.toml, docs/configuration.md)");
-      cmd->add_option("--seed", o->seed, "seed of the world, the sensor noise and the planner");
+      cmd->add_option("--seed", o->seed, "seed of the world, the sensor noise and the planner")->check(seed_validator);
       cmd->add_option("--max-scans", o->max_scans, "scan budget (stop.max_scans)");
       cmd->add_option("--out", o->out, "output folder");
-      cmd->add_option("--threads", o->threads, "worker threads (0: all cores)");
+      cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->check(threads_range);
       cmd->add_option(
           "--resume", o->resume,
           "continue the crashed run in DIR from its session log (configuration from the log; give its --world)");
@@ -209,13 +228,7 @@ const RegisterCommand explore_command{
                     << " %, quality " << fixed(run.quality, 4) << ", distance " << fixed(run.distance_m, 1)
                     << " m, stopped by " << to_string(run.stop_reason) << "; outputs in "
                     << (o->resume.empty() ? o->out : o->resume).string() << "\n";
-        } catch (const ConfigError& e) {
-          std::cerr << "vantage explore: " << e.what() << "\n";
-          return exit_bad_input;
-        } catch (const std::invalid_argument& e) {
-          std::cerr << "vantage explore: " << e.what() << "\n";
-          return exit_bad_input;
-        } catch (const io::SessionLogError& e) {
+        } catch (const std::exception& e) {
           std::cerr << "vantage explore: " << e.what() << "\n";
           return exit_bad_input;
         }

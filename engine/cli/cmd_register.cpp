@@ -2,7 +2,10 @@
 // of a source cloud against a target cloud, from the identity or --init.
 // Reads PCD, legacy VTK, CSV and 3DTK uos (.3d) by extension. Prints
 // T_target_source, fitness, RMSE, iterations and the time taken.
+#include <algorithm>
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -17,6 +20,7 @@
 #include "io/uos/uos.hpp"
 #include "io/vtk/csv_cloud.hpp"
 #include "io/vtk/vtk.hpp"
+#include "kernels/core/world_extent.hpp"
 #include "kernels/slam/icp.hpp"
 
 namespace vantage::cli {
@@ -31,10 +35,9 @@ PointCloud read_cloud(const std::string& path) {
     io::UosOptions o;
     o.require_pose = false;
     const PointBuffer p = io::read_uos_points(path, o);
-    PointCloud c;
-    c.x.assign(p.x.begin(), p.x.end());
-    c.y.assign(p.y.begin(), p.y.end());
-    c.z.assign(p.z.begin(), p.z.end());
+    PointCloud c;  // the returns only: missing and too-close readings are flagged, not points
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.flags[i] == point_flag::valid) c.push_back(p.x[i], p.y[i], p.z[i]);
     return c;
   }
   throw std::invalid_argument(path + ": unknown cloud format (expected .pcd, .vtk, .csv or .3d)");
@@ -43,18 +46,21 @@ PointCloud read_cloud(const std::string& path) {
 // "x,y,z,roll,pitch,yaw" in metres and degrees.
 Eigen::Isometry3d parse_init(const std::string& text) {
   std::vector<double> v;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    std::size_t used = 0;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, end - start);
     double d = 0.0;
-    try {
-      d = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size())
-      throw std::invalid_argument("--init: '" + item + "' is not a number (expected x,y,z,roll,pitch,yaw)");
+    const auto [p, ec] = std::from_chars(item.data(), item.data() + item.size(), d);
+    if (item.empty() || ec != std::errc() || p != item.data() + item.size() || !std::isfinite(d))
+      throw std::invalid_argument("--init: '" + item + "' is not a finite number (expected x,y,z,roll,pitch,yaw)");
+    const bool angle = v.size() >= 3;
+    if (angle ? !(std::fabs(d) <= 3600.0) : !within_world_extent(d))
+      throw std::invalid_argument("--init: '" + item +
+                                  (angle ? "' is beyond ±3600 degrees" : "' lies beyond the world extent"));
     v.push_back(d);
+    if (end == text.size()) break;
+    start = end + 1;
   }
   if (v.size() != 6)
     throw std::invalid_argument("--init: " + std::to_string(v.size()) +
@@ -81,7 +87,8 @@ static const RegisterCommand register_register{
         Eigen::Isometry3d T0 = Eigen::Isometry3d::Identity();
         PointCloud src, tgt;
         try {
-          if (!(o->voxel_m > 0.0)) throw std::invalid_argument("--voxel: must be > 0");
+          if (!(o->voxel_m >= 0.001 && o->voxel_m <= 100.0))
+            throw std::invalid_argument("--voxel " + std::to_string(o->voxel_m) + ": expected 0.001 to 100 m");
           p.source_voxel.voxel_m = p.target_voxel.voxel_m = o->voxel_m;
           if (!o->init.empty()) T0 = parse_init(o->init);
           src = read_cloud(o->source);
@@ -104,8 +111,9 @@ static const RegisterCommand register_register{
                     r.source_points, p.final_max_distance_m, r.rmse_m);
         std::printf("iterations: %d, converged: %s, time: %.1f ms\n", r.iterations, r.converged ? "yes" : "no", ms);
         if (!r.success) {
-          std::printf("registration failed: %s\n", r.message.c_str());
-          return exit_failure;
+          std::cerr << "vantage register: registration of " << o->source << " to " << o->target
+                    << " failed: " << r.message << "\n";
+          return exit_bad_input;
         }
         return exit_ok;
       };

@@ -80,7 +80,9 @@ static const RegisterCommand register_scan{
       cmd->add_option("--world", o->world, "simple | structured | cluttered | FILE.obj | FILE.ply")
           ->capture_default_str();
       cmd->add_option("--pose", o->pose, "base pose X,Y,YAW on the ground (metres, degrees)")->required();
-      cmd->add_option("--seed", o->seed, "seed of the world and of the range noise")->capture_default_str();
+      cmd->add_option("--seed", o->seed, "seed of the world and of the range noise")
+          ->capture_default_str()
+          ->check(seed_validator);
       cmd->add_option("--step", o->step, "angular step of beams and turret, degrees: 0.5 or 0.25")
           ->capture_default_str();
       cmd->add_flag("--full-turn", o->full_turn, "turn the turret 360 degrees instead of 180");

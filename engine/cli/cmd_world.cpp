@@ -67,7 +67,7 @@ static const RegisterCommand register_world{
       auto* cmd = app.add_subcommand("world", "Build a simulated world and write it as a labelled PLY mesh");
       cmd->add_option("--world", o->world, "simple | structured | cluttered | FILE.obj | FILE.ply")
           ->capture_default_str();
-      cmd->add_option("--seed", o->seed, "seed of a built-in world")->capture_default_str();
+      cmd->add_option("--seed", o->seed, "seed of a built-in world")->capture_default_str()->check(seed_validator);
       cmd->add_option("--area", o->area, "exploration area: XMIN,YMIN,XMAX,YMAX or X,Y;X,Y;X,Y...");
       cmd->add_option("--start", o->start, "start pose X,Y[,YAW] (metres, degrees)");
       cmd->add_option("--out", o->out, "output PLY file")->required();

@@ -4,6 +4,8 @@
 #include <exception>
 #include <iostream>
 #include <map>
+#include <new>
+#include <string>
 
 #include "engine/cli/command.hpp"
 
@@ -30,11 +32,18 @@ int main(int argc, char** argv) {
     std::cerr << "vantage: " << e.what() << "\n";
     return exit_bad_input;
   }
+  std::string name = "vantage";
   try {
-    for (auto* sub : app.get_subcommands()) return runners.at(sub->get_name())();
+    for (auto* sub : app.get_subcommands()) {
+      name += " " + sub->get_name();
+      return runners.at(sub->get_name())();
+    }
+  } catch (const std::bad_alloc&) {
+    std::cerr << name << ": out of memory (the input or the configuration asks for more than this machine has)\n";
+    return exit_bad_input;
   } catch (const std::exception& e) {
-    std::cerr << "vantage: " << e.what() << "\n";
-    return exit_failure;
+    std::cerr << name << ": " << e.what() << "\n";
+    return exit_bad_input;
   }
   return exit_ok;
 }

@@ -8,11 +8,8 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -26,41 +23,22 @@
 #include "io/maps/png.hpp"
 #include "io/maps/ros_map.hpp"
 #include "io/ply/ply.hpp"
+#include "tests/support/run_vantage.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kVantage = fs::path(VANTAGE_BINARY_DIR) / "engine" / "cli" / "vantage";
+const fs::path& kVantage = vantage::test::vantage_program();
 const std::string kSeed = "3";
 
 fs::path scratch(const std::string& name) {
   return fs::temp_directory_path() / ("vantage_it_" + std::to_string(::getpid())) / name;
 }
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = vantage::test::CommandResult;
 
-Result run(const std::string& args) {
-  const fs::path err_file = scratch("stderr.txt");
-  fs::create_directories(err_file.parent_path());
-  const std::string cmd = kVantage.string() + " " + args + " 2>" + err_file.string();
-  Result r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(err_file);
-  std::stringstream s;
-  s << e.rdbuf();
-  r.err = s.str();
-  return r;
-}
+Result run(const std::string& args) { return vantage::test::run_vantage(args, scratch("stderr.txt")); }
 
 std::string read(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
