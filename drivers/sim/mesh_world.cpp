@@ -16,8 +16,9 @@
 namespace vantage::sim {
 namespace {
 
-constexpr double headroom_m = 1.5;            // sensor height + margin
-constexpr double max_start_slope_deg = 20.0;  // theta
+constexpr double headroom_m = 1.5;                    // sensor height + margin
+constexpr double max_start_slope_deg = 20.0;          // theta
+constexpr std::size_t kStartSearchSurfaces = 200000;  // vertical casts of the start search, at most
 
 std::string lower_extension(const std::filesystem::path& p) {
   std::string e = p.extension().string();
@@ -120,7 +121,8 @@ World load_mesh_world(const std::filesystem::path& path, RTCDevice device) {
   World world(path.filename().string(), std::move(mesh), area, Eigen::Isometry3d::Identity(), names, device);
 
   // Start: the drivable ground point nearest the centre with room for the robot,
-  // on a grid of ~200 x 200.
+  // on a grid of ~200 x 200, within a budget of surfaces met on the way (a
+  // few per point on any real site; stacked slabs would take minutes).
   const Eigen::Vector2d c = 0.5 * (lo + hi).cast<double>();
   const double step = std::max({0.25, double(hi.x() - lo.x()) / 200.0, double(hi.y() - lo.y()) / 200.0});
   const int nx = static_cast<int>((hi.x() - lo.x()) / step) + 1, ny = static_cast<int>((hi.y() - lo.y()) / step) + 1;
@@ -132,8 +134,15 @@ World load_mesh_world(const std::filesystem::path& path, RTCDevice device) {
     }
   std::stable_sort(grid.begin(), grid.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   const double min_up = std::cos(max_start_slope_deg * std::numbers::pi / 180.0);
+  std::size_t surfaces_met = 0;
   for (const auto& [d2, p] : grid) {
-    const auto g = ground_at(world, p.x(), p.y(), headroom_m);
+    const auto layers = world.surfaces_at(p.x(), p.y());
+    surfaces_met += layers.size() + 1;  // the casts made
+    if (surfaces_met > kStartSearchSurfaces)
+      throw std::invalid_argument(path.string() + ": no drivable ground (slope <= 20 degrees) among the first " +
+                                  std::to_string(kStartSearchSurfaces) +
+                                  " surfaces met searching from the centre (the mesh stacks many surfaces)");
+    const auto g = ground_among(layers, headroom_m);
     if (g && g->normal.z() >= min_up && has_room(world, g->point)) {
       world.set_start(start_pose_at(world, p.x(), p.y(), 0.0));
       return world;

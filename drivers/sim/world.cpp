@@ -143,7 +143,10 @@ std::vector<SurfaceHit> World::surfaces_at(double x, double y) const {
 }
 
 std::optional<SurfaceHit> ground_at(const World& world, double x, double y, double headroom_m) {
-  const auto layers = world.surfaces_at(x, y);
+  return ground_among(world.surfaces_at(x, y), headroom_m);
+}
+
+std::optional<SurfaceHit> ground_among(const std::vector<SurfaceHit>& layers, double headroom_m) {
   // A column cut at kMaxLayers has no known lowest surface: no ground there.
   if (layers.empty() || layers.size() == static_cast<std::size_t>(World::kMaxLayers)) return std::nullopt;
   for (std::size_t k = layers.size(); k-- > 1;)

@@ -75,6 +75,9 @@ class World {
 // bridge, not the deck), else the top surface. Nothing if the vertical is empty
 // or holds World::kMaxLayers surfaces or more.
 std::optional<SurfaceHit> ground_at(const World& world, double x, double y, double headroom_m);
+// The same choice among the surfaces of one vertical, top to bottom (as
+// World::surfaces_at gives them).
+std::optional<SurfaceHit> ground_among(const std::vector<SurfaceHit>& layers, double headroom_m);
 
 // Names of the built-in surface labels, index = label id (engine/model/point_buffer.hpp).
 std::vector<std::string> builtin_label_names();

@@ -17,14 +17,14 @@ namespace vantage::cli {
 inline constexpr int exit_ok = 0;
 inline constexpr int exit_bad_input = 2;
 
-// A seed: plain decimal digits, 0 to 2^63 - 1 (the run.seed key's range);
+// A seed: plain decimal digits, 0 to 9e18 (the run.seed key's range);
 // CLI11 alone would wrap "-1" to 2^64 - 1.
 inline const CLI::Validator seed_validator(
     [](std::string& text) -> std::string {
       std::uint64_t v = 0;
       const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-      if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v > 9223372036854775807ull)
-        return "'" + text + "' is not an integer from 0 to 9223372036854775807";
+      if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v > 9000000000000000000ull)
+        return "'" + text + "' is not an integer from 0 to 9000000000000000000";
       return "";
     },
     "SEED");

@@ -22,14 +22,18 @@ namespace vantage {
 struct Config {
   std::uint64_t seed = 1;            // every random draw (sensor noise, candidates)
   double memory_budget_mb = 4096.0;  // refuse, or stop, rather than pass it (engine/config/memory_budget.hpp)
-  SensorParams sensor;               // [sensor]
-  RobotParams robot;                 // [robot]
-  AnalysisParams analysis;           // [analysis] (2)-(10), the mesh's shape test
-  GridParams grid;                   // [grid] (12)-(15)
-  PlannerParams planner;             // [planner] (1), (11), (16)-(23)
-  SessionParams session;             // [planner] refusal feedback, the robot's ground
-  RegistrationParams slam;           // [slam] ICP, loop closure, pose graph
-  StopParams stop;                   // [stop]
+  // Work bounds (docs/decisions.md, "Work budget"): a plan's cost grows with
+  // the grid's cells, a scan's with its beams.
+  std::uint64_t max_grid_cells = 400000;
+  std::uint64_t max_beams_per_scan = 5000000;
+  SensorParams sensor;      // [sensor]
+  RobotParams robot;        // [robot]
+  AnalysisParams analysis;  // [analysis] (2)-(10), the mesh's shape test
+  GridParams grid;          // [grid] (12)-(15)
+  PlannerParams planner;    // [planner] (1), (11), (16)-(23)
+  SessionParams session;    // [planner] refusal feedback, the robot's ground
+  RegistrationParams slam;  // [slam] ICP, loop closure, pose graph
+  StopParams stop;          // [stop]
 };
 
 // The table of the engine's keys over `c`: [run], [sensor], [robot],

@@ -17,7 +17,7 @@ namespace {
 // the planner's terms count only cells of the area: unexplored cells beyond
 // the site (where nothing ever returns) would otherwise pull every view to
 // the border (docs/session.md).
-GridGeometry grid_for(const ExplorationArea& area, const GridParams& grid, double budget_mb) {
+GridGeometry grid_for(const ExplorationArea& area, const GridParams& grid, const Config& config) {
   check_exploration_area(area);
   Eigen::Vector2d lo = area.polygon.front(), hi = area.polygon.front();
   for (const auto& p : area.polygon) {
@@ -29,11 +29,15 @@ GridGeometry grid_for(const ExplorationArea& area, const GridParams& grid, doubl
   const double cells = std::ceil((hi.x() - lo.x() + 2 * margin) / grid.cell_size_m) *
                        std::ceil((hi.y() - lo.y() + 2 * margin) / grid.cell_size_m);
   const double need = memory::kFixedBytes + memory::kBytesPerCell * cells + memory::held_bytes(0.0);
-  if (!(need <= budget_mb * 1e6)) {
+  const bool too_many = !(cells <= static_cast<double>(config.max_grid_cells));
+  if (too_many || !(need <= config.memory_budget_mb * 1e6)) {
     std::ostringstream m;
     m << "grid.cell_size_m = " << grid.cell_size_m << " over the exploration area's " << (hi.x() - lo.x()) << " x "
-      << (hi.y() - lo.y()) << " m with grid.margin_m = " << margin << ": " << cells / 1e6
-      << " million cells need about " << memory::megabytes(need) << ", over run.memory_budget_mb = " << budget_mb;
+      << (hi.y() - lo.y()) << " m with grid.margin_m = " << margin << ": " << cells / 1e6 << " million cells";
+    if (too_many)
+      m << ", over run.max_grid_cells = " << config.max_grid_cells;
+    else
+      m << " need about " << memory::megabytes(need) << ", over run.memory_budget_mb = " << config.memory_budget_mb;
     throw ConfigError(m.str());
   }
   return grid_covering(lo.x() - margin, lo.y() - margin, hi.x() + margin, hi.y() + margin, grid.cell_size_m);
@@ -112,7 +116,7 @@ Session::Session(const Config& config, ExplorationArea area, Clock clock, RTCDev
     : config_(validated_and_derived(config)),
       area_(std::move(area)),
       clock_(std::move(clock)),
-      grid_(grid_for(area_, config_.grid, config_.memory_budget_mb), config_.grid.projection, device),
+      grid_(grid_for(area_, config_.grid, config_), config_.grid.projection, device),
       explorable_(area_mask(grid_.geometry(), area_)),
       registrar_(config_.slam) {}
 
@@ -139,6 +143,10 @@ IngestReport Session::ingest(const RawScan& raw, const PosePrior& prior) {
   StageTimer timer(clock_);
   const auto id = static_cast<std::uint32_t>(scans_.size());
   const double beams = static_cast<double>(raw.fan.rows) * raw.fan.cols;
+  if (!(beams <= static_cast<double>(config_.max_beams_per_scan)))
+    throw std::invalid_argument("raw scan " + std::to_string(raw.sequence) + ": " + std::to_string(raw.fan.rows) +
+                                " x " + std::to_string(raw.fan.cols) +
+                                " beams, over run.max_beams_per_scan = " + std::to_string(config_.max_beams_per_scan));
   const double need = memory_after(beams);
   if (!(need <= config_.memory_budget_mb * 1e6))
     throw std::invalid_argument("raw scan " + std::to_string(raw.sequence) + ": " + std::to_string(raw.fan.rows) +

@@ -35,7 +35,7 @@ namespace {
 
 // The simulated laser and turret this configuration builds, checked now
 // rather than at the first scan: the steps divide the fan and the sweep,
-// and one sweep fits in run.memory_budget_mb.
+// and one sweep fits in run.max_beams_per_scan and run.memory_budget_mb.
 void check_sim_rig(RunConfig c, const std::string& source) {
   derive(c);  // the laser and turret follow [sensor]
   double beams = 0.0;
@@ -47,13 +47,17 @@ void check_sim_rig(RunConfig c, const std::string& source) {
   }
   const double need = memory::kFixedBytes + memory::held_bytes(beams) +
                       std::max(memory::kBytesPerBeamWorking, memory::kBytesPerBeamExported) * beams;
-  if (!(need <= c.engine.memory_budget_mb * 1e6)) {
+  const bool too_many = !(beams <= static_cast<double>(c.engine.max_beams_per_scan));
+  if (too_many || !(need <= c.engine.memory_budget_mb * 1e6)) {
     std::ostringstream m;
     m << source << ": sensor.res_p_deg = " << c.engine.sensor.res_p_deg
       << " and sensor.res_t_deg = " << c.engine.sensor.res_t_deg << " over sensor.fan_deg = " << c.engine.sensor.fan_deg
-      << " and sim.turret_sweep_deg = " << c.sim.turret.sweep_deg << " make " << beams / 1e6
-      << " million beams a scan, about " << memory::megabytes(need)
-      << " for one scan, over run.memory_budget_mb = " << c.engine.memory_budget_mb;
+      << " and sim.turret_sweep_deg = " << c.sim.turret.sweep_deg << " make " << beams / 1e6 << " million beams a scan";
+    if (too_many)
+      m << ", over run.max_beams_per_scan = " << c.engine.max_beams_per_scan;
+    else
+      m << ", about " << memory::megabytes(need)
+        << " for one scan, over run.memory_budget_mb = " << c.engine.memory_budget_mb;
     throw ConfigError(m.str());
   }
 }

@@ -3,10 +3,10 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <string_view>
+
+#include "io/core/read_file.hpp"
 
 namespace vantage::io {
 namespace {
@@ -117,12 +117,7 @@ ObjMesh parse_obj(const std::string& text, const std::string& name) {
 }
 
 ObjMesh read_obj(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ObjError(path.string() + ": cannot open for reading");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) throw ObjError(path.string() + ": read error");
-  return parse_obj(buf.str(), path.string());
+  return parse_obj(read_whole_file<ObjError>(path), path.string());
 }
 
 }  // namespace vantage::io

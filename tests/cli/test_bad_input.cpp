@@ -81,18 +81,23 @@ TEST_F(BadInput, PosesBeyondTheWorldExtentAreRefusedBeforeTheyReachEmbree) {
 // ---- unbounded work and memory ---------------------------------------------
 
 TEST_F(BadInput, ScansPastTheMemoryBudgetAreRefusedByTheConfiguration) {
-  const fs::path cfg = file("fine.toml",
-                            "[sensor]\nres_p_deg = 0.05\nres_t_deg = 0.05\nfan_deg = 360.0\n"
-                            "[sim]\nturret_sweep_deg = 360.0\n");
+  const fs::path cfg =
+      file("fine.toml",
+           "[run]\nmax_beams_per_scan = 1000000000\n[sensor]\nres_p_deg = 0.05\nres_t_deg = 0.05\nfan_deg = 360.0\n"
+           "[sim]\nturret_sweep_deg = 360.0\n");
   const CommandResult r = run("explore --world simple --config " + cfg.string() + " --out " + file("run").string());
   expect_refused(r, {"fine.toml", "sensor.res_p_deg", "run.memory_budget_mb"});
   EXPECT_FALSE(fs::exists(file("run"))) << "a refused run made its folder";
 }
 
-TEST_F(BadInput, GridsPastTheMemoryBudgetAreRefusedBeforeTheyAllocate) {
-  const fs::path cfg = file("cells.toml", "[grid]\ncell_size_m = 0.007\n");
+TEST_F(BadInput, GridsPastTheMemoryOrWorkBudgetAreRefusedBeforeTheyAllocate) {
+  const fs::path cfg = file("cells.toml", "[run]\nmax_grid_cells = 1000000000\n[grid]\ncell_size_m = 0.007\n");
   expect_refused(run("explore --world simple --config " + cfg.string() + " --out " + file("run").string()),
                  {"grid.cell_size_m", "run.memory_budget_mb"});
+  // In range, and within memory, but every plan would cost seconds (a 1 km margin).
+  const fs::path margin = file("margin.toml", "[grid]\nmargin_m = 1000.0\n");
+  expect_refused(run("explore --world simple --config " + margin.string() + " --out " + file("run3").string()),
+                 {"grid.margin_m = 1000", "16.9085 million cells, over run.max_grid_cells = 400000"});
   // A tiny file describing a 4 km square world asks for the same.
   const fs::path obj = file("square.obj", "v 0 0 0\nv 3990 0 0\nv 3990 3990 0\nv 0 3990 0\nf 1 2 3\nf 1 3 4\n");
   expect_refused(run("explore --world " + obj.string() + " --out " + file("run2").string()),
@@ -201,6 +206,7 @@ TEST_F(BadInput, NonFiniteAndOutOfRangeNumbersAreRefused) {
   expect_refused(run("register " + wide.string() + " " + pcd.string()), {"wide.pcd", "WIDTH", "32 bits"});
   expect_refused(run("world --world simple --seed -1 --out " + file("w.ply").string()), {"--seed", "'-1'"});
   expect_refused(run("explore --world simple --seed 18446744073709551616 --out " + file("r").string()), {"--seed"});
+  expect_refused(run("world --world simple --seed 9000000000000000001 --out " + file("w.ply").string()), {"--seed"});
   expect_refused(run("explore --world simple --threads -5 --out " + file("r").string()), {"--threads"});
   expect_refused(run("world --world simple --area 0,0,1e300,1e300 --out " + file("w.ply").string()), {"--area"});
 }

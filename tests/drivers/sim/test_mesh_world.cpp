@@ -2,6 +2,7 @@
 // trip, area and start defaults, errors name the file.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -130,6 +131,47 @@ TEST(MeshWorld, BadFilesAndNamesGiveClearErrors) {
   EXPECT_THROW(make_world(empty.string(), 0), std::invalid_argument);
   std::filesystem::remove(path);
   std::filesystem::remove(empty);
+}
+
+// 200 steep slabs 1 cm apart: every vertical meets up to World::kMaxLayers
+// surfaces, so a full start search casts millions of rays through a stack
+// (13.7 s). The search stops at its budget of surfaces, with a message.
+TEST(MeshWorld, StackedSteepSlabsAreRefusedWithinTheStartSearchBudget) {
+  const auto path = scratch("slabs.obj");
+  {
+    std::ofstream out(path);
+    for (int k = 0; k < 200; ++k) {
+      const double dz = 0.01 * k;
+      out << "v -40 -40 " << -23.094 + dz << "\nv 40 -40 " << 23.094 + dz << "\nv 40 40 " << 23.094 + dz
+          << "\nv -40 40 " << -23.094 + dz << "\n";
+      out << "f " << 4 * k + 1 << " " << 4 * k + 2 << " " << 4 * k + 3 << "\nf " << 4 * k + 1 << " " << 4 * k + 3 << " "
+          << 4 * k + 4 << "\n";
+    }
+  }
+  try {
+    make_world(path.string(), 0);
+    ADD_FAILURE() << "a start was found on 30 degree slabs";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("slabs.obj: no drivable ground (slope <= 20 degrees) among the first 200000"),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+// A FIFO (or a device) named as a world is refused before it is opened: a
+// FIFO without a writer would block the reader for ever, /dev/zero fill memory.
+TEST(MeshWorld, AWorldFileThatIsNotARegularFileIsRefused) {
+  const auto path = scratch("pipe.obj");
+  std::filesystem::remove(path);
+  ASSERT_EQ(mkfifo(path.c_str(), 0600), 0);
+  try {
+    make_world(path.string(), 0);
+    ADD_FAILURE() << "a FIFO was read as a mesh";
+  } catch (const io::ObjError& e) {
+    EXPECT_NE(std::string(e.what()).find("pipe.obj: not a regular file"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
 }
 
 }  // namespace

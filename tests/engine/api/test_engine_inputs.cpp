@@ -122,6 +122,7 @@ TEST(EngineInputs, TheMemoryBudgetRefusesAGridAScanAndStopsTheExploration) {
   Settings small;
   small.set("run.memory_budget_mb", 128.0);  // room for one simulated scan, not for the grid
   small.set("grid.cell_size_m", 0.02);
+  small.set("run.max_grid_cells", std::int64_t{1'000'000'000});  // the memory bound alone
   SimulatedRobot robot("simple", Settings{});
   try {
     Engine engine(small, robot.area());
@@ -143,6 +144,43 @@ TEST(EngineInputs, TheMemoryBudgetRefusesAGridAScanAndStopsTheExploration) {
   const std::string e = error_of(engine, robot.laser().acquire_sweep(robot.turret(), 2), robot.base().pose_prior());
   EXPECT_NE(e.find("run.memory_budget_mb"), std::string::npos) << e;
   EXPECT_EQ(engine.state().scans, 2u);
+}
+
+// The work bounds: a grid of more cells than run.max_grid_cells (a plan's
+// cost grows with them) is refused up front; a scan of more beams than
+// run.max_beams_per_scan is refused by ingest and leaves no trace, and a
+// simulated rig that would make one is refused with its keys.
+TEST(EngineInputs, TheWorkBudgetRefusesAGridOfTooManyCellsAndAScanOfTooManyBeams) {
+  SimulatedRobot robot("simple", Settings{});
+  Settings fine;
+  fine.set("grid.cell_size_m", 0.05);  // 1120 x 1120 cells on simple's 56 m
+  try {
+    Engine engine(fine, robot.area());
+    ADD_FAILURE() << "a grid past run.max_grid_cells was made";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("1.2544 million cells, over run.max_grid_cells = 400000"), std::string::npos)
+        << e.what();
+  }
+  fine.set("run.max_grid_cells", std::int64_t{2'000'000});
+  EXPECT_NO_THROW(Engine(fine, robot.area()));
+
+  Settings few;  // a coarse rig of 90 x 136 beams fits; the simulated robot's sweep of 360 x 541 does not
+  few.set("sensor.res_p_deg", 2.0);
+  few.set("sensor.res_t_deg", 2.0);
+  few.set("run.max_beams_per_scan", std::int64_t{100'000});
+  Engine engine(few, robot.area());
+  const std::string refused =
+      error_of(engine, robot.laser().acquire_sweep(robot.turret(), 0), robot.base().pose_prior());
+  EXPECT_NE(refused.find("360 x 541 beams, over run.max_beams_per_scan = 100000"), std::string::npos) << refused;
+  EXPECT_EQ(engine.state().scans, 0u);
+
+  try {
+    Settings rig("[sensor]\nres_p_deg = 0.1\nres_t_deg = 0.1\n[sim]\nturret_sweep_deg = 360.0\n", "fine.toml");
+    ADD_FAILURE() << "a rig past run.max_beams_per_scan was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("fine.toml: sensor.res_p_deg = 0.1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("over run.max_beams_per_scan = 5000000"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
