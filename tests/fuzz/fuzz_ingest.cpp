@@ -42,8 +42,11 @@ void ingest(std::string_view bytes) {
   const std::size_t n = static_cast<std::size_t>(raw.fan.rows) * raw.fan.cols;
   for (std::size_t i = 0; i < n; ++i) raw.range_m.push_back(in.take<float>());
 
-  static const Settings settings;
-  Engine engine(settings, ExplorationArea::rectangle(-20, -20, 20, 20));
+  // Few candidates per plan: the plan checks what ingest let through, and the
+  // fuzzer's time goes to the boundary rather than to the planner's work.
+  static const Settings settings("[planner]\ncandidates = 8\n", "fuzz_ingest");
+  static const EmbreeDevice device;  // one per process: a device starts threads
+  Engine engine(settings, ExplorationArea::rectangle(-20, -20, 20, 20), {}, &device);
   try {
     engine.ingest(raw, prior);
   } catch (const std::invalid_argument&) {
