@@ -146,6 +146,7 @@ class BinaryBody {
 
   // Row by row; `faces` collects the triangles of the index list (fans split).
   void read_rows(const ElementDecl& e, std::vector<std::array<std::uint32_t, 3>>* faces) {
+    if (e.count == 0) return;  // it may declare no properties (the header refuses that only with rows)
     std::size_t min_row = 0;
     for (const PropertyDecl& p : e.properties) min_row += scalar_size(p.is_list ? p.count_type : p.type);
     if (e.count > 0 && e.count > remaining() / min_row) {
