@@ -35,11 +35,6 @@ std::vector<double> parse_numbers(std::string_view text, std::string_view option
     const auto [p, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), d);
     if (tok.empty() || ec != std::errc() || p != tok.data() + tok.size() || !std::isfinite(d))
       bad(option, text, std::string(tok).append("' is not a finite number").insert(0, 1, '\''));
-    if (!within_world_extent(d)) {
-      std::ostringstream why;
-      why << "'" << tok << "' lies beyond the world extent of ±" << kWorldExtentM << " m";
-      bad(option, text, why.str());
-    }
     v.push_back(d);
     if (end == text.size()) break;
     start = end + 1;
@@ -47,8 +42,24 @@ std::vector<double> parse_numbers(std::string_view text, std::string_view option
   return v;
 }
 
+namespace {
+
+// Coordinates (x, y) beyond the world extent are refused, naming the value.
+void check_coordinates(const std::vector<double>& xy, std::size_t count, std::string_view text,
+                       std::string_view option) {
+  for (std::size_t i = 0; i < count && i < xy.size(); ++i)
+    if (!within_world_extent(xy[i])) {
+      std::ostringstream why;
+      why << xy[i] << " lies beyond the world extent of ±" << kWorldExtentM << " m";
+      bad(option, text, why.str());
+    }
+}
+
+}  // namespace
+
 ExplorationArea parse_area(std::string_view text, std::string_view option) {
   const std::vector<double> v = parse_numbers(text, option);
+  check_coordinates(v, v.size(), text, option);
   ExplorationArea area;
   if (text.find(';') == std::string_view::npos) {
     if (v.size() != 4) bad(option, text, "expected XMIN,YMIN,XMAX,YMAX or X,Y;X,Y;X,Y");
@@ -66,7 +77,8 @@ PlanarPose parse_planar_pose(std::string_view text, std::string_view option, boo
   const std::vector<double> v = parse_numbers(text, option);
   if (v.size() != 3 && (need_yaw || v.size() != 2))
     bad(option, text, need_yaw ? "expected X,Y,YAW (metres, metres, degrees)" : "expected X,Y[,YAW]");
-  if (v.size() == 3 && std::fabs(v[2]) > 3600.0) bad(option, text, "YAW beyond ±3600 degrees");
+  check_coordinates(v, 2, text, option);
+  if (v.size() == 3 && !(std::fabs(v[2]) <= kMaxAngleDeg)) bad(option, text, "YAW beyond ±3600 degrees");
   return {v[0], v[1], v.size() == 3 ? v[2] * std::numbers::pi / 180.0 : 0.0};
 }
 

@@ -139,8 +139,10 @@ static const RegisterCommand register_analyse{
           cfg.mesh.gamma_max = o->gamma_max;
           if (!o->robot_up.empty()) {
             const std::vector<double> up = sim::parse_numbers(o->robot_up, "--robot-up");
-            if (up.size() != 3 || !(up[0] * up[0] + up[1] * up[1] + up[2] * up[2] > 1e-12))
-              throw std::invalid_argument("--robot-up '" + o->robot_up + "': expected a non-zero X,Y,Z");
+            const double squared = up.size() == 3 ? up[0] * up[0] + up[1] * up[1] + up[2] * up[2] : 0.0;
+            if (!(squared > 1e-12) || !std::isfinite(squared))
+              throw std::invalid_argument("--robot-up '" + o->robot_up +
+                                          "': expected a non-zero X,Y,Z of moderate size");
             for (int k = 0; k < 3; ++k) cfg.robot_up[k] = up[static_cast<std::size_t>(k)];
           }
           if (o->ground_plane != "auto" && o->ground_plane != "mount" && o->ground_plane != "estimate")

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <new>
 #include <optional>
 #include <sstream>
 
@@ -141,6 +142,8 @@ RunRecord run_in_sim(const Settings& settings, const ExploreOptions& o, const st
   };
   try {
     explore(engine, Robot{robot.laser(), robot.turret(), robot.base()}, hooks, replay);
+  } catch (const std::bad_alloc&) {
+    throw;
   } catch (const std::exception& e) {
     if (replay.empty()) throw;
     throw std::invalid_argument(log_path.string() + ": " + e.what());  // name the log that was replayed
@@ -204,13 +207,7 @@ const RegisterCommand explore_command{
                  "give only --world, --threads, --quiet, --no-model with it\n";
           return exit_bad_input;
         }
-        Settings settings;
-        try {
-          settings = build_settings(*o);
-        } catch (const std::exception& e) {
-          std::cerr << "vantage explore: " << e.what() << "\n";
-          return exit_bad_input;
-        }
+        const Settings settings = build_settings(*o);  // an error reaches main: one line, exit 2
         if (*print_config) {
           std::cout << settings.toml();
           return exit_ok;
@@ -219,19 +216,14 @@ const RegisterCommand explore_command{
           std::cerr << "vantage explore: --out DIR is required\n";
           return exit_bad_input;
         }
-        try {
-          // The program's parallel work runs in an arena of --threads, as an
-          // embedding controller would run the engine (no process-wide setting).
-          const RunRecord run = in_arena(
-              o->threads, [&] { return o->resume.empty() ? run_simulated(settings, *o) : resume_simulated(*o); });
-          std::cout << "explore: " << run.scans.size() << " scans, coverage " << fixed(100.0 * run.coverage, 1)
-                    << " %, quality " << fixed(run.quality, 4) << ", distance " << fixed(run.distance_m, 1)
-                    << " m, stopped by " << to_string(run.stop_reason) << "; outputs in "
-                    << (o->resume.empty() ? o->out : o->resume).string() << "\n";
-        } catch (const std::exception& e) {
-          std::cerr << "vantage explore: " << e.what() << "\n";
-          return exit_bad_input;
-        }
+        // The program's parallel work runs in an arena of --threads, as an
+        // embedding controller would run the engine (no process-wide setting).
+        const RunRecord run = in_arena(
+            o->threads, [&] { return o->resume.empty() ? run_simulated(settings, *o) : resume_simulated(*o); });
+        std::cout << "explore: " << run.scans.size() << " scans, coverage " << fixed(100.0 * run.coverage, 1)
+                  << " %, quality " << fixed(run.quality, 4) << ", distance " << fixed(run.distance_m, 1)
+                  << " m, stopped by " << to_string(run.stop_reason) << "; outputs in "
+                  << (o->resume.empty() ? o->out : o->resume).string() << "\n";
         return exit_ok;
       };
     }};

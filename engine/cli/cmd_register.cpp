@@ -55,7 +55,7 @@ Eigen::Isometry3d parse_init(const std::string& text) {
     if (item.empty() || ec != std::errc() || p != item.data() + item.size() || !std::isfinite(d))
       throw std::invalid_argument("--init: '" + item + "' is not a finite number (expected x,y,z,roll,pitch,yaw)");
     const bool angle = v.size() >= 3;
-    if (angle ? !(std::fabs(d) <= 3600.0) : !within_world_extent(d))
+    if (angle ? !(std::fabs(d) <= kMaxAngleDeg) : !within_world_extent(d))
       throw std::invalid_argument("--init: '" + item +
                                   (angle ? "' is beyond ±3600 degrees" : "' lies beyond the world extent"));
     v.push_back(d);

@@ -14,10 +14,10 @@ void bind_run_sensor_robot(KeyTable& t, Config& c) {
   t.real("run", "memory_budget_mb", c.memory_budget_mb, Range{64.0, 1.0e7},
          "memory the engine may use, MB: an area, a scan or a configuration that would need more is refused, and "
          "the exploration stops (memory_budget) before a scan that would pass it");
-  t.integer("run", "max_grid_cells", c.max_grid_cells, Range{1.0e3, 1.0e9},
+  t.integer("run", "max_grid_cells", c.max_grid_cells, Range{1.0e3, 64.0e6},
             "most cells the information grid may have (area plus grid.margin_m over grid.cell_size_m); a plan's "
             "work grows with them: a larger grid is refused");
-  t.integer("run", "max_beams_per_scan", c.max_beams_per_scan, Range{1.0e3, 1.0e9},
+  t.integer("run", "max_beams_per_scan", c.max_beams_per_scan, Range{1.0e3, 1.0e8},
             "most beams one scan may hold (profiles x beams per profile); a scan's work grows with them: a larger "
             "scan or a simulated rig that makes one is refused");
 

@@ -21,7 +21,7 @@ GridGeometry grid_covering(double min_x, double min_y, double max_x, double max_
   g.origin_y = min_y;
   g.cell_m = cell_m;
   const double cols = std::ceil((max_x - min_x) / cell_m), rows = std::ceil((max_y - min_y) / cell_m);
-  if (!(cols * rows <= 64.0e6))
+  if (!(cols >= 1.0 && rows >= 1.0 && cols * rows <= 64.0e6))
     throw std::invalid_argument("information grid: " + std::to_string(cols) + " x " + std::to_string(rows) +
                                 " cells is more than 64 million");
   g.cols = static_cast<std::uint32_t>(cols);

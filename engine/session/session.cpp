@@ -28,7 +28,7 @@ GridGeometry grid_for(const ExplorationArea& area, const GridParams& grid, const
   // Checked before the grid allocates anything.
   const double cells = std::ceil((hi.x() - lo.x() + 2 * margin) / grid.cell_size_m) *
                        std::ceil((hi.y() - lo.y() + 2 * margin) / grid.cell_size_m);
-  const double need = memory::kFixedBytes + memory::kBytesPerCell * cells + memory::held_bytes(0.0);
+  const double need = memory::peak_bytes(cells, 0.0, 0.0, 0.0);
   const bool too_many = !(cells <= static_cast<double>(config.max_grid_cells));
   if (too_many || !(need <= config.memory_budget_mb * 1e6)) {
     std::ostringstream m;
@@ -149,10 +149,10 @@ IngestReport Session::ingest(const RawScan& raw, const PosePrior& prior) {
                                 " beams, over run.max_beams_per_scan = " + std::to_string(config_.max_beams_per_scan));
   const double need = memory_after(beams);
   if (!(need <= config_.memory_budget_mb * 1e6))
-    throw std::invalid_argument("raw scan " + std::to_string(raw.sequence) + ": " + std::to_string(raw.fan.rows) +
-                                " x " + std::to_string(raw.fan.cols) + " beams would bring the engine to about " +
-                                memory::megabytes(need) +
-                                ", over run.memory_budget_mb = " + std::to_string(config_.memory_budget_mb));
+    throw std::invalid_argument(
+        "raw scan " + std::to_string(raw.sequence) + ": " + std::to_string(raw.fan.rows) + " x " +
+        std::to_string(raw.fan.cols) + " beams would bring the engine to about " + memory::megabytes(need) +
+        ", over run.memory_budget_mb = " + (std::ostringstream() << config_.memory_budget_mb).str());
   scans_.push_back(scan_from_raw(raw, id, prior));  // step 1; a bad raw scan throws here, leaving no trace
   held_bytes_ += memory::held_bytes(beams);
   held_beams_ += beams;

@@ -45,8 +45,7 @@ void check_sim_rig(RunConfig c, const std::string& source) {
     throw ConfigError(source +
                       ": sensor.fan_deg, sensor.res_t_deg, sensor.res_p_deg and sim.turret_sweep_deg: " + e.what());
   }
-  const double need = memory::kFixedBytes + memory::held_bytes(beams) +
-                      std::max(memory::kBytesPerBeamWorking, memory::kBytesPerBeamExported) * beams;
+  const double need = memory::peak_bytes(0.0, 0.0, 0.0, beams);
   const bool too_many = !(beams <= static_cast<double>(c.engine.max_beams_per_scan));
   if (too_many || !(need <= c.engine.memory_budget_mb * 1e6)) {
     std::ostringstream m;

@@ -14,12 +14,7 @@ inline std::optional<std::uint64_t> checked_mul(std::uint64_t a, std::uint64_t b
   return a * b;
 }
 
-inline std::optional<std::uint64_t> checked_add(std::uint64_t a, std::uint64_t b) {
-  if (b > std::numeric_limits<std::uint64_t>::max() - a) return std::nullopt;
-  return a + b;
-}
-
-// count items of item_bytes each fit in `available` bytes.
+// count items of item_bytes each fit in `available` bytes (items of no bytes always do).
 inline bool fits(std::uint64_t count, std::uint64_t item_bytes, std::uint64_t available) {
   return item_bytes == 0 ? true : count <= available / item_bytes;
 }

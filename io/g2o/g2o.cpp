@@ -42,7 +42,7 @@ Eigen::Isometry3d read_pose(const std::string& path, std::size_t line, const std
   // Scaled first, so a huge but finite quaternion normalises without overflow.
   const double largest = std::max({std::fabs(v[3]), std::fabs(v[4]), std::fabs(v[5]), std::fabs(v[6])});
   const Eigen::Quaterniond q(v[6] / largest, v[3] / largest, v[4] / largest, v[5] / largest);
-  if (!(largest > 0.0) || !(q.norm() > 1e-12)) fail(path, line, tag + ": zero quaternion");
+  if (!(largest > 0.0)) fail(path, line, tag + ": zero quaternion");
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = q.normalized().toRotationMatrix();
   T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
@@ -108,11 +108,12 @@ G2oGraph parse_g2o(std::string_view text, const std::string& path) {
           e.edge.information(c, r) = v;
         }
       // Every error direction weighs >= 0: a negative weight rewards error.
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(e.edge.information);
-      if (!(eig.eigenvalues().minCoeff() >= -1e-9 * eig.eigenvalues().cwiseAbs().maxCoeff()))
+      if (!positive_semidefinite(e.edge.information)) {
+        const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(e.edge.information);
         fail(path, line_no,
              tag + " information: not positive semi-definite (smallest eigenvalue " +
                  std::to_string(eig.eigenvalues().minCoeff()) + ")");
+      }
       edges.push_back(e);
     } else if (tag == "FIX") {
       for (std::size_t k = 1; k < tok.size(); ++k)

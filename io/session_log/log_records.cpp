@@ -48,7 +48,8 @@ struct Decoder {
   void get_array(const char* field, Vec& out, std::uint64_t expected_a, std::uint64_t expected_b) {
     const std::uint64_t n = get<std::uint64_t>(field);
     if (n != expected_a && n != expected_b)
-      fail(field, "count " + std::to_string(n) + " does not match the scan size " + std::to_string(expected_a));
+      fail(field, "count " + std::to_string(n) + " is not the expected " + std::to_string(expected_a) +
+                      (expected_b != expected_a ? " (or " + std::to_string(expected_b) + ")" : std::string()));
     if ((bytes.size() - pos) / sizeof(T) < n) fail(field, "payload ends early");
     out.resize(n);
     std::memcpy(out.data(), bytes.data() + pos, n * sizeof(T));

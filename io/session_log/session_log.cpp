@@ -11,6 +11,7 @@
 #include <cstring>
 #include <utility>
 
+#include "engine/model/input_checks.hpp"
 #include "io/session_log/log_records.hpp"
 
 namespace vantage::io {
@@ -113,7 +114,7 @@ std::string classify_tail(const LogBytes& log, std::uint64_t offset, std::uint64
   const std::uint64_t whole = kRecordHeader + length + kRecordTrailer;
   if (offset + whole <= size) {
     // All its bytes are there: torn only if the end was never written.
-    if (data_end <= offset + kRecordHeader + length && offset + whole == size)
+    if (data_end <= offset + kRecordHeader + length)
       return std::string("a ") + type_name(type) + " record whose last " + std::to_string(size - data_end) +
              " bytes were never written";
     throw SessionLogError(at + " (" + type_name(type) + ") fails its checksum" +
@@ -338,6 +339,13 @@ SessionLogWriter SessionLogWriter::resume(const std::filesystem::path& path) {
 }
 
 void SessionLogWriter::append_scan(const RawScan& raw, const PosePrior& prior) {
+  // What the reader would refuse is never written: the log stays replayable.
+  try {
+    check_raw_scan(raw);
+    check_pose_prior(prior);
+  } catch (const std::invalid_argument& e) {
+    throw SessionLogError(path_.string() + ": scan " + std::to_string(raw.sequence) + " not logged: " + e.what());
+  }
   append_record(kTypeScan, encode_scan(raw, prior, version_));
   ++scans_;
 }
@@ -348,6 +356,9 @@ void SessionLogWriter::append_drive(const LoggedDrive& drive) {
 
 void SessionLogWriter::append_record(std::uint32_t type, const std::string& payload) {
   if (fd_ < 0) throw SessionLogError(path_.string() + ": the session log is closed");
+  if (payload.size() > kMaxPayload)
+    throw SessionLogError(path_.string() + ": a record of " + std::to_string(payload.size()) +
+                          " bytes exceeds the log's " + std::to_string(kMaxPayload) + " byte limit; not logged");
   std::string rec;
   rec.reserve(kRecordHeader + payload.size() + kRecordTrailer);
   const std::uint64_t length = payload.size();

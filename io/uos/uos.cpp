@@ -218,7 +218,7 @@ Eigen::Isometry3d parse_uos_pose(std::string_view text, const std::string& name)
   }
   lines.expect_words(3, "rx ry rz in degrees");
   const Eigen::Vector3d angles(lines.number(0, "rx"), lines.number(1, "ry"), lines.number(2, "rz"));
-  if (!(angles.cwiseAbs().maxCoeff() <= 3600.0)) lines.fail("an angle beyond ±3600 degrees");
+  if (!(angles.cwiseAbs().maxCoeff() <= kMaxAngleDeg)) lines.fail("an angle beyond ±3600 degrees");
   if (lines.next()) lines.fail("unexpected data after the two pose lines");
   return uos::pose_to_T_world_scan(position, angles);
 }

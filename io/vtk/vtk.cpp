@@ -98,7 +98,11 @@ PointCloud parse_vtk_points(std::string_view bytes, const std::string& path) {
       }
       return cloud;
     }
-    // ASCII: 3n numbers over any number of lines; each takes two bytes at least.
+    // ASCII: 3n numbers over any number of lines. A point takes more than one
+    // byte, so a count beyond the bytes left is refused before 3n can wrap.
+    if (n > left)
+      fail(path, "line " + std::to_string(line_no),
+           "POINTS " + std::to_string(n) + ": more points than the " + std::to_string(left) + " bytes left can hold");
     cloud.reserve(reservation(n, 6, left));  // "0 0 0\n": six bytes at least
     double xyz[3];
     std::size_t values = 0;

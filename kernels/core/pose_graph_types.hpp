@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -28,6 +29,17 @@ struct NodePrior {
   Matrix6d information =
       Matrix6d::Identity();  // order [x y z (world), rx ry rz (node frame)], see slam::prior_residual
 };
+
+// An information matrix must weigh every error direction by >= 0: symmetric
+// and positive semi-definite (LDL^T with pivoting has no negative pivot), to
+// rounding. A negative weight would reward error, and chi2 go below zero.
+inline bool positive_semidefinite(const Matrix6d& information) {
+  const double scale = information.cwiseAbs().maxCoeff();
+  if (!((information - information.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale)) return false;
+  const Eigen::LDLT<Matrix6d> ldlt(information);
+  if (ldlt.info() != Eigen::Success) return false;
+  return (ldlt.vectorD().array() >= -1e-9 * scale).all();
+}
 
 struct PoseGraph {
   std::vector<Eigen::Isometry3d> T_world_node;

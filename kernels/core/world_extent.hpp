@@ -11,6 +11,8 @@
 namespace vantage {
 
 inline constexpr double kWorldExtentM = 10000.0;
+// Angles given in degrees (a yaw, a roll) stay within ten turns either way.
+inline constexpr double kMaxAngleDeg = 3600.0;
 
 inline bool within_world_extent(double coordinate) {
   return std::isfinite(coordinate) && std::fabs(coordinate) <= kWorldExtentM;

@@ -77,21 +77,6 @@ Eigen::Isometry3d apply_increment(const Eigen::Isometry3d& T, const Vector6d& d)
   return out;
 }
 
-namespace {
-
-// An information matrix must weigh every error direction by >= 0: symmetric
-// and positive semi-definite (LDL^T with pivoting has no negative pivot), to
-// rounding. A negative weight would reward error, and chi2 go below zero.
-bool positive_semidefinite(const Matrix6d& information) {
-  const double scale = information.cwiseAbs().maxCoeff();
-  if (!((information - information.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale)) return false;
-  const Eigen::LDLT<Matrix6d> ldlt(information);
-  if (ldlt.info() != Eigen::Success) return false;
-  return (ldlt.vectorD().array() >= -1e-9 * scale).all();
-}
-
-}  // namespace
-
 void validate(const PoseGraph& g) {
   const std::size_t n = g.T_world_node.size();
   if (!g.fixed.empty() && g.fixed.size() != n)

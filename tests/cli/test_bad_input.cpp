@@ -83,7 +83,7 @@ TEST_F(BadInput, PosesBeyondTheWorldExtentAreRefusedBeforeTheyReachEmbree) {
 TEST_F(BadInput, ScansPastTheMemoryBudgetAreRefusedByTheConfiguration) {
   const fs::path cfg =
       file("fine.toml",
-           "[run]\nmax_beams_per_scan = 1000000000\n[sensor]\nres_p_deg = 0.05\nres_t_deg = 0.05\nfan_deg = 360.0\n"
+           "[run]\nmax_beams_per_scan = 100000000\n[sensor]\nres_p_deg = 0.05\nres_t_deg = 0.05\nfan_deg = 360.0\n"
            "[sim]\nturret_sweep_deg = 360.0\n");
   const CommandResult r = run("explore --world simple --config " + cfg.string() + " --out " + file("run").string());
   expect_refused(r, {"fine.toml", "sensor.res_p_deg", "run.memory_budget_mb"});
@@ -91,7 +91,7 @@ TEST_F(BadInput, ScansPastTheMemoryBudgetAreRefusedByTheConfiguration) {
 }
 
 TEST_F(BadInput, GridsPastTheMemoryOrWorkBudgetAreRefusedBeforeTheyAllocate) {
-  const fs::path cfg = file("cells.toml", "[run]\nmax_grid_cells = 1000000000\n[grid]\ncell_size_m = 0.007\n");
+  const fs::path cfg = file("cells.toml", "[run]\nmax_grid_cells = 64000000\n[grid]\ncell_size_m = 0.007\n");
   expect_refused(run("explore --world simple --config " + cfg.string() + " --out " + file("run").string()),
                  {"grid.cell_size_m", "run.memory_budget_mb"});
   // In range, and within memory, but every plan would cost seconds (a 1 km margin).

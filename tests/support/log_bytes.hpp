@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,18 @@ inline void reseal(std::string& log, std::size_t at) {
   std::memcpy(&length, log.data() + at + 4, 8);
   const std::uint32_t crc = io::crc32(log.data() + at, 12 + length);
   std::memcpy(log.data() + at + 12 + length, &crc, 4);
+}
+
+// Appends a record of `type` holding `payload` to the log at `path`, framed
+// and sealed as the writer does: for records the writer itself refuses.
+inline void append_record(const std::filesystem::path& path, std::uint32_t type, const std::string& payload) {
+  std::string rec(reinterpret_cast<const char*>(&type), 4);
+  const std::uint64_t length = payload.size();
+  rec.append(reinterpret_cast<const char*>(&length), 8);
+  rec += payload;
+  const std::uint32_t crc = io::crc32(rec.data(), rec.size());
+  rec.append(reinterpret_cast<const char*>(&crc), 4);
+  std::ofstream(path, std::ios::binary | std::ios::app).write(rec.data(), static_cast<std::streamsize>(rec.size()));
 }
 
 }  // namespace vantage::test

@@ -122,7 +122,7 @@ TEST(EngineInputs, TheMemoryBudgetRefusesAGridAScanAndStopsTheExploration) {
   Settings small;
   small.set("run.memory_budget_mb", 128.0);  // room for one simulated scan, not for the grid
   small.set("grid.cell_size_m", 0.02);
-  small.set("run.max_grid_cells", std::int64_t{1'000'000'000});  // the memory bound alone
+  small.set("run.max_grid_cells", std::int64_t{64'000'000});  // the memory bound alone
   SimulatedRobot robot("simple", Settings{});
   try {
     Engine engine(small, robot.area());

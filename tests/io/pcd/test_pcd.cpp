@@ -1,7 +1,12 @@
 // PCD reader: round trips, the real Velodyne file, and clear errors.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <fstream>
+#include <limits>
+
+#include <lzf.h>
 
 #include "io/pcd/pcd.hpp"
 #include "tests/support/data.hpp"
@@ -74,6 +79,49 @@ TEST(Pcd, ErrorsNameFileLineAndField) {
   write_text(p, "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nPOINTS 3\nDATA ascii\n");
   EXPECT_NE(error_of(p).find("POINTS"), std::string::npos);
   EXPECT_NE(error_of(temp("does_not_exist.pcd")).find("cannot open for reading"), std::string::npos);
+}
+
+// DATA binary_compressed as PCL writes it: u32 compressed and uncompressed
+// sizes, then LZF over the fields one after the other (all x, all y, all z,
+// all intensity). The decoded points are the ones written; a NaN point (an
+// organized cloud's placeholder) is dropped.
+TEST(Pcd, ReadsBinaryCompressedFieldByField) {
+  const float x[3] = {1.5f, std::numeric_limits<float>::quiet_NaN(), -4.0f};
+  const float y[3] = {-2.25f, 0.0f, 8.5f};
+  const double z[3] = {3.0, 1.0, 0.125};
+  const std::uint8_t intensity[3] = {7, 8, 9};
+  std::string plain;
+  plain.append(reinterpret_cast<const char*>(x), sizeof(x));
+  plain.append(reinterpret_cast<const char*>(y), sizeof(y));
+  plain.append(reinterpret_cast<const char*>(z), sizeof(z));
+  plain.append(reinterpret_cast<const char*>(intensity), sizeof(intensity));
+  std::string packed(plain.size() + 64, '\0');
+  const unsigned n = lzf_compress(plain.data(), static_cast<unsigned>(plain.size()), packed.data(),
+                                  static_cast<unsigned>(packed.size()));
+  ASSERT_GT(n, 0u);
+  packed.resize(n);
+  const auto size_word = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const std::string header =
+      "VERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 8 1\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA binary_compressed\n";
+  const auto p = temp("compressed.pcd");
+  write_text(p, header + size_word(n) + size_word(static_cast<std::uint32_t>(plain.size())) + packed);
+  const PcdCloud c = read_pcd(p);
+  ASSERT_EQ(c.points.size(), 2u);
+  EXPECT_EQ(c.points.x[0], 1.5f);
+  EXPECT_EQ(c.points.y[0], -2.25f);
+  EXPECT_EQ(c.points.z[0], 3.0f);
+  EXPECT_EQ(c.points.x[1], -4.0f);
+  EXPECT_EQ(c.points.y[1], 8.5f);
+  EXPECT_EQ(c.points.z[1], 0.125f);
+
+  // A wrong uncompressed size is refused, naming the byte.
+  write_text(p, header + size_word(n) + size_word(static_cast<std::uint32_t>(plain.size() + 1)) + packed);
+  EXPECT_NE(error_of(p).find("uncompressed size"), std::string::npos) << error_of(p);
+  // LZF data cut short does not decompress to the declared size.
+  write_text(p,
+             header + size_word(n - 2) + size_word(static_cast<std::uint32_t>(plain.size())) + packed.substr(0, n - 2));
+  EXPECT_NE(error_of(p).find("binary_compressed"), std::string::npos) << error_of(p);
 }
 
 // Every prefix of a valid file either reads or throws PcdError: never a crash

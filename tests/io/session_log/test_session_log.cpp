@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "io/session_log/log_records.hpp"
 #include "io/session_log/session_log.hpp"
 #include "tests/support/files.hpp"
 #include "tests/support/log_bytes.hpp"
@@ -170,12 +171,10 @@ TEST(SessionLog, NotALogIsRejected) {
 
 TEST(SessionLog, MalformedScanRecordNamesTheField) {
   TempLog t;
-  {
-    auto w = SessionLogWriter::create(t.path, "cfg");
-    RawScan bad = make_scan(0);
-    bad.range_m.pop_back();  // 19 ranges for a 4 x 5 scan
-    w.append_scan(bad, make_prior(0));
-  }
+  { auto w = SessionLogWriter::create(t.path, "cfg"); }
+  RawScan bad = make_scan(0);
+  bad.range_m.pop_back();  // 19 ranges for a 4 x 5 scan
+  test::append_record(t.path, 2, log_detail::encode_scan(bad, make_prior(0), 2));
   expect_read_error(t.path, {"record 1 (scan), field range_m", "count 19"});
 }
 
@@ -300,12 +299,23 @@ TEST(SessionLog, CorruptRecordsAreNeverTakenForATornTail) {
 // holds nonsense names its record and field.
 TEST(SessionLog, RecordValuesAreCheckedLikeTheEngineChecksThem) {
   TempLog t;
+  RawScan bad = make_scan(0);
+  bad.fan.max_range_m = std::nan("");
   {
+    // The writer refuses what the reader would, so the log stays replayable.
     auto w = SessionLogWriter::create(t.path, "cfg");
-    RawScan bad = make_scan(0);
-    bad.fan.max_range_m = std::nan("");
-    w.append_scan(bad, make_prior(0));
+    w.append_scan(make_scan(1), make_prior(1));
+    try {
+      w.append_scan(bad, make_prior(0));
+      ADD_FAILURE() << "a scan the reader refuses was logged";
+    } catch (const SessionLogError& e) {
+      EXPECT_NE(std::string(e.what()).find("scan 0 not logged"), std::string::npos) << e.what();
+    }
   }
+  EXPECT_EQ(read_all(t.path).size(), 1u);
+  fs::remove(t.path);
+  { auto w = SessionLogWriter::create(t.path, "cfg"); }
+  test::append_record(t.path, 2, log_detail::encode_scan(bad, make_prior(0), 2));  // as another writer might
   expect_read_error(t.path, {"record 1 (scan)", "fan.max_range_m"});
   fs::remove(t.path);
   {
