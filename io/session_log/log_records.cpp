@@ -52,7 +52,7 @@ struct Decoder {
                       (expected_b != expected_a ? " (or " + std::to_string(expected_b) + ")" : std::string()));
     if ((bytes.size() - pos) / sizeof(T) < n) fail(field, "payload ends early");
     out.resize(n);
-    std::memcpy(out.data(), bytes.data() + pos, n * sizeof(T));
+    if (n > 0) std::memcpy(out.data(), bytes.data() + pos, n * sizeof(T));  // an empty vector's data() may be null
     pos += n * sizeof(T);
   }
   void end() const {
